@@ -1,0 +1,26 @@
+cmake_minimum_required(VERSION 3.20)
+project(lightopt VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(LIGHTOPT_BUILD_TESTS "Build the native tests" ON)
+option(LIGHTOPT_BUILD_BENCHMARKS "Build the benchmarks" ON)
+set(LIGHTOPT_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined")
+
+if(LIGHTOPT_SANITIZE)
+  add_compile_options(-fsanitize=${LIGHTOPT_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${LIGHTOPT_SANITIZE})
+endif()
+
+add_subdirectory(native)
+
+if(LIGHTOPT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,52 @@
+find_package(embree 3 REQUIRED)
+find_package(TBB REQUIRED)
+find_package(glm REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# Everything but the C ABI, as a static library: the shared library and the
+# native tests are made from it.
+add_library(lightopt_core STATIC
+  src/light.cpp
+  src/scene.cpp
+  src/scene_validation.cpp
+  src/ray_tracer.cpp
+  src/settings.cpp
+  src/constraints.cpp
+  src/objective.cpp
+  src/radiance/direct.cpp
+  src/io/atomic_file.cpp
+  src/io/gltf_reader.cpp
+  src/io/gltf_writer.cpp
+  src/io/scene_file.cpp
+  src/io/tinygltf_implementation.cpp
+)
+target_include_directories(lightopt_core PUBLIC include src)
+target_compile_definitions(lightopt_core PUBLIC
+  LIGHTOPT_VERSION="${PROJECT_VERSION}"
+  GLM_FORCE_XYZW_ONLY
+  TINYGLTF_NO_STB_IMAGE TINYGLTF_NO_STB_IMAGE_WRITE TINYGLTF_NO_EXTERNAL_IMAGE)
+target_compile_options(lightopt_core PRIVATE -Wall -Wextra -fvisibility=hidden)
+target_link_libraries(lightopt_core PUBLIC embree TBB::tbb glm::glm Eigen3::Eigen nlohmann_json::nlohmann_json)
+
+# The shared library: only the lo_* functions of lightopt.h are exported.
+add_library(lightopt SHARED
+  src/capi/capi_library.cpp
+  src/capi/capi_scene.cpp
+)
+target_link_libraries(lightopt PRIVATE lightopt_core)
+target_include_directories(lightopt PUBLIC include)
+target_compile_options(lightopt PRIVATE -Wall -Wextra -fvisibility=hidden)
+set_target_properties(lightopt PROPERTIES
+  CXX_VISIBILITY_PRESET hidden
+  VISIBILITY_INLINES_HIDDEN ON
+  LINK_FLAGS "-Wl,--exclude-libs,ALL")
+
+# The command-line tool: a client of the C ABI, like the add-on.
+add_executable(lightopt_cli cli/main.cpp cli/commands.cpp cli/evaluate.cpp src/io/atomic_file.cpp)
+target_include_directories(lightopt_cli PRIVATE src)
+set_target_properties(lightopt_cli PROPERTIES OUTPUT_NAME lightopt)
+target_link_libraries(lightopt_cli PRIVATE lightopt CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_options(lightopt_cli PRIVATE -Wall -Wextra)
+

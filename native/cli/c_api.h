@@ -1,0 +1,58 @@
+// RAII and error handling over lightopt.h for the command-line tool: every
+// failing call becomes a CliError carrying the library's message.
+#pragma once
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "lightopt.h"
+
+namespace lightopt::cli {
+
+struct CliError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+class Library {
+public:
+    Library() {
+        if (lo_context_create(&context_) != LO_OK) throw CliError("cannot create a lightopt context");
+    }
+    ~Library() { lo_context_destroy(context_); }
+    Library(const Library &) = delete;
+    Library &operator=(const Library &) = delete;
+
+    lo_context *context() const { return context_; }
+    void check(lo_status status) const {
+        if (status != LO_OK) throw CliError(lo_last_error(context_));
+    }
+
+private:
+    lo_context *context_ = nullptr;
+};
+
+template <typename Handle, void (*Destroy)(Handle *)>
+struct Deleter {
+    void operator()(Handle *handle) const { Destroy(handle); }
+};
+using Options = std::unique_ptr<lo_options, Deleter<lo_options, lo_options_destroy>>;
+using SceneHandle = std::unique_ptr<lo_scene, Deleter<lo_scene, lo_scene_destroy>>;
+using RunHandle = std::unique_ptr<lo_run, Deleter<lo_run, lo_run_destroy>>;
+
+inline SceneHandle loadScene(const Library &library, const std::string &path) {
+    lo_scene *scene = nullptr;
+    library.check(lo_scene_load(library.context(), path.c_str(), &scene));
+    return SceneHandle(scene);
+}
+
+inline std::vector<lo_light> fileLights(const Library &library, const lo_scene *scene) {
+    size_t count = 0;
+    library.check(lo_scene_file_lights(scene, 0, nullptr, &count));
+    std::vector<lo_light> lights(count);
+    library.check(lo_scene_file_lights(scene, lights.size(), lights.data(), &count));
+    return lights;
+}
+
+}  // namespace lightopt::cli

@@ -1,0 +1,64 @@
+#include "commands.h"
+
+#include <algorithm>
+
+namespace lightopt::cli {
+
+std::vector<std::unique_ptr<Command>> allCommands() {
+    std::vector<std::unique_ptr<Command>> commands;
+    commands.push_back(makeEvaluateCommand());
+    commands.push_back(makeOptionsCommand());
+    return commands;
+}
+
+void SolverFlags::define(CLI::App &app) {
+    for (size_t i = 0; i < lo_option_count(); ++i) {
+        const char *name = nullptr, *default_value = nullptr, *help = nullptr;
+        lo_option_describe(i, &name, &default_value, &help);
+        std::string flag = name;
+        std::replace(flag.begin(), flag.end(), '.', '-');
+        std::replace(flag.begin(), flag.end(), '_', '-');
+        app.add_option_function<std::string>(
+               "--" + flag, [this, key = std::string(name)](const std::string &value) { values_[key] = value; },
+               std::string(help) + " (default " + default_value + ")")
+            ->group("Solver settings");
+    }
+}
+
+void SolverFlags::setDefault(const std::string &name, const std::string &value) {
+    defaults_[name] = value;
+}
+
+Options SolverFlags::build(const Library &library) const {
+    lo_options *raw = nullptr;
+    library.check(lo_options_create(library.context(), &raw));
+    Options options(raw);
+    std::map<std::string, std::string> merged = defaults_;
+    for (const auto &[name, value] : values_) merged[name] = value;
+    for (const auto &[name, value] : merged)
+        library.check(lo_options_set(options.get(), name.c_str(), value.c_str()));
+    return options;
+}
+
+namespace {
+
+class OptionsCommand : public Command {
+public:
+    void define(CLI::App &app) override {
+        subcommand = app.add_subcommand("options", "list every solver setting with its default");
+    }
+    int run(const Library &) override {
+        for (size_t i = 0; i < lo_option_count(); ++i) {
+            const char *name = nullptr, *default_value = nullptr, *help = nullptr;
+            lo_option_describe(i, &name, &default_value, &help);
+            std::printf("%-28s %-20s %s\n", name, default_value, help);
+        }
+        return 0;
+    }
+};
+
+}  // namespace
+
+std::unique_ptr<Command> makeOptionsCommand() { return std::make_unique<OptionsCommand>(); }
+
+}  // namespace lightopt::cli

@@ -1,0 +1,42 @@
+// The subcommands of the lightopt tool, one file each.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "c_api.h"
+
+namespace lightopt::cli {
+
+class Command {
+public:
+    virtual ~Command() = default;
+    virtual void define(CLI::App &app) = 0;
+    virtual int run(const Library &library) = 0;
+    CLI::App *subcommand = nullptr;
+};
+
+std::vector<std::unique_ptr<Command>> allCommands();
+std::unique_ptr<Command> makeEvaluateCommand();
+std::unique_ptr<Command> makeOptimizeCommand();
+std::unique_ptr<Command> makeOptionsCommand();
+
+// Every solver setting of the library's registry as a flag: option
+// "adam.step" becomes --adam-step.
+class SolverFlags {
+public:
+    void define(CLI::App &app);
+    Options build(const Library &library) const;
+    // Sets a value unless the user gave the flag.
+    void setDefault(const std::string &name, const std::string &value);
+
+private:
+    std::map<std::string, std::string> values_;  // option name -> text given
+    std::map<std::string, std::string> defaults_;
+};
+
+}  // namespace lightopt::cli

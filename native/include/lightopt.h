@@ -1,0 +1,245 @@
+/*
+ * lightopt.h - the one public header of liblightopt.
+ *
+ * A plain C interface so that Python's ctypes (the Blender add-on), the
+ * command-line tool and any pipeline can drive the solver without a compiler
+ * and without caring which C++ standard library built it.
+ *
+ * Conventions
+ *  - Every function that can fail returns an lo_status. LO_OK is 0.
+ *  - On failure, lo_last_error(ctx) returns one line naming what is wrong
+ *    (which array, which index, which value). The text stays valid until the
+ *    next call on the same context.
+ *  - No C++ exception ever leaves the library.
+ *  - Arrays are caller-owned. Mesh arrays are float, light parameters double.
+ *  - A context is used by one thread at a time. The exceptions are
+ *    lo_run_cancel and lo_run_current_lights, which may be called from any
+ *    thread while lo_run_execute runs on another.
+ *  - Units: metres, watts (Blender's point-lamp "energy"), radiance in
+ *    W / (m^2 sr), colours linear RGB in [0, 1].
+ */
+#ifndef LIGHTOPT_H
+#define LIGHTOPT_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#if defined(_WIN32)
+#define LO_API __declspec(dllexport)
+#else
+#define LO_API __attribute__((visibility("default")))
+#endif
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Bumped whenever a signature or a struct layout below changes. */
+#define LO_ABI_VERSION 1
+
+typedef enum lo_status {
+    LO_OK = 0,
+    LO_ERROR_INVALID_ARGUMENT = 1, /* a bad pointer, option, value or light */
+    LO_ERROR_INVALID_SCENE = 2,    /* mesh arrays that fail validation */
+    LO_ERROR_IO = 3,               /* a file that cannot be read or written */
+    LO_ERROR_OUT_OF_MEMORY = 4,
+    LO_ERROR_INTERNAL = 5          /* a bug: please report the message */
+} lo_status;
+
+typedef struct lo_context lo_context;
+typedef struct lo_options lo_options;
+typedef struct lo_scene lo_scene;
+typedef struct lo_candidates lo_candidates;
+typedef struct lo_run lo_run;
+
+/* Which parameters of a light the optimiser may change (lo_light.flags). */
+#define LO_LIGHT_FREE_POSITION 1u
+#define LO_LIGHT_FREE_POWER 2u
+#define LO_LIGHT_FREE_COLOR 4u
+/* Never merged away or removed by the clean-up (a lamp the user placed). */
+#define LO_LIGHT_KEEP 8u
+#define LO_LIGHT_FREE_ALL (LO_LIGHT_FREE_POSITION | LO_LIGHT_FREE_POWER | LO_LIGHT_FREE_COLOR)
+
+/* A point light. power in watts; color linear RGB in [0, 1]. */
+typedef struct lo_light {
+    double position[3];
+    double power;
+    double color[3];
+    uint32_t flags;
+} lo_light;
+
+/* The result of one evaluation of the objective. */
+typedef struct lo_evaluation {
+    double objective;            /* phi = 1/2 sum_v w_v A_v |L_v - T_v|^2 */
+    double dark_objective;       /* phi_0: phi with no light at all */
+    double normalized_objective; /* phi / phi_0 ("100% = dark scene") */
+    double penalty;              /* soft-constraint penalty added to phi */
+} lo_evaluation;
+
+/* One light candidate, as shown in the viewport (thesis 3.1, 3.2). */
+typedef struct lo_candidate {
+    double vertex_position[3];
+    double light_position[3];
+    double delta;       /* weighted radiance difference */
+    double probability; /* of being selected by the roulette wheel */
+    float color[4];     /* HSV ramp red (smallest delta) to green (largest) */
+    uint32_t vertex_index;
+    int32_t selected;   /* 1 for the candidate that is inserted next */
+} lo_candidate;
+
+/* Phases of a run, as logged. */
+typedef enum lo_phase {
+    LO_PHASE_START = 0,
+    LO_PHASE_INSERT = 1,
+    LO_PHASE_LBFGS = 2,
+    LO_PHASE_ADAM = 3,
+    LO_PHASE_MERGE = 4,
+    LO_PHASE_REMOVE = 5
+} lo_phase;
+
+/* One objective evaluation of a run (thesis 4.2.1). */
+typedef struct lo_log_row {
+    uint64_t evaluation;
+    int32_t effective_iteration;
+    int32_t phase; /* lo_phase */
+    double objective;
+    double normalized_objective;
+    uint32_t light_count;
+    double elapsed_seconds;
+} lo_log_row;
+
+/* Progress, handed to the callback after every evaluation. */
+typedef struct lo_progress {
+    uint64_t evaluations;
+    int32_t effective_iteration;
+    int32_t max_effective_iterations;
+    int32_t phase;
+    uint32_t light_count;
+    double objective;
+    double normalized_objective;
+    double best_normalized_objective;
+    double elapsed_seconds;
+} lo_progress;
+
+/* Return non-zero to cancel the run. Called on the thread that runs
+ * lo_run_execute. */
+typedef int (*lo_progress_fn)(const lo_progress *progress, void *user_data);
+
+typedef struct lo_run_summary {
+    uint64_t evaluations;
+    int32_t effective_iterations;
+    int32_t cancelled;       /* 1 when lo_run_cancel or the callback stopped it */
+    uint32_t light_count;    /* of the result */
+    uint32_t checkpoint_count;
+    double objective;        /* of the result, without penalty */
+    double normalized_objective;
+    double penalty;
+    double wall_seconds;
+} lo_run_summary;
+
+/* ---- library ---------------------------------------------------------- */
+LO_API int lo_abi_version(void);
+LO_API const char *lo_version_string(void);
+LO_API const char *lo_phase_name(int32_t phase);
+
+/* ---- context ------------------------------------------------------------ */
+LO_API lo_status lo_context_create(lo_context **out);
+LO_API void lo_context_destroy(lo_context *ctx);
+LO_API const char *lo_last_error(const lo_context *ctx);
+
+/* ---- options: every setting has a name, a default and a help text -------- */
+LO_API size_t lo_option_count(void);
+/* Static strings; index in [0, lo_option_count()). */
+LO_API lo_status lo_option_describe(size_t index, const char **name, const char **default_value,
+                                    const char **help);
+LO_API lo_status lo_options_create(lo_context *ctx, lo_options **out);
+LO_API void lo_options_destroy(lo_options *options);
+/* Values are given as text ("0.15", "dynamic", "true"); an unknown name or a
+ * value out of range is an error that names both. */
+LO_API lo_status lo_options_set(lo_options *options, const char *name, const char *value);
+LO_API lo_status lo_options_get(const lo_options *options, const char *name, char *buffer,
+                                size_t buffer_size);
+
+/* ---- scene ---------------------------------------------------------------- */
+/* positions, normals, albedo, target: 3 floats per vertex; weight: 1 float per
+ * vertex; triangles: 3 indices per triangle. normals may be NULL (derived
+ * from the faces). The arrays are copied. */
+LO_API lo_status lo_scene_create(lo_context *ctx, size_t vertex_count, const float *positions,
+                                 const float *normals, const float *albedo, const float *target,
+                                 const float *weight, size_t triangle_count,
+                                 const uint32_t *triangles, lo_scene **out);
+/* Reads .gltf or .glb (see README for the conventions). */
+LO_API lo_status lo_scene_load(lo_context *ctx, const char *path, lo_scene **out);
+LO_API void lo_scene_destroy(lo_scene *scene);
+LO_API lo_status lo_scene_counts(const lo_scene *scene, size_t *vertex_count,
+                                 size_t *triangle_count, size_t *file_light_count);
+/* Any pointer may be NULL. Normals are the ones the solver uses (unit length,
+ * derived where the input had none). */
+LO_API lo_status lo_scene_arrays(const lo_scene *scene, float *positions, float *normals,
+                                 float *albedo, float *target, float *weight,
+                                 uint32_t *triangles);
+LO_API lo_status lo_scene_bounds(const lo_scene *scene, double min_corner[3],
+                                 double max_corner[3]);
+/* The point lights the scene file held (empty for lo_scene_create). */
+LO_API lo_status lo_scene_file_lights(const lo_scene *scene, size_t capacity, lo_light *lights,
+                                      size_t *count);
+/* Writes a glTF (.gltf or .glb by the extension) of the scene with the given
+ * lights as KHR_lights_punctual point lights. A scene read from glTF keeps
+ * everything but its point lights. A scene made from arrays is written with
+ * its target as COLOR_0 (alpha = weight) and its albedo as _ALBEDO, turned
+ * from the options' "up" axis to glTF's y-up. The file is written whole or
+ * not at all. options may be NULL. */
+LO_API lo_status lo_scene_write_gltf(const lo_scene *scene, const lo_options *options,
+                                     size_t light_count, const lo_light *lights,
+                                     const char *path);
+
+/* Evaluate radiance (3 floats per vertex, NULL to skip), the objective and,
+ * when gradient is not NULL, d(phi + penalty)/d(light): 7 doubles per light
+ * (position xyz, power, color rgb). options may be NULL for the defaults. */
+LO_API lo_status lo_scene_evaluate(lo_scene *scene, const lo_options *options,
+                                   size_t light_count, const lo_light *lights, float *radiance,
+                                   lo_evaluation *evaluation, double *gradient);
+
+/* ---- candidates ("Find Candidates" in the thesis's UI) ---------------------- */
+LO_API lo_status lo_scene_find_candidates(lo_scene *scene, const lo_options *options,
+                                          size_t light_count, const lo_light *lights,
+                                          lo_candidates **out);
+/* total: candidates that passed the threshold (at most candidates.count);
+ * shown: the display sample (at most candidates.shown plus the selected). */
+LO_API lo_status lo_candidates_counts(const lo_candidates *candidates, size_t *total,
+                                      size_t *shown);
+LO_API lo_status lo_candidates_shown(const lo_candidates *candidates, size_t capacity,
+                                     lo_candidate *out, size_t *count);
+LO_API void lo_candidates_destroy(lo_candidates *candidates);
+
+/* ---- runs: ADAM Dynamic, ADAM or L-BFGS (option "method") ---------------- */
+LO_API lo_status lo_run_create(lo_scene *scene, const lo_options *options, size_t light_count,
+                               const lo_light *initial_lights, lo_run **out);
+/* Blocks until the run ends. A cancelled run returns LO_OK with its best
+ * lights and summary.cancelled = 1. */
+LO_API lo_status lo_run_execute(lo_run *run, lo_progress_fn progress, void *user_data);
+LO_API void lo_run_cancel(lo_run *run);
+/* A snapshot of the lights being optimised, safe to call during execute. */
+LO_API lo_status lo_run_current_lights(lo_run *run, size_t capacity, lo_light *lights,
+                                       size_t *count);
+LO_API lo_status lo_run_summary_get(const lo_run *run, lo_run_summary *summary);
+LO_API lo_status lo_run_lights(const lo_run *run, size_t capacity, lo_light *lights,
+                               size_t *count);
+/* The light set after each effective iteration; index 0 is the start. */
+LO_API lo_status lo_run_checkpoint(const lo_run *run, size_t index, size_t capacity,
+                                   lo_light *lights, size_t *count, double *normalized_objective);
+/* The display sample of the last candidate search. */
+LO_API lo_status lo_run_candidates(const lo_run *run, size_t capacity, lo_candidate *out,
+                                   size_t *count);
+LO_API lo_status lo_run_log(const lo_run *run, size_t capacity, lo_log_row *rows,
+                            size_t *count);
+/* The log as CSV and the report as JSON, each written whole or not at all. */
+LO_API lo_status lo_run_write_log(const lo_run *run, const char *path);
+LO_API lo_status lo_run_write_report(const lo_run *run, const char *path);
+LO_API void lo_run_destroy(lo_run *run);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* LIGHTOPT_H */

@@ -1,0 +1,110 @@
+// Library, context and options entry points.
+#include <cstring>
+
+#include "capi/handles.h"
+
+using namespace lightopt;
+using lightopt::capi::guarded;
+using lightopt::capi::requirePointer;
+
+namespace lightopt::capi {
+
+LightSet toLights(size_t count, const lo_light *lights) {
+    if (count && !lights) fail(LO_ERROR_INVALID_ARGUMENT, "lights is NULL but light_count is ", count);
+    LightSet out(count);
+    for (size_t i = 0; i < count; ++i) {
+        out[i].position = {lights[i].position[0], lights[i].position[1], lights[i].position[2]};
+        out[i].power = lights[i].power;
+        out[i].color = {lights[i].color[0], lights[i].color[1], lights[i].color[2]};
+        out[i].flags = lights[i].flags;
+    }
+    validateLights(out);
+    return out;
+}
+
+void fromLights(const LightSet &lights, size_t capacity, lo_light *out, size_t *count) {
+    requirePointer(count, "count");
+    *count = lights.size();
+    if (!out) return;
+    for (size_t i = 0; i < lights.size() && i < capacity; ++i) {
+        for (int k = 0; k < 3; ++k) {
+            out[i].position[k] = lights[i].position[k];
+            out[i].color[k] = lights[i].color[k];
+        }
+        out[i].power = lights[i].power;
+        out[i].flags = lights[i].flags;
+    }
+}
+
+const Settings &settingsOf(const lo_options *options) {
+    static const Settings defaults;
+    return options ? options->settings : defaults;
+}
+
+}  // namespace lightopt::capi
+
+extern "C" {
+
+int lo_abi_version(void) { return LO_ABI_VERSION; }
+
+const char *lo_version_string(void) { return LIGHTOPT_VERSION; }
+
+const char *lo_phase_name(int32_t phase) {
+    static const char *const names[] = {"start", "insert", "lbfgs", "adam", "merge", "remove"};
+    return phase >= 0 && phase < 6 ? names[phase] : "unknown";
+}
+
+lo_status lo_context_create(lo_context **out) {
+    if (!out) return LO_ERROR_INVALID_ARGUMENT;
+    *out = nullptr;
+    return guarded(nullptr, [&] { *out = new lo_context(); });
+}
+
+void lo_context_destroy(lo_context *ctx) { delete ctx; }
+
+const char *lo_last_error(const lo_context *ctx) { return ctx ? ctx->last_error.c_str() : ""; }
+
+size_t lo_option_count(void) { return optionInfos().size(); }
+
+lo_status lo_option_describe(size_t index, const char **name, const char **default_value,
+                             const char **help) {
+    if (index >= optionInfos().size()) return LO_ERROR_INVALID_ARGUMENT;
+    const OptionInfo &info = optionInfos()[index];
+    if (name) *name = info.name.c_str();
+    if (default_value) *default_value = info.default_value.c_str();
+    if (help) *help = info.help.c_str();
+    return LO_OK;
+}
+
+lo_status lo_options_create(lo_context *ctx, lo_options **out) {
+    if (!ctx || !out) return LO_ERROR_INVALID_ARGUMENT;
+    *out = nullptr;
+    return guarded(ctx, [&] { *out = new lo_options{ctx, Settings{}}; });
+}
+
+void lo_options_destroy(lo_options *options) { delete options; }
+
+lo_status lo_options_set(lo_options *options, const char *name, const char *value) {
+    if (!options) return LO_ERROR_INVALID_ARGUMENT;
+    return guarded(options->context, [&] {
+        requirePointer(name, "name");
+        requirePointer(value, "value");
+        setOption(options->settings, name, value);
+    });
+}
+
+lo_status lo_options_get(const lo_options *options, const char *name, char *buffer,
+                         size_t buffer_size) {
+    if (!options) return LO_ERROR_INVALID_ARGUMENT;
+    return guarded(options->context, [&] {
+        requirePointer(name, "name");
+        requirePointer(buffer, "buffer");
+        const std::string value = getOption(options->settings, name);
+        if (value.size() + 1 > buffer_size)
+            fail(LO_ERROR_INVALID_ARGUMENT, "buffer of ", buffer_size, " bytes is too small for option ",
+                 name, " (", value.size() + 1, " needed)");
+        std::memcpy(buffer, value.c_str(), value.size() + 1);
+    });
+}
+
+}  // extern "C"

@@ -1,0 +1,71 @@
+// What the opaque handles of lightopt.h hold, and the one guard that turns
+// every exception into a status and the context's last-error message.
+#pragma once
+
+#include <memory>
+#include <new>
+#include <string>
+
+#include "error.h"
+#include "io/gltf.h"
+#include "lightopt.h"
+#include "scene.h"
+#include "settings.h"
+
+struct lo_context {
+    std::string last_error;
+};
+
+struct lo_options {
+    lo_context *context;
+    lightopt::Settings settings;
+};
+
+struct lo_scene {
+    lo_context *context;
+    std::unique_ptr<lightopt::Scene> scene;
+    lightopt::LightSet file_lights;
+    std::shared_ptr<const lightopt::GltfDocument> document;
+};
+
+namespace lightopt::capi {
+
+// Runs body; returns LO_OK, or the status of what it threw with the message
+// recorded in the context. Nothing escapes.
+template <typename Body>
+lo_status guarded(lo_context *context, Body &&body) noexcept {
+    auto record = [context](const char *message) {
+        if (!context) return;
+        try {
+            context->last_error = message;
+        } catch (...) {
+        }
+    };
+    try {
+        body();
+        return LO_OK;
+    } catch (const Error &error) {
+        record(error.what());
+        return error.status();
+    } catch (const std::bad_alloc &) {
+        record("out of memory");
+        return LO_ERROR_OUT_OF_MEMORY;
+    } catch (const std::exception &error) {
+        record((std::string("internal error: ") + error.what()).c_str());
+        return LO_ERROR_INTERNAL;
+    } catch (...) {
+        record("internal error: unknown exception");
+        return LO_ERROR_INTERNAL;
+    }
+}
+
+template <typename Pointer>
+void requirePointer(const Pointer *pointer, const char *name) {
+    if (!pointer) fail(LO_ERROR_INVALID_ARGUMENT, name, " is NULL");
+}
+
+LightSet toLights(size_t count, const lo_light *lights);
+void fromLights(const LightSet &lights, size_t capacity, lo_light *out, size_t *count);
+const Settings &settingsOf(const lo_options *options);
+
+}  // namespace lightopt::capi

@@ -1,0 +1,45 @@
+// glTF 2.0 scenes in and out (tinygltf).
+//
+// Reading: every mesh primitive of the default scene, in node order, with
+// node transforms applied. target = COLOR_0 as linear RGB radiance, alpha =
+// weight (VEC3 colours weigh 1; a primitive without COLOR_0 weighs 0).
+// albedo = _ALBEDO where lightopt wrote one, else the material's
+// baseColorFactor (textures are not sampled: a warning says so). Point lights
+// of KHR_lights_punctual become lights, candela to watts as W = cd 4 pi / 683.
+//
+// Writing: the scene with its point lights replaced by the given ones.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "light.h"
+#include "scene.h"
+#include "settings.h"
+
+namespace lightopt {
+
+struct GltfDocument;  // the parsed file, kept to write results into it
+
+// 683 lm/W: the luminous efficacy that ties watts to candela and lux.
+inline constexpr double kLumensPerWatt = 683.0;
+
+struct SceneFile {
+    std::vector<float> positions, normals, albedo, target, weight;
+    std::vector<uint32_t> triangles;
+    LightSet lights;
+    std::vector<std::string> warnings;
+    std::shared_ptr<const GltfDocument> document;  // null for BSP or arrays
+
+    MeshArrays arrays() const;
+};
+
+SceneFile readGltf(const std::string &path);
+
+// source: the document the scene was read from, or null to write the scene's
+// own arrays (turned from settings.up to glTF's y-up).
+void writeGltf(const std::string &path, const Scene &scene, const GltfDocument *source,
+               const Settings &settings, const LightSet &lights);
+
+}  // namespace lightopt

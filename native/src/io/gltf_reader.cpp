@@ -1,0 +1,372 @@
+// Reading glTF 2.0 into flat arrays. Every index and byte range in the file is
+// checked before it is used: the reader is fuzzed, and a malformed file must
+// end in an Error that names the element, never in a crash.
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <functional>
+#include <set>
+#include <sstream>
+
+#include <glm/gtc/matrix_inverse.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <glm/gtc/type_ptr.hpp>
+#include <glm/mat3x3.hpp>
+#include <glm/mat4x4.hpp>
+
+#include "error.h"
+#include "io/gltf.h"
+#include "io/gltf_document.h"
+
+namespace lightopt {
+
+namespace {
+
+constexpr int kMaxNodeDepth = 1024;
+
+template <int N>
+using Element = std::array<double, N>;
+
+class GltfReader {
+public:
+    GltfReader(const std::string &path, const tinygltf::Model &model, SceneFile &out)
+        : path_(path), model_(model), out_(out) {}
+
+    void read() {
+        if (model_.scenes.empty()) failAt("the file has no scene");
+        const int scene = model_.defaultScene >= 0 ? model_.defaultScene : 0;
+        if (scene >= int(model_.scenes.size()))
+            failAt("scene = ", scene, " is out of range (", model_.scenes.size(), " scenes)");
+        for (const int node : model_.scenes[size_t(scene)].nodes)
+            visitNode(node, glm::dmat4(1.0), 0);
+        if (out_.triangles.empty()) failAt("the scene holds no triangles");
+    }
+
+private:
+    template <typename... Parts>
+    [[noreturn]] void failAt(const Parts &...parts) const {
+        fail(LO_ERROR_IO, path_, ": ", parts...);
+    }
+
+    void visitNode(int index, const glm::dmat4 &parent, int depth) {
+        if (index < 0 || index >= int(model_.nodes.size()))
+            failAt("node index ", index, " is out of range (", model_.nodes.size(), " nodes)");
+        if (depth > kMaxNodeDepth)
+            failAt("nodes[", index, "] is nested more than ", kMaxNodeDepth,
+                   " deep (a cycle in the node hierarchy?)");
+        const tinygltf::Node &node = model_.nodes[size_t(index)];
+        const glm::dmat4 world = parent * localTransform(node, index);
+        if (node.mesh >= 0) readMesh(node.mesh, world);
+        readLight(node, index, world);
+        for (const int child : node.children) visitNode(child, world, depth + 1);
+    }
+
+    glm::dmat4 localTransform(const tinygltf::Node &node, int index) const {
+        if (node.matrix.size() == 16) {
+            glm::dmat4 m = glm::make_mat4(node.matrix.data());
+            checkFinite(glm::value_ptr(m), 16, "nodes[", index, "].matrix");
+            return m;
+        }
+        if (!node.matrix.empty()) failAt("nodes[", index, "].matrix does not have 16 numbers");
+        glm::dvec3 t(0.0), s(1.0);
+        glm::dquat r(1.0, 0.0, 0.0, 0.0);
+        if (node.translation.size() == 3) t = glm::make_vec3(node.translation.data());
+        if (node.scale.size() == 3) s = glm::make_vec3(node.scale.data());
+        if (node.rotation.size() == 4)  // glTF stores x, y, z, w
+            r = glm::dquat(node.rotation[3], node.rotation[0], node.rotation[1], node.rotation[2]);
+        checkFinite(&t.x, 3, "nodes[", index, "].translation");
+        checkFinite(&s.x, 3, "nodes[", index, "].scale");
+        checkFinite(&r.x, 4, "nodes[", index, "].rotation");
+        return glm::translate(glm::dmat4(1.0), t) * glm::mat4_cast(glm::normalize(r)) *
+               glm::scale(glm::dmat4(1.0), s);
+    }
+
+    template <typename... Parts>
+    void checkFinite(const double *values, int count, const Parts &...what) const {
+        for (int i = 0; i < count; ++i)
+            if (!std::isfinite(values[i])) failAt(what..., "[", i, "] is not finite");
+    }
+
+    // Reads an accessor into elements of N doubles, with int types
+    // normalised as glTF defines them for colours.
+    template <int N>
+    std::vector<Element<N>> readAccessor(int index, const std::string &what, bool vec4_ok = false) {
+        if (index < 0 || index >= int(model_.accessors.size()))
+            failAt(what, ": accessor ", index, " is out of range");
+        const tinygltf::Accessor &accessor = model_.accessors[size_t(index)];
+        if (accessor.sparse.isSparse) failAt(what, ": sparse accessors are not supported");
+        const int components = tinygltf::GetNumComponentsInType(uint32_t(accessor.type));
+        if (!(components == N || (vec4_ok && components == 4)))
+            failAt(what, ": has ", components, " components per element, expected ", N);
+        const int component_size = tinygltf::GetComponentSizeInBytes(uint32_t(accessor.componentType));
+        if (component_size <= 0) failAt(what, ": unknown component type ", accessor.componentType);
+        const unsigned char *base = accessorBytes(accessor, what, size_t(components * component_size));
+        const size_t stride = byteStride(accessor, size_t(components * component_size));
+        std::vector<Element<N>> out(accessor.count);
+        for (size_t i = 0; i < accessor.count; ++i) {
+            Element<N> element{};
+            for (int k = 0; k < std::min(N, components); ++k)
+                element[size_t(k)] = component(base + i * stride, k, accessor, what);
+            if (N == 4 && components == 3) element[3] = 1.0;
+            for (int k = 0; k < N; ++k)
+                if (!std::isfinite(element[size_t(k)]))
+                    failAt(what, "[", i, "][", k, "] is not finite");
+            out[i] = element;
+        }
+        return out;
+    }
+
+    size_t byteStride(const tinygltf::Accessor &accessor, size_t element_size) const {
+        const tinygltf::BufferView &view = model_.bufferViews[size_t(accessor.bufferView)];
+        return view.byteStride ? view.byteStride : element_size;
+    }
+
+    // The first byte of the accessor's data, after checking that every
+    // element lies inside its buffer view and buffer.
+    const unsigned char *accessorBytes(const tinygltf::Accessor &accessor, const std::string &what,
+                                       size_t element_size) {
+        if (accessor.bufferView < 0 || accessor.bufferView >= int(model_.bufferViews.size()))
+            failAt(what, ": bufferView ", accessor.bufferView, " is out of range");
+        const tinygltf::BufferView &view = model_.bufferViews[size_t(accessor.bufferView)];
+        if (view.buffer < 0 || view.buffer >= int(model_.buffers.size()))
+            failAt(what, ": buffer ", view.buffer, " is out of range");
+        const std::vector<unsigned char> &data = model_.buffers[size_t(view.buffer)].data;
+        const size_t stride = view.byteStride ? view.byteStride : element_size;
+        if (stride < element_size)
+            failAt(what, ": byteStride ", stride, " is smaller than an element (", element_size, ")");
+        if (accessor.count == 0) return data.data();
+        size_t span = 0, end = 0;
+        if (__builtin_mul_overflow(stride, accessor.count - 1, &span) ||
+            __builtin_add_overflow(span, element_size, &span) ||
+            __builtin_add_overflow(span, accessor.byteOffset, &end) || end > view.byteLength)
+            failAt(what, ": ", accessor.count, " elements do not fit in bufferView ",
+                   accessor.bufferView, " (", view.byteLength, " bytes)");
+        size_t buffer_end = 0;
+        if (__builtin_add_overflow(view.byteOffset, view.byteLength, &buffer_end) ||
+            buffer_end > data.size())
+            failAt(what, ": bufferView ", accessor.bufferView, " runs past the end of buffer ",
+                   view.buffer, " (", data.size(), " bytes)");
+        return data.data() + view.byteOffset + accessor.byteOffset;
+    }
+
+    double component(const unsigned char *element, int k, const tinygltf::Accessor &accessor,
+                     const std::string &what) const {
+        const bool normalized = accessor.normalized;
+        switch (accessor.componentType) {
+        case TINYGLTF_COMPONENT_TYPE_FLOAT: {
+            float value;
+            std::memcpy(&value, element + 4 * k, 4);
+            return value;
+        }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+            return normalized ? element[k] / 255.0 : element[k];
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+            uint16_t value;
+            std::memcpy(&value, element + 2 * k, 2);
+            return normalized ? value / 65535.0 : value;
+        }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
+            uint32_t value;
+            std::memcpy(&value, element + 4 * k, 4);
+            return value;
+        }
+        default:
+            failAt(what, ": component type ", accessor.componentType, " is not supported here");
+        }
+    }
+
+    void readMesh(int mesh_index, const glm::dmat4 &world) {
+        if (mesh_index >= int(model_.meshes.size()))
+            failAt("mesh index ", mesh_index, " is out of range (", model_.meshes.size(), " meshes)");
+        const tinygltf::Mesh &mesh = model_.meshes[size_t(mesh_index)];
+        for (size_t p = 0; p < mesh.primitives.size(); ++p) {
+            std::ostringstream name;
+            name << "meshes[" << mesh_index << "].primitives[" << p << "]";
+            readPrimitive(mesh.primitives[p], name.str(), world);
+        }
+    }
+
+    const char *modeName(int mode) const {
+        static const char *const names[] = {"POINTS", "LINES", "LINE_LOOP", "LINE_STRIP"};
+        return mode >= 0 && mode < 4 ? names[mode] : "unknown";
+    }
+
+    int attribute(const tinygltf::Primitive &primitive, const char *name) const {
+        const auto it = primitive.attributes.find(name);
+        return it == primitive.attributes.end() ? -1 : it->second;
+    }
+
+    void readPrimitive(const tinygltf::Primitive &primitive, const std::string &name,
+                       const glm::dmat4 &world) {
+        const int mode = primitive.mode < 0 ? TINYGLTF_MODE_TRIANGLES : primitive.mode;
+        if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
+            mode != TINYGLTF_MODE_TRIANGLE_FAN)
+            failAt(name, ": mode ", mode, " (", modeName(mode),
+                   ") is not supported; lightopt needs triangles");
+        const int position_index = attribute(primitive, "POSITION");
+        if (position_index < 0) failAt(name, " has no POSITION attribute");
+        const auto positions = readAccessor<3>(position_index, name + ".attributes.POSITION");
+        const size_t count = positions.size();
+        const auto normals = optionalAttribute<3>(primitive, "NORMAL", name, count);
+        const auto colors = optionalAttribute<4>(primitive, "COLOR_0", name, count, true);
+        const auto albedos = optionalAttribute<3>(primitive, "_ALBEDO", name, count);
+        const glm::dvec3 material_albedo = albedos.empty() ? materialAlbedo(primitive.material) : glm::dvec3(0.0);
+
+        const size_t first = out_.positions.size() / 3;
+        if (first + count > UINT32_MAX) failAt(name, ": more than 4294967295 vertices in all");
+        const glm::dmat3 normal_matrix = glm::inverseTranspose(glm::dmat3(world));
+        for (size_t i = 0; i < count; ++i) {
+            const glm::dvec3 x = world * glm::dvec4(positions[i][0], positions[i][1], positions[i][2], 1.0);
+            append(out_.positions, x);
+            glm::dvec3 n(0.0);  // zero: the scene derives it from the faces
+            if (!normals.empty()) {
+                n = normal_matrix * glm::dvec3(normals[i][0], normals[i][1], normals[i][2]);
+                const double length = glm::length(n);
+                n = length > 0.0 ? n / length : glm::dvec3(0.0);
+            }
+            append(out_.normals, n);
+            if (colors.empty()) {
+                append(out_.target, glm::dvec3(0.0));
+                out_.weight.push_back(0.0f);
+            } else {
+                append(out_.target, glm::dvec3(colors[i][0], colors[i][1], colors[i][2]));
+                out_.weight.push_back(float(colors[i][3]));
+            }
+            append(out_.albedo, albedos.empty() ? material_albedo
+                                                : glm::dvec3(albedos[i][0], albedos[i][1], albedos[i][2]));
+        }
+        readTriangles(primitive, name, mode, count, first, glm::determinant(glm::dmat3(world)) < 0.0);
+    }
+
+    template <int N>
+    std::vector<Element<N>> optionalAttribute(const tinygltf::Primitive &primitive, const char *attr,
+                                              const std::string &name, size_t count, bool vec4_ok = false) {
+        const int index = attribute(primitive, attr);
+        if (index < 0) return {};
+        auto values = readAccessor<N>(index, name + ".attributes." + attr, vec4_ok);
+        if (values.size() != count)
+            failAt(name, ".attributes.", attr, " has ", values.size(), " elements, but POSITION has ", count);
+        return values;
+    }
+
+    void readTriangles(const tinygltf::Primitive &primitive, const std::string &name, int mode,
+                       size_t count, size_t first, bool mirrored) {
+        std::vector<uint32_t> indices;
+        if (primitive.indices >= 0) {
+            const auto raw = readAccessor<1>(primitive.indices, name + ".indices");
+            indices.reserve(raw.size());
+            for (size_t i = 0; i < raw.size(); ++i) {
+                if (raw[i][0] >= double(count))
+                    failAt(name, ".indices[", i, "] = ", raw[i][0], " is out of range (", count, " vertices)");
+                indices.push_back(uint32_t(raw[i][0]));
+            }
+        } else {
+            for (size_t i = 0; i < count; ++i) indices.push_back(uint32_t(i));
+        }
+        auto emit = [&](uint32_t a, uint32_t b, uint32_t c) {
+            if (mirrored) std::swap(b, c);  // a mirroring transform flips the winding
+            out_.triangles.insert(out_.triangles.end(),
+                                  {uint32_t(first + a), uint32_t(first + b), uint32_t(first + c)});
+        };
+        if (mode == TINYGLTF_MODE_TRIANGLES) {
+            if (indices.size() % 3 != 0)
+                failAt(name, ": ", indices.size(), " indices is not a multiple of 3");
+            for (size_t i = 0; i + 2 < indices.size(); i += 3) emit(indices[i], indices[i + 1], indices[i + 2]);
+        } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
+            for (size_t i = 0; i + 2 < indices.size(); ++i)
+                if (i % 2 == 0) emit(indices[i], indices[i + 1], indices[i + 2]);
+                else emit(indices[i + 1], indices[i], indices[i + 2]);
+        } else {
+            for (size_t i = 1; i + 1 < indices.size(); ++i) emit(indices[0], indices[i], indices[i + 1]);
+        }
+    }
+
+    glm::dvec3 materialAlbedo(int index) {
+        if (index < 0) return glm::dvec3(1.0);  // glTF's default material is white
+        if (index >= int(model_.materials.size()))
+            failAt("material index ", index, " is out of range (", model_.materials.size(), " materials)");
+        const tinygltf::Material &material = model_.materials[size_t(index)];
+        const std::vector<double> &factor = material.pbrMetallicRoughness.baseColorFactor;
+        if (factor.size() < 3) failAt("materials[", index, "].baseColorFactor has fewer than 3 numbers");
+        glm::dvec3 albedo(factor[0], factor[1], factor[2]);
+        for (int k = 0; k < 3; ++k)
+            if (!std::isfinite(albedo[k]) || albedo[k] < 0.0 || albedo[k] > 1.0)
+                failAt("materials[", index, "].pbrMetallicRoughness.baseColorFactor[", k, "] = ",
+                       albedo[k], " is outside [0, 1]");
+        if (material.pbrMetallicRoughness.baseColorTexture.index >= 0 && warned_textures_.insert(index).second)
+            out_.warnings.push_back(path_ + ": materials[" + std::to_string(index) + "] ('" + material.name +
+                                    "') has a base colour texture; lightopt uses its baseColorFactor alone");
+        return albedo;
+    }
+
+    void readLight(const tinygltf::Node &node, int node_index, const glm::dmat4 &world) {
+        const auto extension = node.extensions.find("KHR_lights_punctual");
+        if (extension == node.extensions.end()) return;
+        const tinygltf::Value &light_ref = extension->second.Get("light");
+        if (!light_ref.IsInt()) failAt("nodes[", node_index, "].extensions.KHR_lights_punctual has no light index");
+        const int index = light_ref.GetNumberAsInt();
+        if (index < 0 || index >= int(model_.lights.size()))
+            failAt("nodes[", node_index, "] refers to light ", index, ", out of range (", model_.lights.size(), " lights)");
+        const tinygltf::Light &source = model_.lights[size_t(index)];
+        if (source.type != "point")
+            failAt("lights[", index, "] ('", source.name, "') is a ", source.type,
+                   " light; lightopt models point lights only");
+        Light light;
+        light.position = glm::dvec3(world[3]);
+        light.power = source.intensity * 4.0 * M_PI / kLumensPerWatt;
+        if (source.color.size() >= 3) light.color = glm::dvec3(source.color[0], source.color[1], source.color[2]);
+        out_.lights.push_back(light);
+    }
+
+    static void append(std::vector<float> &array, const glm::dvec3 &v) {
+        array.insert(array.end(), {float(v.x), float(v.y), float(v.z)});
+    }
+
+    std::string path_;
+    const tinygltf::Model &model_;
+    SceneFile &out_;
+    std::set<int> warned_textures_;
+};
+
+// Images are never needed: albedo comes from baseColorFactor.
+bool skipImage(tinygltf::Image *, const int, std::string *, std::string *, int, int,
+               const unsigned char *, int, void *) {
+    return true;
+}
+
+}  // namespace
+
+MeshArrays SceneFile::arrays() const {
+    MeshArrays mesh;
+    mesh.vertex_count = positions.size() / 3;
+    mesh.positions = positions.data();
+    mesh.normals = normals.empty() ? nullptr : normals.data();
+    mesh.albedo = albedo.data();
+    mesh.target = target.data();
+    mesh.weight = weight.data();
+    mesh.triangle_count = triangles.size() / 3;
+    mesh.triangles = triangles.data();
+    return mesh;
+}
+
+SceneFile readGltf(const std::string &path) {
+    auto document = std::make_shared<GltfDocument>();
+    tinygltf::TinyGLTF loader;
+    loader.SetImageLoader(skipImage, nullptr);
+    std::string error, warning;
+    const bool binary = path.size() >= 4 && path.compare(path.size() - 4, 4, ".glb") == 0;
+    const bool ok = binary ? loader.LoadBinaryFromFile(&document->model, &error, &warning, path)
+                           : loader.LoadASCIIFromFile(&document->model, &error, &warning, path);
+    if (!ok) {
+        std::string first_line = error.substr(0, error.find('\n'));
+        if (first_line.empty()) first_line = "not a readable glTF file";
+        fail(LO_ERROR_IO, path, ": ", first_line);
+    }
+    SceneFile scene;
+    GltfReader(path, document->model, scene).read();
+    scene.document = std::move(document);
+    return scene;
+}
+
+}  // namespace lightopt

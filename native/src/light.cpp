@@ -1,0 +1,32 @@
+#include "light.h"
+
+#include <cmath>
+
+#include "error.h"
+
+namespace lightopt {
+
+namespace {
+const char *const kAxis[3] = {"x", "y", "z"};
+const char *const kChannel[3] = {"r", "g", "b"};
+}  // namespace
+
+void validateLights(const LightSet &lights) {
+    for (size_t i = 0; i < lights.size(); ++i) {
+        const Light &light = lights[i];
+        for (int k = 0; k < 3; ++k) {
+            if (!std::isfinite(light.position[k]))
+                fail(LO_ERROR_INVALID_ARGUMENT, "lights[", i, "].position.", kAxis[k], " = ",
+                     light.position[k], " is not finite");
+            const double c = light.color[k];
+            if (!std::isfinite(c) || c < 0.0 || c > 1.0)
+                fail(LO_ERROR_INVALID_ARGUMENT, "lights[", i, "].color.", kChannel[k], " = ", c,
+                     " is outside [0, 1]");
+        }
+        if (!std::isfinite(light.power) || light.power < 0.0)
+            fail(LO_ERROR_INVALID_ARGUMENT, "lights[", i, "].power = ", light.power,
+                 " W is not a finite, non-negative number");
+    }
+}
+
+}  // namespace lightopt

@@ -1,0 +1,36 @@
+// A point light as the solver sees it (thesis 2.5): power in watts, emitted
+// uniformly over the sphere, so its radiant intensity is color * power / 4 pi.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "lightopt.h"
+
+namespace lightopt {
+
+struct Light {
+    glm::dvec3 position{0.0};
+    double power = 0.0;
+    glm::dvec3 color{1.0};
+    uint32_t flags = LO_LIGHT_FREE_ALL;
+
+    bool has(uint32_t flag) const { return (flags & flag) != 0; }
+};
+
+using LightSet = std::vector<Light>;
+
+// d(objective)/d(parameters) of one light.
+struct LightGradient {
+    glm::dvec3 position{0.0};
+    double power = 0.0;
+    glm::dvec3 color{0.0};
+};
+
+// Throws Error naming the light, the field and the value when a light is not
+// physical: non-finite numbers, negative power, colour outside [0, 1].
+void validateLights(const LightSet &lights);
+
+}  // namespace lightopt

@@ -1,0 +1,48 @@
+#include "objective.h"
+
+#include <glm/geometric.hpp>
+
+#include "constraints.h"
+
+namespace lightopt {
+
+namespace {
+
+// phi for the given radiance; fills dphi/dL when asked.
+double weightedSquaredError(const Scene &scene, const std::vector<glm::dvec3> &radiance,
+                            std::vector<glm::dvec3> *dphi_dL) {
+    const auto &w = scene.weight();
+    const auto &area = scene.area();
+    const auto &target = scene.target();
+    if (dphi_dL) dphi_dL->assign(scene.vertexCount(), glm::dvec3(0.0));
+    double phi = 0.0;
+    for (size_t v = 0; v < scene.vertexCount(); ++v) {
+        const double mass = double(w[v]) * area[v];
+        if (mass == 0.0) continue;
+        const glm::dvec3 residual = radiance[v] - glm::dvec3(target[v]);
+        phi += 0.5 * mass * glm::dot(residual, residual);
+        if (dphi_dL) (*dphi_dL)[v] = mass * residual;
+    }
+    return phi;
+}
+
+}  // namespace
+
+Objective::Objective(const Scene &scene, const Settings &settings)
+    : scene_(scene), settings_(settings), direct_(scene) {
+    phi0_ = weightedSquaredError(scene_, std::vector<glm::dvec3>(scene_.vertexCount()), nullptr);
+}
+
+Evaluation Objective::evaluate(const LightSet &lights, bool with_gradient, bool all_vertices) {
+    Evaluation result;
+    result.phi0 = phi0_;
+    direct_.radiance(lights, !all_vertices, result.radiance);
+    std::vector<glm::dvec3> dphi_dL;
+    result.phi = weightedSquaredError(scene_, result.radiance, with_gradient ? &dphi_dL : nullptr);
+    if (with_gradient) direct_.gradient(lights, dphi_dL, result.gradient);
+    result.penalty =
+        softConstraintPenalty(lights, settings_, with_gradient ? &result.gradient : nullptr);
+    return result;
+}
+
+}  // namespace lightopt

@@ -1,0 +1,55 @@
+// The objective of the view-independent framework (thesis 2.4.2):
+//
+//   phi = 1/2 sum_v w_v A_v sum_k (L_vk - T_vk)^2,
+//
+// A_v the vertex area, plus the soft-constraint penalty. phi_0 is phi with no
+// light at all, the thesis's "100% = dark scene"; the normalised objective is
+// phi / phi_0. Gradients are exact for the model (see radiance/direct.h for
+// what visibility means for them); all sums are accumulated in double.
+#pragma once
+
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "light.h"
+#include "radiance/direct.h"
+#include "scene.h"
+#include "settings.h"
+
+namespace lightopt {
+
+struct Evaluation {
+    double phi = 0.0;
+    double phi0 = 0.0;
+    double penalty = 0.0;
+    std::vector<glm::dvec3> radiance;     // per vertex
+    std::vector<LightGradient> gradient;  // d(phi + penalty)/d(light), if asked for
+
+    // phi / phi_0; when the dark scene already matches the target (phi_0 = 0)
+    // there is nothing to normalise by and phi is reported as it is.
+    double normalized() const { return phi0 > 0.0 ? phi / phi0 : phi; }
+    double total() const { return phi + penalty; }
+};
+
+class Objective {
+public:
+    Objective(const Scene &scene, const Settings &settings);
+
+    // all_vertices: radiance for every vertex, not only those the objective
+    // weighs (which is all it needs).
+    Evaluation evaluate(const LightSet &lights, bool with_gradient, bool all_vertices = false);
+
+    double darkObjective() const { return phi0_; }
+    const Scene &scene() const { return scene_; }
+    const Settings &settings() const { return settings_; }
+    const DirectLighting &direct() const { return direct_; }
+
+private:
+    const Scene &scene_;
+    Settings settings_;
+    DirectLighting direct_;
+    double phi0_ = 0.0;
+};
+
+}  // namespace lightopt

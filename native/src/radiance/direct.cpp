@@ -1,0 +1,184 @@
+#include "radiance/direct.h"
+
+#include <cmath>
+#include <limits>
+
+#include <glm/geometric.hpp>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
+
+namespace lightopt {
+
+namespace {
+
+constexpr size_t kPacket = 16;
+constexpr size_t kWord = 64;
+// Words per TBB task: large enough to amortise scheduling, small enough to
+// balance two cores on a 10k-vertex scene.
+constexpr size_t kGrainWords = 8;
+
+// The geometric kernel K = max(0, n.d) / (|d|^2 + eps^2)^(3/2) of one pair and
+// what its derivative needs.
+struct Pair {
+    glm::dvec3 d;
+    double cosine_term;  // n . d
+    double inv_s;        // 1 / (|d|^2 + eps^2)
+    double kernel;       // cosine_term * inv_s^(3/2), or 0 facing away
+};
+
+inline Pair makePair(const glm::vec3 &x, const glm::vec3 &n, const glm::dvec3 &p, double eps2) {
+    Pair pair;
+    pair.d = p - glm::dvec3(x);
+    pair.cosine_term = glm::dot(glm::dvec3(n), pair.d);
+    pair.inv_s = 1.0 / (glm::dot(pair.d, pair.d) + eps2);
+    pair.kernel = pair.cosine_term > 0.0 ? pair.cosine_term * pair.inv_s * std::sqrt(pair.inv_s) : 0.0;
+    return pair;
+}
+
+// dK/dp = n / s^(3/2) - 3 (n.d) d / s^(5/2), for a pair facing the light.
+inline glm::dvec3 kernelGradient(const Pair &pair, const glm::vec3 &n) {
+    const double inv_s32 = pair.inv_s * std::sqrt(pair.inv_s);
+    return glm::dvec3(n) * inv_s32 - pair.d * (3.0 * pair.cosine_term * inv_s32 * pair.inv_s);
+}
+
+struct LightSums {
+    glm::dvec3 channel{0.0};   // sum_v K h_v, h_v = dphi/dL_v * rho_v / (4 pi^2)
+    glm::dvec3 position{0.0};  // sum_v (h_v . c) dK/dp
+};
+
+using SumVector = std::vector<LightSums>;
+
+SumVector addSums(SumVector a, const SumVector &b) {
+    for (size_t l = 0; l < a.size(); ++l) {
+        a[l].channel += b[l].channel;
+        a[l].position += b[l].position;
+    }
+    return a;
+}
+
+}  // namespace
+
+DirectLighting::DirectLighting(const Scene &scene)
+    : scene_(scene),
+      epsilon2_(std::pow(1e-5 * scene.lengthScale(), 2)),
+      words_((scene.vertexCount() + kWord - 1) / kWord) {}
+
+// Traces the shadow rays of 64 vertices to one light, 16 at a time, and
+// returns the bits of the vertices that face the light and see it.
+uint64_t DirectLighting::traceWord(size_t word, const Light &light, bool weighted_only) const {
+    const auto &x = scene_.positions();
+    const auto &n = scene_.normals();
+    const auto &w = scene_.weight();
+    const size_t count = scene_.vertexCount();
+    const double offset = scene_.rayOffset();
+    uint64_t bits = 0;
+    uint64_t traced = 0;
+    for (size_t packet = 0; packet < kWord / kPacket; ++packet) {
+        RTCRay16 rays;
+        int valid[kPacket];
+        bool any = false;
+        const size_t first = word * kWord + packet * kPacket;
+        for (size_t lane = 0; lane < kPacket; ++lane) {
+            valid[lane] = 0;
+            const size_t v = first + lane;
+            if (v >= count || (weighted_only && w[v] == 0.0f)) continue;
+            const glm::dvec3 origin = glm::dvec3(x[v]) + offset * glm::dvec3(n[v]);
+            const glm::dvec3 to_light = light.position - origin;
+            const double length = glm::length(to_light);
+            if (glm::dot(glm::dvec3(n[v]), light.position - glm::dvec3(x[v])) <= 0.0) continue;
+            const size_t bit = packet * kPacket + lane;
+            if (length <= 2.0 * offset) {  // touching: nothing fits in between
+                bits |= uint64_t(1) << bit;
+                continue;
+            }
+            rays.org_x[lane] = float(origin.x);
+            rays.org_y[lane] = float(origin.y);
+            rays.org_z[lane] = float(origin.z);
+            rays.dir_x[lane] = float(to_light.x);
+            rays.dir_y[lane] = float(to_light.y);
+            rays.dir_z[lane] = float(to_light.z);
+            rays.tnear[lane] = 0.0f;
+            rays.tfar[lane] = float(1.0 - offset / length);
+            rays.time[lane] = 0.0f;
+            rays.mask[lane] = 0xFFFFFFFFu;
+            rays.id[lane] = unsigned(lane);
+            rays.flags[lane] = 0;
+            valid[lane] = -1;
+            any = true;
+        }
+        if (!any) continue;
+        scene_.rays().occluded16(valid, rays);
+        for (size_t lane = 0; lane < kPacket; ++lane) {
+            if (!valid[lane]) continue;
+            ++traced;
+            if (rays.tfar[lane] != -std::numeric_limits<float>::infinity())
+                bits |= uint64_t(1) << (packet * kPacket + lane);
+        }
+    }
+    rays_traced_.fetch_add(traced, std::memory_order_relaxed);
+    return bits;
+}
+
+void DirectLighting::radiance(const LightSet &lights, bool weighted_only,
+                              std::vector<glm::dvec3> &out) {
+    const size_t count = scene_.vertexCount();
+    out.assign(count, glm::dvec3(0.0));
+    visible_.assign(lights.size() * words_, 0);
+    const auto &x = scene_.positions();
+    const auto &n = scene_.normals();
+    const auto &rho = scene_.albedo();
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, words_, kGrainWords), [&](const auto &range) {
+        for (size_t word = range.begin(); word != range.end(); ++word)
+            for (size_t l = 0; l < lights.size(); ++l) {
+                const Light &light = lights[l];
+                uint64_t bits = traceWord(word, light, weighted_only);
+                visible_[l * words_ + word] = bits;
+                const glm::dvec3 emitted = light.color * (light.power * kDirectFactor);
+                while (bits) {
+                    const size_t v = word * kWord + size_t(__builtin_ctzll(bits));
+                    bits &= bits - 1;
+                    const double kernel = makePair(x[v], n[v], light.position, epsilon2_).kernel;
+                    out[v] += glm::dvec3(rho[v]) * emitted * kernel;
+                }
+            }
+    });
+}
+
+void DirectLighting::gradient(const LightSet &lights, const std::vector<glm::dvec3> &dphi_dL,
+                              std::vector<LightGradient> &out) const {
+    const auto &x = scene_.positions();
+    const auto &n = scene_.normals();
+    const auto &rho = scene_.albedo();
+    // A deterministic reduction: the same split and join order for any
+    // number of threads, so the same inputs give the same bits.
+    const SumVector sums = tbb::parallel_deterministic_reduce(
+        tbb::blocked_range<size_t>(0, words_, kGrainWords), SumVector(lights.size()),
+        [&](const tbb::blocked_range<size_t> &range, SumVector partial) {
+            for (size_t word = range.begin(); word != range.end(); ++word)
+                for (size_t l = 0; l < lights.size(); ++l) {
+                    uint64_t bits = visible_[l * words_ + word];
+                    while (bits) {
+                        const size_t v = word * kWord + size_t(__builtin_ctzll(bits));
+                        bits &= bits - 1;
+                        const glm::dvec3 h = dphi_dL[v] * glm::dvec3(rho[v]) * kDirectFactor;
+                        if (h == glm::dvec3(0.0)) continue;
+                        const Pair pair = makePair(x[v], n[v], lights[l].position, epsilon2_);
+                        partial[l].channel += h * pair.kernel;
+                        partial[l].position +=
+                            glm::dot(h, lights[l].color) * kernelGradient(pair, n[v]);
+                    }
+                }
+            return partial;
+        },
+        addSums);
+    out.assign(lights.size(), LightGradient{});
+    for (size_t l = 0; l < lights.size(); ++l) {
+        const Light &light = lights[l];
+        out[l].power = glm::dot(light.color, sums[l].channel);
+        out[l].color = light.power * sums[l].channel;
+        out[l].position = light.power * sums[l].position;
+    }
+}
+
+}  // namespace lightopt

@@ -1,0 +1,59 @@
+// Direct light from point lights on diffuse vertices (thesis 2.5-2.6, eq. 3.2):
+//
+//   L_v = rho_v / pi * sum_l c_l * P_l / (4 pi) * max(0, n_v . d) / |d|^3 * V(v, l),
+//   d = p_l - x_v,
+//
+// which is what Cycles renders for a point lamp of `energy` P_l. Exact and
+// deterministic: one shadow ray per (vertex, light) pair that can receive
+// light, traced in 16-wide packets per light.
+//
+// Visibility is piecewise constant in the light's position, as in the
+// framework the thesis extends: the gradient holds the smooth part (the
+// cosine and the 1/r^2 fall-off) and no term for shadow edges moving. At a
+// shadow edge the objective jumps while the gradient does not see the jump;
+// away from edges the gradient is exact.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "light.h"
+#include "scene.h"
+
+namespace lightopt {
+
+// 1/(4 pi^2): rho/pi for the Lambertian surface times 1/(4 pi) for the
+// point light's intensity.
+inline constexpr double kDirectFactor = 1.0 / (4.0 * 3.14159265358979323846 * 3.14159265358979323846);
+
+class DirectLighting {
+public:
+    explicit DirectLighting(const Scene &scene);
+
+    // The direct radiance of every vertex, or only of those with a non-zero
+    // weight when weighted_only is set (all the objective needs without
+    // indirect light). Keeps the visibility of each pair for gradient().
+    void radiance(const LightSet &lights, bool weighted_only, std::vector<glm::dvec3> &out);
+
+    // The chain rule through radiance(): from dphi/dL_v to the gradient of
+    // each light's position, power and colour. Uses the visibility of the
+    // last radiance() call, which must have had the same lights.
+    void gradient(const LightSet &lights, const std::vector<glm::dvec3> &dphi_dL,
+                  std::vector<LightGradient> &out) const;
+
+    uint64_t shadowRaysTraced() const { return rays_traced_.load(); }
+
+private:
+    uint64_t traceWord(size_t word, const Light &light, bool weighted_only) const;
+
+    const Scene &scene_;
+    double epsilon2_;  // regularises 1/r^2 for a light touching a surface
+    size_t words_;     // 64 vertices per visibility word
+    std::vector<uint64_t> visible_;  // light-major bit matrix
+    mutable std::atomic<uint64_t> rays_traced_{0};
+};
+
+}  // namespace lightopt

@@ -1,0 +1,88 @@
+// Validation of the mesh arrays with messages that name the array, the
+// element and the value, so a user can find the bad vertex in their model.
+#include <cmath>
+
+#include "error.h"
+#include "scene.h"
+
+namespace lightopt {
+
+namespace {
+
+const char *const kXyz[3] = {"x", "y", "z"};
+const char *const kRgb[3] = {"r", "g", "b"};
+
+const char *describeNonFinite(float value) { return std::isnan(value) ? "NaN" : "infinite"; }
+
+void requireFinite(const char *array, const float *values, size_t count,
+                   const char *const *component_names) {
+    for (size_t i = 0; i < count; ++i)
+        for (int k = 0; k < 3; ++k) {
+            const float v = values[3 * i + k];
+            if (!std::isfinite(v))
+                fail(LO_ERROR_INVALID_SCENE, array, "[", i, "].", component_names[k], " is ",
+                     describeNonFinite(v));
+        }
+}
+
+void requireInRange(const char *array, const float *values, size_t count, float upper) {
+    for (size_t i = 0; i < count; ++i)
+        for (int k = 0; k < 3; ++k) {
+            const float v = values[3 * i + k];
+            if (!std::isfinite(v))
+                fail(LO_ERROR_INVALID_SCENE, array, "[", i, "].", kRgb[k], " is ",
+                     describeNonFinite(v));
+            if (v < 0.0f)
+                fail(LO_ERROR_INVALID_SCENE, array, "[", i, "].", kRgb[k], " = ", v,
+                     " is negative");
+            if (v > upper)
+                fail(LO_ERROR_INVALID_SCENE, array, "[", i, "].", kRgb[k], " = ", v,
+                     " is above ", upper, " (albedo is a reflectance in [0, 1])");
+        }
+}
+
+void requireWeights(const float *weight, size_t count) {
+    for (size_t i = 0; i < count; ++i) {
+        const float w = weight[i];
+        if (!std::isfinite(w))
+            fail(LO_ERROR_INVALID_SCENE, "weight[", i, "] is ", describeNonFinite(w));
+        if (w < 0.0f) fail(LO_ERROR_INVALID_SCENE, "weight[", i, "] = ", w, " is negative");
+    }
+}
+
+void requireIndices(const uint32_t *triangles, size_t triangle_count, size_t vertex_count) {
+    for (size_t t = 0; t < triangle_count; ++t)
+        for (int k = 0; k < 3; ++k) {
+            const uint32_t index = triangles[3 * t + k];
+            if (index >= vertex_count)
+                fail(LO_ERROR_INVALID_SCENE, "triangles[", t, "][", k, "] = ", index,
+                     " is out of range: the scene has ", vertex_count, " vertices");
+        }
+}
+
+}  // namespace
+
+void validateMeshArrays(const MeshArrays &mesh) {
+    if (mesh.vertex_count == 0) fail(LO_ERROR_INVALID_SCENE, "the scene has no vertices");
+    if (mesh.triangle_count == 0) fail(LO_ERROR_INVALID_SCENE, "the scene has no triangles");
+    if (mesh.vertex_count > UINT32_MAX)
+        fail(LO_ERROR_INVALID_SCENE, "the scene has ", mesh.vertex_count,
+             " vertices; at most 4294967295 are supported");
+    const struct {
+        const char *name;
+        const void *data;
+    } required[] = {{"positions", mesh.positions}, {"albedo", mesh.albedo},
+                    {"target", mesh.target},       {"weight", mesh.weight},
+                    {"triangles", mesh.triangles}};
+    for (const auto &array : required)
+        if (array.data == nullptr) fail(LO_ERROR_INVALID_ARGUMENT, array.name, " is NULL");
+
+    requireFinite("positions", mesh.positions, mesh.vertex_count, kXyz);
+    if (mesh.normals) requireFinite("normals", mesh.normals, mesh.vertex_count, kXyz);
+    requireInRange("albedo", mesh.albedo, mesh.vertex_count, 1.0f);
+    requireInRange("target", mesh.target, mesh.vertex_count, INFINITY);
+    requireWeights(mesh.weight, mesh.vertex_count);
+    requireIndices(mesh.triangles, mesh.triangle_count, mesh.vertex_count);
+}
+
+}  // namespace lightopt

@@ -1,0 +1,81 @@
+// Every setting of the solver in one plain struct (in the style of LBFGS++'s
+// parameter classes), with the thesis's values as defaults. The registry in
+// settings.cpp gives each field a name, a range and a help text; the C ABI,
+// the CLI flags and the add-on's panel are all made from it.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace lightopt {
+
+enum class Method { Dynamic, Adam, Lbfgs };
+enum class Selection { Roulette, Best };
+enum class Axis { X = 0, Y = 1, Z = 2 };
+
+struct Settings {
+    Method method = Method::Dynamic;
+    uint64_t seed = 1;
+    Axis up = Axis::Y;  // glTF's convention; the add-on passes z
+
+    // ADAM (thesis 2.2.2; beta and epsilon as in Kingma and Ba)
+    double adam_step = 0.15;
+    int adam_iterations = 80;  // phase 2 of each effective iteration
+    double adam_beta1 = 0.9;
+    double adam_beta2 = 0.999;
+    double adam_epsilon = 1e-8;
+    bool adam_keep_moments = false;  // the "warm restart" of thesis 4.2.2
+
+    // L-BFGS (thesis 2.2.3, through LBFGS++)
+    double lbfgs_step = 0.15;  // length of the first step
+    int lbfgs_iterations = 5;  // phase 1 of each effective iteration
+    int lbfgs_memory = 10;
+    int lbfgs_max_linesearch = 15;
+    double lbfgs_epsilon = 1e-6;
+    double lbfgs_delta = 1e-6;
+
+    // The baselines (method adam or lbfgs) run this many iterations.
+    int iterations = 160;
+
+    // ADAM Dynamic (thesis 3.1-3.4)
+    int effective_iterations = 10;
+    double insert_threshold = 0.15;  // weighted radiance difference
+    double insert_power = 3.14;      // W
+    int candidate_count = 2048;
+    double candidate_distance_factor = 12.566370614359172;  // C = 4 pi, eq. 3.4
+    Selection selection = Selection::Roulette;
+    int candidates_shown = 100;
+    int max_lights = 256;
+    bool optimize_color = false;
+
+    // Clean-up (thesis 3.4)
+    bool merge = true;
+    double merge_threshold = 10.0;  // W: lights below it are dim
+    double merge_range = 0.0;       // m; 0 = any distance
+    bool remove_dim = true;         // at or below insert_power
+    bool remove_stuck = true;
+    double stuck_gradient = 1e-7;
+    bool remove_out_of_bounds = true;
+
+    // Soft constraints (thesis 3.5)
+    double height_penalty = 0.0;
+    double power_penalty = 0.0;
+    double penalty_falloff = 0.0;  // m; 0 = every pair counts fully
+};
+
+struct OptionInfo {
+    std::string name;
+    std::string default_value;
+    std::string help;
+};
+
+const std::vector<OptionInfo> &optionInfos();
+// Throws Error naming the option and the value when the name is unknown or
+// the value does not parse or is out of range.
+void setOption(Settings &settings, const std::string &name, const std::string &value);
+std::string getOption(const Settings &settings, const std::string &name);
+
+const char *methodName(Method method);
+
+}  // namespace lightopt

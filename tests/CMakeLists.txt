@@ -1,0 +1,20 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Tests of the library's insides, linked against the static core.
+add_executable(native_tests
+  native/mesh_builder.cpp
+  native/test_direct_radiance.cpp
+  native/test_objective.cpp
+  native/test_gradients.cpp
+  native/test_constraints.cpp
+)
+target_link_libraries(native_tests PRIVATE lightopt_core GTest::gtest_main)
+gtest_discover_tests(native_tests DISCOVERY_TIMEOUT 60)
+
+# Tests of the C ABI, linked against liblightopt.so as any client would be.
+add_executable(capi_tests
+  native/test_capi_validation.cpp
+)
+target_link_libraries(capi_tests PRIVATE lightopt GTest::gtest_main)
+gtest_discover_tests(capi_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,126 @@
+// The direct radiance model against closed-form values (thesis eq. 3.2).
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "mesh_builder.h"
+#include "objective.h"
+
+namespace lightopt {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// A 10 m x 10 m floor of 40 x 40 quads at z = 0 with vertices every 0.25 m.
+test::Mesh floorMesh(glm::vec3 albedo = glm::vec3(0.8f)) {
+    test::Mesh mesh;
+    mesh.addGrid({-5, -5, 0}, {10, 0, 0}, {0, 10, 0}, 40, 40, albedo);
+    return mesh;
+}
+
+size_t vertexAt(const test::Mesh &mesh, glm::vec3 p) {
+    for (size_t i = 0; i < mesh.vertexCount(); ++i)
+        if (glm::vec3(mesh.positions[3 * i], mesh.positions[3 * i + 1], mesh.positions[3 * i + 2]) == p)
+            return i;
+    ADD_FAILURE() << "no vertex at the given position";
+    return 0;
+}
+
+std::vector<glm::dvec3> radianceOf(const Scene &scene, const LightSet &lights) {
+    Objective objective(scene, Settings{});
+    return objective.evaluate(lights, false, true).radiance;
+}
+
+TEST(DirectRadiance, LightStraightAboveGivesRhoPOverFourPiSquaredHSquared) {
+    const test::Mesh mesh = floorMesh();
+    const Scene scene = mesh.scene();
+    const double h = 2.0, power = 100.0;
+    const auto radiance = radianceOf(scene, {Light{{0, 0, h}, power, {1, 1, 1}}});
+    const double expected = 0.8 * power / (4 * kPi * kPi * h * h);
+    const size_t nadir = vertexAt(mesh, {0, 0, 0});
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(radiance[nadir][k], expected, 1e-7 * expected);
+}
+
+TEST(DirectRadiance, FallsOffWithCosineOverDistanceSquared) {
+    const test::Mesh mesh = floorMesh();
+    const Scene scene = mesh.scene();
+    const double h = 1.5, power = 40.0;
+    const auto radiance = radianceOf(scene, {Light{{0, 0, h}, power, {1, 1, 1}}});
+    for (size_t v = 0; v < mesh.vertexCount(); ++v) {
+        const double x = mesh.positions[3 * v], y = mesh.positions[3 * v + 1];
+        const double r2 = x * x + y * y + h * h;
+        const double cosine = h / std::sqrt(r2);
+        const double expected = 0.8 / kPi * power / (4 * kPi) * cosine / r2;
+        ASSERT_NEAR(radiance[v].x, expected, 1e-7 * expected) << "vertex " << v;
+    }
+}
+
+TEST(DirectRadiance, SurfacesFacingAwayReceiveNothing) {
+    test::Mesh mesh = floorMesh();
+    const Scene scene = mesh.scene();
+    const auto radiance = radianceOf(scene, {Light{{0, 0, -1}, 50.0, {1, 1, 1}}});
+    for (const glm::dvec3 &l : radiance) ASSERT_EQ(l, glm::dvec3(0.0));
+}
+
+TEST(DirectRadiance, OccluderDarkensExactlyTheVerticesItShadows) {
+    test::Mesh mesh = floorMesh();
+    // A 1 m square plate at z = 1, facing down, under a light at z = 2: its
+    // shadow on the floor is the square [-1, 1]^2 (similar triangles).
+    mesh.addGrid({-0.5f, -0.5f, 1.0f}, {0, 1, 0}, {1, 0, 0}, 2, 2);
+    const Scene scene = mesh.scene();
+    const double h = 2.0, power = 60.0;
+    const auto radiance = radianceOf(scene, {Light{{0, 0, h}, power, {1, 1, 1}}});
+    int shadowed = 0;
+    for (size_t v = 0; v < 41 * 41; ++v) {
+        const double x = mesh.positions[3 * v], y = mesh.positions[3 * v + 1];
+        const double r2 = x * x + y * y + h * h;
+        const double lit = 0.8 / kPi * power / (4 * kPi) * (h / std::sqrt(r2)) / r2;
+        if (std::abs(x) < 0.99 && std::abs(y) < 0.99) {
+            ASSERT_EQ(radiance[v].x, 0.0) << "vertex at " << x << ", " << y << " should be in shadow";
+            ++shadowed;
+        } else if (std::abs(x) > 1.01 || std::abs(y) > 1.01) {
+            ASSERT_NEAR(radiance[v].x, lit, 1e-7 * lit) << "vertex at " << x << ", " << y << " should be lit";
+        }
+    }
+    EXPECT_EQ(shadowed, 7 * 7);  // vertices every 0.25 m strictly inside (-1, 1)
+}
+
+TEST(DirectRadiance, ColourChannelsScaleIndependently) {
+    const glm::vec3 albedo(0.2f, 0.4f, 0.8f);
+    const test::Mesh mesh = floorMesh(albedo);
+    const Scene scene = mesh.scene();
+    const glm::dvec3 color(1.0, 0.5, 0.25);
+    const auto white = radianceOf(scene, {Light{{1, 2, 3}, 30.0, {1, 1, 1}}});
+    const auto tinted = radianceOf(scene, {Light{{1, 2, 3}, 30.0, color}});
+    for (size_t v = 0; v < mesh.vertexCount(); ++v) {
+        const double grey = white[v].x / albedo.x;  // the geometric part, shared
+        for (int k = 0; k < 3; ++k) {
+            ASSERT_NEAR(white[v][k], grey * albedo[k], 1e-12 * (1 + grey));
+            ASSERT_NEAR(tinted[v][k], grey * albedo[k] * color[k], 1e-12 * (1 + grey));
+        }
+    }
+}
+
+TEST(DirectRadiance, LightsAddUp) {
+    const test::Mesh mesh = floorMesh();
+    const Scene scene = mesh.scene();
+    const Light a{{1, 0, 2}, 20.0, {1, 0.5, 0.5}}, b{{-2, 1, 1}, 35.0, {0.2, 1, 0.4}};
+    const auto both = radianceOf(scene, {a, b});
+    const auto only_a = radianceOf(scene, {a});
+    const auto only_b = radianceOf(scene, {b});
+    for (size_t v = 0; v < mesh.vertexCount(); ++v)
+        for (int k = 0; k < 3; ++k) ASSERT_NEAR(both[v][k], only_a[v][k] + only_b[v][k], 1e-12);
+}
+
+TEST(DirectRadiance, TouchingLightStaysFinite) {
+    const test::Mesh mesh = floorMesh();
+    const Scene scene = mesh.scene();
+    for (const double h : {0.0, 1e-12, 1e-7, 1e-3}) {
+        const auto radiance = radianceOf(scene, {Light{{0, 0, h}, 10.0, {1, 1, 1}}});
+        for (const glm::dvec3 &l : radiance)
+            ASSERT_TRUE(std::isfinite(l.x) && l.x >= 0.0) << "height " << h;
+    }
+}
+
+}  // namespace
+}  // namespace lightopt
