@@ -14,6 +14,7 @@ add_library(lightopt_core STATIC
   src/ray_tracer.cpp
   src/settings.cpp
   src/constraints.cpp
+  src/effects.cpp
   src/objective.cpp
   src/radiance/direct.cpp
   src/io/atomic_file.cpp

@@ -13,6 +13,9 @@ namespace lightopt {
 enum class Method { Dynamic, Adam, Lbfgs };
 enum class Selection { Roulette, Best };
 enum class Axis { X = 0, Y = 1, Z = 2 };
+// An effect the solver may simulate: decided by the effects plan (Auto) or
+// forced by the user.
+enum class Toggle { Auto, On, Off };
 
 struct Settings {
     Method method = Method::Dynamic;
@@ -47,7 +50,7 @@ struct Settings {
     Selection selection = Selection::Roulette;
     int candidates_shown = 100;
     int max_lights = 256;
-    bool optimize_color = false;
+    Toggle color = Toggle::Auto;  // optimise colour in phase 2 (effects.h)
 
     // Clean-up (thesis 3.4)
     bool merge = true;
