@@ -18,6 +18,7 @@ add_library(lightopt_core STATIC
   src/objective.cpp
   src/radiance/direct.cpp
   src/io/atomic_file.cpp
+  src/io/bsp.cpp
   src/io/gltf_reader.cpp
   src/io/gltf_writer.cpp
   src/io/scene_file.cpp
@@ -45,7 +46,8 @@ set_target_properties(lightopt PROPERTIES
   LINK_FLAGS "-Wl,--exclude-libs,ALL")
 
 # The command-line tool: a client of the C ABI, like the add-on.
-add_executable(lightopt_cli cli/main.cpp cli/commands.cpp cli/evaluate.cpp src/io/atomic_file.cpp)
+add_executable(lightopt_cli cli/main.cpp cli/commands.cpp cli/evaluate.cpp cli/convert.cpp
+  src/io/atomic_file.cpp)
 target_include_directories(lightopt_cli PRIVATE src)
 set_target_properties(lightopt_cli PROPERTIES OUTPUT_NAME lightopt)
 target_link_libraries(lightopt_cli PRIVATE lightopt CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -8,8 +8,14 @@ add_executable(native_tests
   native/test_objective.cpp
   native/test_gradients.cpp
   native/test_constraints.cpp
+  native/bsp_builder.cpp
+  native/test_bsp_reader.cpp
+  native/test_cli_convert.cpp
 )
 target_link_libraries(native_tests PRIVATE lightopt_core GTest::gtest_main)
+# test_cli_convert.cpp runs the real command-line tool.
+add_dependencies(native_tests lightopt_cli)
+target_compile_definitions(native_tests PRIVATE LIGHTOPT_CLI="$<TARGET_FILE:lightopt_cli>")
 gtest_discover_tests(native_tests DISCOVERY_TIMEOUT 60)
 
 # Tests of the C ABI, linked against liblightopt.so as any client would be.

@@ -1,11 +1,13 @@
 #include "commands.h"
 
 #include <algorithm>
+#include <cctype>
 
 namespace lightopt::cli {
 
 std::vector<std::unique_ptr<Command>> allCommands() {
     std::vector<std::unique_ptr<Command>> commands;
+    commands.push_back(makeConvertCommand());
     commands.push_back(makeEvaluateCommand());
     commands.push_back(makeOptionsCommand());
     return commands;
@@ -27,6 +29,13 @@ void SolverFlags::define(CLI::App &app) {
 
 void SolverFlags::setDefault(const std::string &name, const std::string &value) {
     defaults_[name] = value;
+}
+
+void SolverFlags::setSceneDefaults(const std::string &scene_path) {
+    std::string lower = scene_path;
+    std::transform(lower.begin(), lower.end(), lower.begin(),
+                   [](unsigned char c) { return char(std::tolower(c)); });
+    if (lower.size() >= 4 && lower.compare(lower.size() - 4, 4, ".bsp") == 0) setDefault("up", "z");
 }
 
 Options SolverFlags::build(const Library &library) const {

@@ -21,6 +21,7 @@ public:
 };
 
 std::vector<std::unique_ptr<Command>> allCommands();
+std::unique_ptr<Command> makeConvertCommand();
 std::unique_ptr<Command> makeEvaluateCommand();
 std::unique_ptr<Command> makeOptimizeCommand();
 std::unique_ptr<Command> makeOptionsCommand();
@@ -33,6 +34,9 @@ public:
     Options build(const Library &library) const;
     // Sets a value unless the user gave the flag.
     void setDefault(const std::string &name, const std::string &value);
+    // The defaults a scene file's own conventions call for: Quake 3 maps
+    // (.bsp) are z-up.
+    void setSceneDefaults(const std::string &scene_path);
 
 private:
     std::map<std::string, std::string> values_;  // option name -> text given

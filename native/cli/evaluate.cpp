@@ -14,13 +14,14 @@ class EvaluateCommand : public Command {
 public:
     void define(CLI::App &app) override {
         subcommand = app.add_subcommand("evaluate", "radiance and objective of a scene's own lights");
-        subcommand->add_option("scene", scene_path_, "glTF scene (.gltf or .glb)")->required();
+        subcommand->add_option("scene", scene_path_, "scene file (.gltf, .glb or .bsp)")->required();
         subcommand->add_option("--out", csv_path_, "write vertex,r,g,b radiance rows to this CSV");
         flags_.define(*subcommand);
     }
 
     int run(const Library &library) override {
         const SceneHandle scene = loadScene(library, scene_path_);
+        flags_.setSceneDefaults(scene_path_);
         const Options options = flags_.build(library);
         const std::vector<lo_light> lights = fileLights(library, scene.get());
         size_t vertex_count = 0, triangle_count = 0;

@@ -1,5 +1,6 @@
 // lightopt: batch jobs on glTF scenes without Blender.
 //
+//   lightopt convert IN OUT.gltf|OUT.glb
 //   lightopt evaluate SCENE [--out radiance.csv]
 //   lightopt optimize SCENE --out RESULT.gltf [--report R.json] [--log L.csv] [options]
 //   lightopt options

@@ -168,7 +168,8 @@ LO_API lo_status lo_scene_create(lo_context *ctx, size_t vertex_count, const flo
                                  const float *normals, const float *albedo, const float *target,
                                  const float *weight, size_t triangle_count,
                                  const uint32_t *triangles, lo_scene **out);
-/* Reads .gltf or .glb (see README for the conventions). */
+/* Reads .gltf or .glb (see README for the conventions), or a Quake 3 map
+ * (.bsp: metres, z up, baked vertex light as target; see io/bsp.h). */
 LO_API lo_status lo_scene_load(lo_context *ctx, const char *path, lo_scene **out);
 LO_API void lo_scene_destroy(lo_scene *scene);
 LO_API lo_status lo_scene_counts(const lo_scene *scene, size_t *vertex_count,

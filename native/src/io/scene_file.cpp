@@ -4,6 +4,7 @@
 #include <cctype>
 
 #include "error.h"
+#include "io/bsp.h"
 
 namespace lightopt {
 
@@ -23,7 +24,8 @@ std::string lowerExtension(const std::string &path) {
 SceneFile readSceneFile(const std::string &path) {
     const std::string extension = lowerExtension(path);
     if (extension == ".gltf" || extension == ".glb") return readGltf(path);
-    fail(LO_ERROR_IO, path, ": unknown scene format '", extension, "' (expected .gltf or .glb)");
+    if (extension == ".bsp") return readBsp(path);
+    fail(LO_ERROR_IO, path, ": unknown scene format '", extension, "' (expected .gltf, .glb or .bsp)");
 }
 
 }  // namespace lightopt

@@ -1,4 +1,4 @@
-// Reads a scene file by its extension: .gltf and .glb.
+// Reads a scene file by its extension: .gltf and .glb (gltf.h), .bsp (bsp.h).
 #pragma once
 
 #include <string>
