@@ -17,6 +17,17 @@ add_library(lightopt_core STATIC
   src/effects.cpp
   src/objective.cpp
   src/radiance/direct.cpp
+  src/optim/parameter_space.cpp
+  src/optim/adam.cpp
+  src/optim/lbfgs.cpp
+  src/dynamic/run_context.cpp
+  src/dynamic/candidates.cpp
+  src/dynamic/phases.cpp
+  src/dynamic/merge.cpp
+  src/dynamic/removal.cpp
+  src/dynamic/loop.cpp
+  src/light_grid.cpp
+  src/io/report.cpp
   src/io/atomic_file.cpp
   src/io/gltf_reader.cpp
   src/io/gltf_writer.cpp
@@ -35,6 +46,7 @@ target_link_libraries(lightopt_core PUBLIC embree TBB::tbb glm::glm Eigen3::Eige
 add_library(lightopt SHARED
   src/capi/capi_library.cpp
   src/capi/capi_scene.cpp
+  src/capi/capi_run.cpp
 )
 target_link_libraries(lightopt PRIVATE lightopt_core)
 target_include_directories(lightopt PUBLIC include)
@@ -45,7 +57,7 @@ set_target_properties(lightopt PROPERTIES
   LINK_FLAGS "-Wl,--exclude-libs,ALL")
 
 # The command-line tool: a client of the C ABI, like the add-on.
-add_executable(lightopt_cli cli/main.cpp cli/commands.cpp cli/evaluate.cpp src/io/atomic_file.cpp)
+add_executable(lightopt_cli cli/main.cpp cli/commands.cpp cli/evaluate.cpp cli/optimize.cpp src/io/atomic_file.cpp)
 target_include_directories(lightopt_cli PRIVATE src)
 set_target_properties(lightopt_cli PROPERTIES OUTPUT_NAME lightopt)
 target_link_libraries(lightopt_cli PRIVATE lightopt CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -8,13 +8,24 @@ add_executable(native_tests
   native/test_objective.cpp
   native/test_gradients.cpp
   native/test_constraints.cpp
+  native/test_dynamic.cpp
+  native/test_optimizers.cpp
+  native/test_cleanup.cpp
 )
 target_link_libraries(native_tests PRIVATE lightopt_core GTest::gtest_main)
 gtest_discover_tests(native_tests DISCOVERY_TIMEOUT 60)
 
 # Tests of the C ABI, linked against liblightopt.so as any client would be.
+# (The procedural meshes come from the core; every lo_* call goes to the .so.)
 add_executable(capi_tests
+  native/mesh_builder.cpp
   native/test_capi_validation.cpp
+  native/test_capi_run.cpp
 )
-target_link_libraries(capi_tests PRIVATE lightopt GTest::gtest_main)
+target_link_libraries(capi_tests PRIVATE lightopt lightopt_core GTest::gtest_main)
 gtest_discover_tests(capi_tests DISCOVERY_TIMEOUT 60)
+
+# The command-line tool, with pytest from Debian's python.
+add_test(NAME cli_tests
+  COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+set_tests_properties(cli_tests PROPERTIES ENVIRONMENT "LIGHTOPT_CLI=$<TARGET_FILE:lightopt_cli>")

@@ -7,6 +7,7 @@ namespace lightopt::cli {
 std::vector<std::unique_ptr<Command>> allCommands() {
     std::vector<std::unique_ptr<Command>> commands;
     commands.push_back(makeEvaluateCommand());
+    commands.push_back(makeOptimizeCommand());
     commands.push_back(makeOptionsCommand());
     return commands;
 }

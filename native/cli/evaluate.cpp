@@ -34,7 +34,7 @@ public:
         std::printf("lights: %zu\n", lights.size());
         std::printf("objective: %.9g\n", result.objective);
         std::printf("dark objective: %.9g\n", result.dark_objective);
-        std::printf("normalized objective: %.6f (%.3f%%)\n", result.normalized_objective,
+        std::printf("normalized objective: %.9g (%.4f%%)\n", result.normalized_objective,
                     100.0 * result.normalized_objective);
         if (!csv_path_.empty()) writeCsv(radiance);
         return 0;

@@ -193,6 +193,13 @@ LO_API lo_status lo_scene_write_gltf(const lo_scene *scene, const lo_options *op
                                      size_t light_count, const lo_light *lights,
                                      const char *path);
 
+/* nx * ny lights of the given power on a regular grid over the scene's
+ * horizontal extent (the axes other than the options' "up"), three quarters
+ * of the way up its bounding box: the baselines' start (thesis 5.1). */
+LO_API lo_status lo_scene_grid_lights(const lo_scene *scene, const lo_options *options, int nx,
+                                      int ny, double power, size_t capacity, lo_light *lights,
+                                      size_t *count);
+
 /* Evaluate radiance (3 floats per vertex, NULL to skip), the objective and,
  * when gradient is not NULL, d(phi + penalty)/d(light): 7 doubles per light
  * (position xyz, power, color rgb). options may be NULL for the defaults. */
@@ -213,6 +220,7 @@ LO_API lo_status lo_candidates_shown(const lo_candidates *candidates, size_t cap
 LO_API void lo_candidates_destroy(lo_candidates *candidates);
 
 /* ---- runs: ADAM Dynamic, ADAM or L-BFGS (option "method") ---------------- */
+/* The scene must outlive the run. The options are copied. */
 LO_API lo_status lo_run_create(lo_scene *scene, const lo_options *options, size_t light_count,
                                const lo_light *initial_lights, lo_run **out);
 /* Blocks until the run ends. A cancelled run returns LO_OK with its best

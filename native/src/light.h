@@ -16,6 +16,9 @@ struct Light {
     double power = 0.0;
     glm::dvec3 color{1.0};
     uint32_t flags = LO_LIGHT_FREE_ALL;
+    // Which light this is across a run's insertions, merges and removals (so
+    // ADAM's moments can follow it); assigned by the run, 0 outside one.
+    uint64_t id = 0;
 
     bool has(uint32_t flag) const { return (flags & flag) != 0; }
 };

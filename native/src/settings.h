@@ -12,6 +12,7 @@ namespace lightopt {
 
 enum class Method { Dynamic, Adam, Lbfgs };
 enum class Selection { Roulette, Best };
+enum class Schedule { Constant, Cosine };
 enum class Axis { X = 0, Y = 1, Z = 2 };
 // An effect the solver may simulate: decided by the effects plan (Auto) or
 // forced by the user.
@@ -29,6 +30,12 @@ struct Settings {
     double adam_beta2 = 0.999;
     double adam_epsilon = 1e-8;
     bool adam_keep_moments = false;  // the "warm restart" of thesis 4.2.2
+    // Constant, as in the thesis, or annealed along half a cosine to
+    // adam_final_step * adam_step over each ADAM phase (Loshchilov and Hutter's
+    // SGDR, which the thesis cites for 4.2.2): large steps to move, small ones
+    // to land.
+    Schedule adam_schedule = Schedule::Constant;
+    double adam_final_step = 0.05;
 
     // L-BFGS (thesis 2.2.3, through LBFGS++)
     double lbfgs_step = 0.15;  // length of the first step
@@ -43,6 +50,9 @@ struct Settings {
 
     // ADAM Dynamic (thesis 3.1-3.4)
     int effective_iterations = 10;
+    // Run phase 2 once more when the clean-up merged or removed lights, so each
+    // checkpoint is optimised for its light count.
+    bool settle = false;
     double insert_threshold = 0.15;  // weighted radiance difference
     double insert_power = 3.14;      // W
     int candidate_count = 2048;
@@ -55,7 +65,9 @@ struct Settings {
     // Clean-up (thesis 3.4)
     bool merge = true;
     double merge_threshold = 10.0;  // W: lights below it are dim
-    double merge_range = 0.0;       // m; 0 = any distance
+    // m; 0 = any distance. The thesis leaves it to the user; 1 m keeps lights
+    // that serve different targets from being merged into one.
+    double merge_range = 1.0;
     bool remove_dim = true;         // at or below insert_power
     bool remove_stuck = true;
     double stuck_gradient = 1e-7;

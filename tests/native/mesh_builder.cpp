@@ -1,5 +1,8 @@
 #include "mesh_builder.h"
 
+#include "objective.h"
+#include "scenes.h"
+
 #include <glm/geometric.hpp>
 #include <glm/vector_relational.hpp>
 
@@ -58,10 +61,12 @@ void Mesh::addBox(glm::vec3 lo, glm::vec3 hi, int s, bool inward, glm::vec3 rho,
     }
 }
 
-void Mesh::paintTarget(glm::vec3 lo, glm::vec3 hi, glm::vec3 t) {
+void Mesh::paintTarget(glm::vec3 lo, glm::vec3 hi, glm::vec3 t, glm::vec3 facing) {
     for (size_t i = 0; i < vertexCount(); ++i) {
         const glm::vec3 p(positions[3 * i], positions[3 * i + 1], positions[3 * i + 2]);
-        if (glm::all(glm::greaterThanEqual(p, lo)) && glm::all(glm::lessThanEqual(p, hi))) {
+        const glm::vec3 n(normals[3 * i], normals[3 * i + 1], normals[3 * i + 2]);
+        const bool faces = facing == glm::vec3(0.0f) || glm::dot(n, facing) > 0.99f;
+        if (faces && glm::all(glm::greaterThanEqual(p, lo)) && glm::all(glm::lessThanEqual(p, hi))) {
             target[3 * i] = t.x;
             target[3 * i + 1] = t.y;
             target[3 * i + 2] = t.z;
@@ -72,6 +77,24 @@ void Mesh::paintTarget(glm::vec3 lo, glm::vec3 hi, glm::vec3 t) {
 
 void Mesh::scale(float s) {
     for (float &p : positions) p *= s;
+}
+
+Mesh roomLitByTwoLamps() {
+    Mesh mesh;
+    mesh.addBox({0, 0, 0}, {6, 4, 3}, 12, true, glm::vec3(0.6f));
+    addTable(mesh, {1.0f, 1.5f, 0.70f}, {2.2f, 2.5f, 0.75f});
+    addTable(mesh, {3.8f, 1.5f, 0.70f}, {5.0f, 2.5f, 0.75f});
+    const Scene unlit = mesh.scene();
+    Objective objective(unlit, Settings{});
+    const LightSet lamps = {Light{{1.6, 2.0, 2.5}, 30.0, {1, 1, 1}}, Light{{4.4, 2.0, 2.5}, 30.0, {1, 1, 1}}};
+    const Evaluation lit = objective.evaluate(lamps, false, true);
+    for (size_t i = 0; i < mesh.vertexCount(); ++i) {
+        const bool floor = mesh.positions[3 * i + 2] == 0.0f && mesh.normals[3 * i + 2] > 0.9f;
+        if (!floor && mesh.weight[i] == 0.0f) continue;
+        mesh.weight[i] = 1.0f;
+        for (int k = 0; k < 3; ++k) mesh.target[3 * i + k] = float(lit.radiance[i][k]);
+    }
+    return mesh;
 }
 
 }  // namespace lightopt::test

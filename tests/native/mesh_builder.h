@@ -28,8 +28,9 @@ struct Mesh {
     void addBox(glm::vec3 lo, glm::vec3 hi, int subdivisions, bool inward,
                 glm::vec3 albedo = glm::vec3(0.8f), glm::vec3 target = glm::vec3(0.0f),
                 float weight = 0.0f);
-    // Sets the target of every vertex inside [lo, hi] (and its weight to 1).
-    void paintTarget(glm::vec3 lo, glm::vec3 hi, glm::vec3 target);
+    // Sets the target of every vertex inside [lo, hi] whose normal faces
+    // `facing` (any normal when facing is zero), and its weight to 1.
+    void paintTarget(glm::vec3 lo, glm::vec3 hi, glm::vec3 target, glm::vec3 facing = glm::vec3(0.0f));
     // Scales every position by s.
     void scale(float s);
 };

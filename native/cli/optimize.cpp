@@ -1,0 +1,125 @@
+// lightopt optimize SCENE --out RESULT.gltf [--report R.json] [--log L.csv]:
+// ADAM Dynamic or a baseline on a glTF scene, the optimised lights written
+// back into a copy of the scene.
+#include <cstdio>
+#include <regex>
+
+#include "commands.h"
+
+namespace lightopt::cli {
+
+namespace {
+
+struct Grid {
+    int nx = 0, ny = 0;
+};
+
+Grid parseGrid(const std::string &text) {
+    static const std::regex pattern("([0-9]+)x([0-9]+)");
+    std::smatch match;
+    if (!std::regex_match(text, match, pattern) || std::stoi(match[1]) < 1 || std::stoi(match[2]) < 1)
+        throw CliError("--grid '" + text + "' is not of the form NxM with N, M >= 1, e.g. 4x5");
+    return {std::stoi(match[1]), std::stoi(match[2])};
+}
+
+// Prints a line whenever a new effective iteration starts.
+int reportProgress(const lo_progress *progress, void *user_data) {
+    auto *last = static_cast<int *>(user_data);
+    if (progress->effective_iteration != *last) {
+        *last = progress->effective_iteration;
+        std::fprintf(stderr, "  effective iteration %d/%d: %u lights, normalized objective %.4f%% (best %.4f%%), %.2f s\n",
+                     progress->effective_iteration, progress->max_effective_iterations, progress->light_count,
+                     100.0 * progress->normalized_objective, 100.0 * progress->best_normalized_objective,
+                     progress->elapsed_seconds);
+    }
+    return 0;
+}
+
+class OptimizeCommand : public Command {
+public:
+    void define(CLI::App &app) override {
+        subcommand = app.add_subcommand("optimize", "optimise the lights of a scene for its target");
+        subcommand->add_option("scene", scene_path_, "glTF scene (.gltf or .glb) with a COLOR_0 target")->required();
+        subcommand->add_option("--out", out_path_, "the scene with the optimised lights (.gltf or .glb)")->required();
+        subcommand->add_option("--report", report_path_, "the run's report as JSON");
+        subcommand->add_option("--log", log_path_, "every evaluation as CSV");
+        subcommand->add_option("--grid", grid_text_, "start from NxM lights on a grid instead of the scene's own");
+        subcommand->add_option("--grid-power", grid_power_, "power of each grid light, W")->default_val(0.5);
+        subcommand->add_flag("--dark", dark_, "start from no light at all instead of the scene's own");
+        subcommand->add_flag("--keep-scene-lights", keep_, "never remove or merge the scene's own lights");
+        flags_.define(*subcommand);
+    }
+
+    int run(const Library &library) override {
+        const SceneHandle scene = loadScene(library, scene_path_);
+        const Options options = flags_.build(library);
+        const std::vector<lo_light> start = initialLights(library, scene.get(), options.get());
+        lo_run *raw = nullptr;
+        library.check(lo_run_create(scene.get(), options.get(), start.size(), start.data(), &raw));
+        const RunHandle run(raw);
+        char method[32];
+        library.check(lo_options_get(options.get(), "method", method, sizeof method));
+        std::fprintf(stderr, "lightopt optimize: method %s, %zu starting lights\n", method, start.size());
+        int last_iteration = -1;
+        library.check(lo_run_execute(run.get(), reportProgress, &last_iteration));
+        lo_run_summary summary{};
+        library.check(lo_run_summary_get(run.get(), &summary));
+        const std::vector<lo_light> lights = resultLights(library, run.get());
+        library.check(lo_scene_write_gltf(scene.get(), options.get(), lights.size(), lights.data(), out_path_.c_str()));
+        if (!report_path_.empty()) library.check(lo_run_write_report(run.get(), report_path_.c_str()));
+        if (!log_path_.empty()) library.check(lo_run_write_log(run.get(), log_path_.c_str()));
+        printSummary(summary, lights);
+        return 0;
+    }
+
+private:
+    std::vector<lo_light> initialLights(const Library &library, const lo_scene *scene, const lo_options *options) const {
+        std::vector<lo_light> lights;
+        if (!grid_text_.empty()) {
+            const Grid grid = parseGrid(grid_text_);
+            size_t count = 0;
+            library.check(lo_scene_grid_lights(scene, options, grid.nx, grid.ny, grid_power_, 0, nullptr, &count));
+            lights.resize(count);
+            library.check(lo_scene_grid_lights(scene, options, grid.nx, grid.ny, grid_power_, count, lights.data(), &count));
+        } else if (!dark_) {
+            lights = fileLights(library, scene);
+        }
+        for (lo_light &light : lights) light.flags = LO_LIGHT_FREE_ALL | (keep_ && grid_text_.empty() ? LO_LIGHT_KEEP : 0u);
+        return lights;
+    }
+
+    static std::vector<lo_light> resultLights(const Library &library, const lo_run *run) {
+        size_t count = 0;
+        library.check(lo_run_lights(run, 0, nullptr, &count));
+        std::vector<lo_light> lights(count);
+        library.check(lo_run_lights(run, lights.size(), lights.data(), &count));
+        return lights;
+    }
+
+    void printSummary(const lo_run_summary &s, const std::vector<lo_light> &lights) const {
+        std::printf("result: %u lights, objective %.9g, normalized objective %.6f (%.3f%%)%s\n", s.light_count,
+                    s.objective, s.normalized_objective, 100.0 * s.normalized_objective,
+                    s.cancelled ? " (cancelled)" : "");
+        std::printf("effective iterations: %d, evaluations: %llu, checkpoints: %u, wall: %.3f s\n",
+                    s.effective_iterations, static_cast<unsigned long long>(s.evaluations), s.checkpoint_count,
+                    s.wall_seconds);
+        for (size_t i = 0; i < lights.size(); ++i)
+            std::printf("  light %zu: position (%.3f, %.3f, %.3f), %.3f W, colour (%.3f, %.3f, %.3f)\n", i,
+                        lights[i].position[0], lights[i].position[1], lights[i].position[2], lights[i].power,
+                        lights[i].color[0], lights[i].color[1], lights[i].color[2]);
+        std::printf("wrote %s\n", out_path_.c_str());
+        if (!report_path_.empty()) std::printf("wrote %s\n", report_path_.c_str());
+        if (!log_path_.empty()) std::printf("wrote %s\n", log_path_.c_str());
+    }
+
+    std::string scene_path_, out_path_, report_path_, log_path_, grid_text_;
+    double grid_power_ = 0.5;
+    bool dark_ = false, keep_ = false;
+    SolverFlags flags_;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> makeOptimizeCommand() { return std::make_unique<OptimizeCommand>(); }
+
+}  // namespace lightopt::cli

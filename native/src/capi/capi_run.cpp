@@ -1,0 +1,199 @@
+// Candidate searches and runs.
+#include <memory>
+#include <optional>
+
+#include "capi/handles.h"
+#include "dynamic/loop.h"
+#include "io/atomic_file.h"
+#include "io/report.h"
+#include "light_grid.h"
+
+using namespace lightopt;
+using lightopt::capi::guarded;
+using lightopt::capi::requirePointer;
+
+struct lo_candidates {
+    lo_context *context;
+    CandidateSearch search;
+};
+
+struct lo_run {
+    lo_context *context;
+    const lo_scene *scene;
+    std::unique_ptr<LightOptimization> optimization;
+    std::optional<RunResult> result;
+};
+
+namespace {
+
+void copyCandidates(const CandidateSearch &search, size_t capacity, lo_candidate *out, size_t *count) {
+    requirePointer(count, "count");
+    *count = search.shown.size();
+    if (!out) return;
+    for (size_t i = 0; i < search.shown.size() && i < capacity; ++i) {
+        const Candidate &c = search.candidates[search.shown[i]];
+        lo_candidate &o = out[i];
+        for (int k = 0; k < 3; ++k) {
+            o.vertex_position[k] = c.vertex_position[k];
+            o.light_position[k] = c.light_position[k];
+        }
+        o.delta = c.delta;
+        o.probability = c.probability;
+        for (int k = 0; k < 4; ++k) o.color[k] = c.color[k];
+        o.vertex_index = c.vertex;
+        o.selected = int(search.shown[i]) == search.selected ? 1 : 0;
+    }
+}
+
+const RunResult &finished(const lo_run *run) {
+    if (!run->result) fail(LO_ERROR_INVALID_ARGUMENT, "the run has not been executed yet");
+    return *run->result;
+}
+
+}  // namespace
+
+extern "C" {
+
+lo_status lo_scene_grid_lights(const lo_scene *scene, const lo_options *options, int nx, int ny,
+                               double power, size_t capacity, lo_light *lights, size_t *count) {
+    if (!scene) return LO_ERROR_INVALID_ARGUMENT;
+    return guarded(scene->context, [&] {
+        const LightSet grid = gridLights(*scene->scene, capi::settingsOf(options).up, nx, ny, power);
+        capi::fromLights(grid, capacity, lights, count);
+    });
+}
+
+lo_status lo_scene_find_candidates(lo_scene *scene, const lo_options *options, size_t light_count,
+                                   const lo_light *lights, lo_candidates **out) {
+    if (!scene || !out) return LO_ERROR_INVALID_ARGUMENT;
+    *out = nullptr;
+    return guarded(scene->context, [&] {
+        const Settings &settings = capi::settingsOf(options);
+        Objective objective(*scene->scene, settings);
+        const Evaluation evaluation = objective.evaluate(capi::toLights(light_count, lights), false);
+        Random random(settings.seed);
+        *out = new lo_candidates{scene->context,
+                                 findCandidates(*scene->scene, evaluation.radiance, settings, random)};
+    });
+}
+
+lo_status lo_candidates_counts(const lo_candidates *candidates, size_t *total, size_t *shown) {
+    if (!candidates) return LO_ERROR_INVALID_ARGUMENT;
+    if (total) *total = candidates->search.candidates.size();
+    if (shown) *shown = candidates->search.shown.size();
+    return LO_OK;
+}
+
+lo_status lo_candidates_shown(const lo_candidates *candidates, size_t capacity, lo_candidate *out,
+                              size_t *count) {
+    if (!candidates) return LO_ERROR_INVALID_ARGUMENT;
+    return guarded(candidates->context, [&] { copyCandidates(candidates->search, capacity, out, count); });
+}
+
+void lo_candidates_destroy(lo_candidates *candidates) { delete candidates; }
+
+lo_status lo_run_create(lo_scene *scene, const lo_options *options, size_t light_count,
+                        const lo_light *initial_lights, lo_run **out) {
+    if (!scene || !out) return LO_ERROR_INVALID_ARGUMENT;
+    *out = nullptr;
+    return guarded(scene->context, [&] {
+        auto optimization = std::make_unique<LightOptimization>(
+            *scene->scene, capi::settingsOf(options), capi::toLights(light_count, initial_lights));
+        *out = new lo_run{scene->context, scene, std::move(optimization), std::nullopt};
+    });
+}
+
+lo_status lo_run_execute(lo_run *run, lo_progress_fn progress, void *user_data) {
+    if (!run) return LO_ERROR_INVALID_ARGUMENT;
+    return guarded(run->context, [&] {
+        if (run->result) fail(LO_ERROR_INVALID_ARGUMENT, "the run has been executed already");
+        ProgressFunction report;
+        if (progress) report = [progress, user_data](const lo_progress &p) { return progress(&p, user_data) != 0; };
+        run->result = run->optimization->run(report);
+    });
+}
+
+void lo_run_cancel(lo_run *run) {
+    if (run) run->optimization->cancel();
+}
+
+lo_status lo_run_current_lights(lo_run *run, size_t capacity, lo_light *lights, size_t *count) {
+    if (!run || !count) return LO_ERROR_INVALID_ARGUMENT;
+    // No guarded() here: it may run on another thread than lo_run_execute and
+    // must not write the context's message. fromLights cannot fail once count is set.
+    try {
+        capi::fromLights(run->optimization->currentLights(), capacity, lights, count);
+        return LO_OK;
+    } catch (...) {
+        return LO_ERROR_OUT_OF_MEMORY;
+    }
+}
+
+lo_status lo_run_summary_get(const lo_run *run, lo_run_summary *summary) {
+    if (!run) return LO_ERROR_INVALID_ARGUMENT;
+    return guarded(run->context, [&] {
+        requirePointer(summary, "summary");
+        const RunResult &r = finished(run);
+        *summary = {run->optimization->log().size(), r.effective_iterations, r.cancelled ? 1 : 0,
+                    uint32_t(r.best.lights.size()),  uint32_t(r.checkpoints.size()), r.best.phi,
+                    r.best.normalized,               r.best.penalty,            r.wall_seconds};
+    });
+}
+
+lo_status lo_run_lights(const lo_run *run, size_t capacity, lo_light *lights, size_t *count) {
+    if (!run) return LO_ERROR_INVALID_ARGUMENT;
+    return guarded(run->context, [&] { capi::fromLights(finished(run).best.lights, capacity, lights, count); });
+}
+
+lo_status lo_run_checkpoint(const lo_run *run, size_t index, size_t capacity, lo_light *lights,
+                            size_t *count, double *normalized_objective) {
+    if (!run) return LO_ERROR_INVALID_ARGUMENT;
+    return guarded(run->context, [&] {
+        const auto &checkpoints = finished(run).checkpoints;
+        if (index >= checkpoints.size())
+            fail(LO_ERROR_INVALID_ARGUMENT, "checkpoint ", index, " does not exist (the run has ",
+                 checkpoints.size(), ")");
+        capi::fromLights(checkpoints[index].lights, capacity, lights, count);
+        if (normalized_objective) *normalized_objective = checkpoints[index].normalized;
+    });
+}
+
+lo_status lo_run_candidates(const lo_run *run, size_t capacity, lo_candidate *out, size_t *count) {
+    if (!run) return LO_ERROR_INVALID_ARGUMENT;
+    return guarded(run->context, [&] { copyCandidates(finished(run).candidates, capacity, out, count); });
+}
+
+lo_status lo_run_log(const lo_run *run, size_t capacity, lo_log_row *rows, size_t *count) {
+    if (!run) return LO_ERROR_INVALID_ARGUMENT;
+    return guarded(run->context, [&] {
+        requirePointer(count, "count");
+        const auto &log = run->optimization->log();
+        *count = log.size();
+        if (!rows) return;
+        for (size_t i = 0; i < log.size() && i < capacity; ++i)
+            rows[i] = {log[i].evaluation,  log[i].effective_iteration, int32_t(log[i].phase),
+                       log[i].objective,   log[i].normalized,          log[i].light_count,
+                       log[i].elapsed};
+    });
+}
+
+lo_status lo_run_write_log(const lo_run *run, const char *path) {
+    if (!run) return LO_ERROR_INVALID_ARGUMENT;
+    return guarded(run->context, [&] {
+        requirePointer(path, "path");
+        writeTextAtomically(path, logCsv(run->optimization->log()));
+    });
+}
+
+lo_status lo_run_write_report(const lo_run *run, const char *path) {
+    if (!run) return LO_ERROR_INVALID_ARGUMENT;
+    return guarded(run->context, [&] {
+        requirePointer(path, "path");
+        writeTextAtomically(path, reportJson(finished(run), run->optimization->log(), *run->scene->scene,
+                                             run->optimization->settings()));
+    });
+}
+
+void lo_run_destroy(lo_run *run) { delete run; }
+
+}  // extern "C"

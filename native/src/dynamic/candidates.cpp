@@ -1,0 +1,131 @@
+#include "dynamic/candidates.h"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <queue>
+
+#include <glm/geometric.hpp>
+
+namespace lightopt {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+struct Ranked {
+    double delta;
+    uint32_t vertex;
+};
+
+// A larger difference ranks higher; among equal ones, the lower vertex index.
+bool ranksAbove(const Ranked &a, const Ranked &b) {
+    return a.delta > b.delta || (a.delta == b.delta && a.vertex < b.vertex);
+}
+
+// The top `count` vertices by weighted radiance difference above the
+// threshold, best first. The min-heap's top is the lowest-ranked kept vertex,
+// so each vertex costs O(log K) (thesis 4.1).
+std::vector<Ranked> topDifferences(const Scene &scene, const std::vector<glm::dvec3> &radiance,
+                                   double threshold, size_t count) {
+    std::priority_queue<Ranked, std::vector<Ranked>, decltype(&ranksAbove)> heap(&ranksAbove);
+    for (size_t v = 0; v < scene.vertexCount(); ++v) {
+        const glm::dvec3 missing = glm::dvec3(scene.target()[v]) - radiance[v];
+        const Ranked ranked{scene.weight()[v] * (missing.x + missing.y + missing.z) / 3.0, uint32_t(v)};
+        if (!(ranked.delta > threshold)) continue;
+        if (heap.size() < count) heap.push(ranked);
+        else if (ranksAbove(ranked, heap.top())) {
+            heap.pop();
+            heap.push(ranked);
+        }
+    }
+    std::vector<Ranked> best;
+    for (; !heap.empty(); heap.pop()) best.push_back(heap.top());
+    std::reverse(best.begin(), best.end());
+    return best;
+}
+
+// Eq. 3.4 and 3.6; nothing for a vertex without a normal to place along.
+std::optional<glm::dvec3> placeAlongNormal(const Scene &scene, uint32_t v, double missing,
+                                           const Settings &settings) {
+    const glm::dvec3 n(scene.normals()[v]);
+    if (n == glm::dvec3(0.0)) return std::nullopt;
+    const glm::dvec3 x(scene.positions()[v]);
+    const glm::vec3 rho = scene.albedo()[v];
+    const double mean_albedo = (rho.x + rho.y + rho.z) / 3.0;
+    double r = std::sqrt(mean_albedo * settings.insert_power * settings.candidate_distance_factor /
+                         (4.0 * kPi * kPi * missing));
+    // A black vertex would put the light on the surface, a nearly met one at
+    // infinity: keep r within the scene.
+    r = std::clamp(r, 1e-3 * scene.lengthScale(), scene.lengthScale());
+    const double offset = scene.rayOffset();
+    const Hit hit = scene.rays().intersect(glm::vec3(x + offset * n), glm::vec3(n), 0.0f, float(r));
+    if (hit.found && hit.distance < r) return x + n * (0.5 * (offset + hit.distance));
+    return x + n * r;
+}
+
+int selectCandidate(const std::vector<Candidate> &candidates, Selection selection, Random &random) {
+    if (candidates.empty()) return -1;
+    if (selection == Selection::Best) return 0;  // sorted, ties by vertex index
+    double total = 0.0;
+    for (const Candidate &c : candidates) total += c.delta;
+    const double ball = random.uniform() * total;
+    double cumulative = 0.0;
+    for (size_t i = 0; i < candidates.size(); ++i) {
+        cumulative += candidates[i].delta;
+        if (ball < cumulative) return int(i);
+    }
+    return int(candidates.size() - 1);  // rounding at the wheel's end
+}
+
+// A uniform sample (the first k of a random permutation, 3.2.1) plus the
+// selected candidate.
+std::vector<size_t> displaySample(size_t count, size_t k, int selected, Random &random) {
+    std::vector<size_t> order(count);
+    for (size_t i = 0; i < count; ++i) order[i] = i;
+    k = std::min(k, count);
+    for (size_t i = 0; i < k; ++i) std::swap(order[i], order[i + random.below(count - i)]);
+    order.resize(k);
+    if (selected >= 0 && std::find(order.begin(), order.end(), size_t(selected)) == order.end())
+        order.push_back(size_t(selected));
+    return order;
+}
+
+}  // namespace
+
+glm::vec4 candidateRampColor(double t) {
+    // HSV with S = V = 1 and H in [0, 120] degrees: red -> yellow -> green.
+    const double h = 2.0 * std::clamp(t, 0.0, 1.0);  // in units of 60 degrees
+    return h <= 1.0 ? glm::vec4(1.0f, float(h), 0.0f, 1.0f) : glm::vec4(float(2.0 - h), 1.0f, 0.0f, 1.0f);
+}
+
+CandidateSearch findCandidates(const Scene &scene, const std::vector<glm::dvec3> &radiance,
+                               const Settings &settings, Random &random) {
+    CandidateSearch search;
+    for (const Ranked &ranked : topDifferences(scene, radiance, settings.insert_threshold,
+                                               size_t(settings.candidate_count))) {
+        const double missing = ranked.delta / scene.weight()[ranked.vertex];
+        const auto light = placeAlongNormal(scene, ranked.vertex, missing, settings);
+        if (!light) continue;
+        Candidate c;
+        c.vertex = ranked.vertex;
+        c.delta = ranked.delta;
+        c.vertex_position = glm::dvec3(scene.positions()[ranked.vertex]);
+        c.light_position = *light;
+        search.candidates.push_back(c);
+    }
+    if (search.empty()) return search;
+    double total = 0.0;
+    for (const Candidate &c : search.candidates) total += c.delta;
+    const double lo = search.candidates.back().delta, hi = search.candidates.front().delta;
+    for (Candidate &c : search.candidates) {
+        c.probability = c.delta / total;
+        c.color = candidateRampColor(hi > lo ? (c.delta - lo) / (hi - lo) : 1.0);
+    }
+    search.selected = selectCandidate(search.candidates, settings.selection, random);
+    search.shown = displaySample(search.candidates.size(), size_t(settings.candidates_shown),
+                                 search.selected, random);
+    return search;
+}
+
+}  // namespace lightopt

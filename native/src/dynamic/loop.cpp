@@ -1,0 +1,121 @@
+#include "dynamic/loop.h"
+
+#include "dynamic/insertion.h"
+#include "dynamic/merge.h"
+#include "dynamic/phases.h"
+#include "dynamic/removal.h"
+
+namespace lightopt {
+
+LightOptimization::LightOptimization(const Scene &scene, const Settings &settings, LightSet initial)
+    : scene_(scene),
+      settings_(settings),
+      objective_(scene, settings),
+      context_(objective_, cancel_, settings.method == Method::Dynamic ? settings.effective_iterations : 1),
+      random_(settings.seed),
+      lights_(std::move(initial)) {
+    validateLights(lights_);
+    for (Light &light : lights_) light.id = next_id_++;
+}
+
+RunResult LightOptimization::run(ProgressFunction progress) {
+    context_.setProgress(std::move(progress));
+    RunResult result;
+    result.plan = planEffects(scene_, settings_);
+    try {
+        const Evaluation start = context_.evaluate(lights_, LO_PHASE_START);
+        checkpoint(result, start);
+        if (settings_.method == Method::Dynamic) runDynamic(result, start);
+        else runBaseline(result);
+    } catch (const RunCancelled &) {
+        result.cancelled = true;
+    }
+    result.best = bestResult(result);
+    result.wall_seconds = context_.elapsedSeconds();
+    return result;
+}
+
+void LightOptimization::runDynamic(RunResult &result, Evaluation current) {
+    Adam adam(adamParams(settings_));
+    result.candidates = findCandidates(scene_, current.radiance, settings_, random_);
+    if (result.candidates.empty()) {  // nothing to insert: plain ADAM (Algorithm 4.1, l. 19-21)
+        context_.setEffectiveIteration(1);
+        optimizeAllLights(context_, lights_, settings_, result.plan, adam, settings_.adam_iterations);
+        result.effective_iterations = 1;
+        current = cleanUpAndCheckpoint(result, adam);
+        result.candidates = findCandidates(scene_, current.radiance, settings_, random_);
+        return;
+    }
+    while (!result.candidates.empty() && result.effective_iterations < settings_.effective_iterations &&
+           int(lights_.size()) < settings_.max_lights) {
+        context_.setEffectiveIteration(++result.effective_iterations);
+        lights_.push_back(lightFromCandidate(result.candidates.selectedCandidate(), settings_, next_id_++));
+        context_.evaluate(lights_, LO_PHASE_INSERT);
+        optimizeNewLightPower(context_, lights_, lights_.size() - 1, settings_);
+        if (!settings_.adam_keep_moments) adam.reset();
+        optimizeAllLights(context_, lights_, settings_, result.plan, adam, settings_.adam_iterations);
+        current = cleanUpAndCheckpoint(result, adam);
+        result.candidates = findCandidates(scene_, current.radiance, settings_, random_);
+    }
+}
+
+void LightOptimization::runBaseline(RunResult &result) {
+    context_.setEffectiveIteration(1);
+    result.effective_iterations = 1;
+    if (settings_.method == Method::Adam) {
+        Adam adam(adamParams(settings_));
+        optimizeAllLights(context_, lights_, settings_, result.plan, adam, settings_.iterations);
+    } else {
+        optimizeAllLightsLbfgs(context_, lights_, settings_, result.plan);
+    }
+    const Evaluation final_state =
+        context_.evaluate(lights_, settings_.method == Method::Adam ? LO_PHASE_ADAM : LO_PHASE_LBFGS);
+    checkpoint(result, final_state);
+    result.candidates = findCandidates(scene_, final_state.radiance, settings_, random_);
+}
+
+Evaluation LightOptimization::cleanUpAndCheckpoint(RunResult &result, Adam &adam) {
+    Evaluation current = context_.evaluate(lights_, LO_PHASE_ADAM);
+    bool changed = cleanUp(current);
+    if (changed && settings_.settle) {
+        if (!settings_.adam_keep_moments) adam.reset();
+        optimizeAllLights(context_, lights_, settings_, result.plan, adam, settings_.adam_iterations);
+        current = context_.evaluate(lights_, LO_PHASE_ADAM);
+        cleanUp(current);
+    }
+    checkpoint(result, current);
+    return current;
+}
+
+bool LightOptimization::cleanUp(Evaluation &current) {
+    bool changed = false;
+    if (settings_.merge && mergeDimLights(lights_, settings_) > 0) {
+        current = context_.evaluate(lights_, LO_PHASE_MERGE);
+        changed = true;
+    }
+    if (removeLights(lights_, current, scene_, settings_).total() > 0) {
+        current = context_.evaluate(lights_, LO_PHASE_REMOVE);
+        changed = true;
+    }
+    return changed;
+}
+
+void LightOptimization::checkpoint(RunResult &result, const Evaluation &evaluation) {
+    result.checkpoints.push_back(context_.snapshot(lights_, evaluation));
+    context_.startCheckpointInterval();
+}
+
+Snapshot LightOptimization::bestResult(const RunResult &result) const {
+    const Snapshot *best = nullptr;
+    for (const Snapshot &s : result.checkpoints)
+        if (!best || s.total() < best->total()) best = &s;
+    const auto &recent = context_.bestSinceCheckpoint();
+    if (result.cancelled && recent && (!best || recent->total() < best->total())) return *recent;
+    if (best) return *best;
+    // Cancelled before the first evaluation finished: the lights as given.
+    Snapshot untouched;
+    untouched.lights = lights_;
+    return untouched;
+}
+
+}  // namespace lightopt

@@ -1,0 +1,56 @@
+#include "dynamic/merge.h"
+
+#include <limits>
+
+#include <glm/geometric.hpp>
+
+namespace lightopt {
+
+namespace {
+
+bool mergeable(const Light &light) { return !light.has(LO_LIGHT_KEEP); }
+
+// The nearest bright, mergeable light within range; lights.size() if none.
+size_t nearestBright(const LightSet &lights, size_t dim, const Settings &settings) {
+    const double range = settings.merge_range > 0.0 ? settings.merge_range
+                                                    : std::numeric_limits<double>::infinity();
+    size_t best = lights.size();
+    double best_distance = range;
+    for (size_t j = 0; j < lights.size(); ++j) {
+        if (j == dim || !mergeable(lights[j]) || lights[j].power < settings.merge_threshold) continue;
+        const double distance = glm::distance(lights[j].position, lights[dim].position);
+        if (distance <= best_distance) {
+            best_distance = distance;
+            best = j;
+        }
+    }
+    return best;
+}
+
+void absorb(Light &bright, const Light &dim) {
+    const double total = bright.power + dim.power;
+    const double r = bright.power / total;
+    bright.position = r * bright.position + (1.0 - r) * dim.position;
+    bright.color = r * bright.color + (1.0 - r) * dim.color;
+    bright.power = total;
+}
+
+}  // namespace
+
+size_t mergeDimLights(LightSet &lights, const Settings &settings) {
+    size_t merged = 0;
+    for (size_t i = 0; i < lights.size();) {
+        const bool dim = mergeable(lights[i]) && lights[i].power < settings.merge_threshold;
+        const size_t target = dim ? nearestBright(lights, i, settings) : lights.size();
+        if (target == lights.size()) {
+            ++i;
+            continue;
+        }
+        absorb(lights[target], lights[i]);
+        lights.erase(lights.begin() + std::ptrdiff_t(i));
+        ++merged;
+    }
+    return merged;
+}
+
+}  // namespace lightopt

@@ -1,0 +1,33 @@
+// The two phases of an effective iteration (thesis 3.3) and the fixed-count
+// baselines, all as "minimise over these parameters with this optimiser".
+//
+// Every optimiser minimises (phi + penalty) / phi_0, the normalised objective:
+// the same numbers for a model in millimetres and one in kilometres, so
+// tolerances and ADAM's epsilon mean the same everywhere.
+#pragma once
+
+#include "dynamic/run_context.h"
+#include "effects.h"
+#include "optim/adam.h"
+#include "settings.h"
+
+namespace lightopt {
+
+// Phase 1 (3.3.1): L-BFGS on the new light's power alone, every other light
+// and the new light's position held.
+void optimizeNewLightPower(RunContext &context, LightSet &lights, size_t new_light,
+                           const Settings &settings);
+
+// Phase 2 (3.3.2): ADAM on every free parameter of every light (colour only
+// when the effects plan asks for it). adam keeps or forgets its moments as
+// the caller decides.
+void optimizeAllLights(RunContext &context, LightSet &lights, const Settings &settings,
+                       const EffectsPlan &plan, Adam &adam, int iterations);
+
+// The L-BFGS baseline over every free parameter of every light.
+void optimizeAllLightsLbfgs(RunContext &context, LightSet &lights, const Settings &settings,
+                            const EffectsPlan &plan);
+
+AdamParams adamParams(const Settings &settings);
+
+}  // namespace lightopt

@@ -1,0 +1,60 @@
+#include "dynamic/run_context.h"
+
+#include <limits>
+
+namespace lightopt {
+
+RunContext::RunContext(Objective &objective, const std::atomic<bool> &cancel,
+                       int max_effective_iterations)
+    : objective_(objective),
+      cancel_(cancel),
+      max_effective_iterations_(max_effective_iterations),
+      start_(std::chrono::steady_clock::now()),
+      best_normalized_(std::numeric_limits<double>::infinity()) {}
+
+double RunContext::elapsedSeconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+}
+
+void RunContext::throwIfCancelled() const {
+    if (cancel_.load(std::memory_order_relaxed)) throw RunCancelled{};
+}
+
+Snapshot RunContext::snapshot(const LightSet &lights, const Evaluation &evaluation) const {
+    return {lights,           evaluation.phi,   evaluation.penalty, evaluation.normalized(),
+            log_.empty() ? 0 : log_.size() - 1, effective_iteration_};
+}
+
+LightSet RunContext::currentLights() const {
+    std::lock_guard<std::mutex> lock(current_mutex_);
+    return current_;
+}
+
+Evaluation RunContext::evaluate(const LightSet &lights, lo_phase phase, bool all_vertices) {
+    throwIfCancelled();
+    {
+        std::lock_guard<std::mutex> lock(current_mutex_);
+        current_ = lights;
+    }
+    Evaluation result = objective_.evaluate(lights, true, all_vertices);
+    LogRow row;
+    row.evaluation = log_.size();
+    row.effective_iteration = effective_iteration_;
+    row.phase = phase;
+    row.objective = result.phi;
+    row.normalized = result.normalized();
+    row.light_count = uint32_t(lights.size());
+    row.elapsed = elapsedSeconds();
+    log_.push_back(row);
+    if (!best_ || result.total() < best_->total()) best_ = snapshot(lights, result);
+    best_normalized_ = std::min(best_normalized_, row.normalized);
+    if (progress_) {
+        const lo_progress report{log_.size(),      effective_iteration_, max_effective_iterations_,
+                                 int32_t(phase),   row.light_count,      row.objective,
+                                 row.normalized,   best_normalized_,     row.elapsed};
+        if (progress_(report)) throw RunCancelled{};
+    }
+    return result;
+}
+
+}  // namespace lightopt

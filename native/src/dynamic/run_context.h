@@ -1,0 +1,86 @@
+// What every step of a run shares: the objective, the log of every
+// evaluation (thesis 4.2.1), progress reports, cancellation, and the best
+// light set seen since the last checkpoint (what a cancelled run returns).
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <functional>
+#include <mutex>
+#include <optional>
+#include <vector>
+
+#include "lightopt.h"
+#include "objective.h"
+
+namespace lightopt {
+
+// Thrown out of an evaluation when the run is cancelled. Deliberately not a
+// std::exception, so that an optimiser's catch of its own failures (a failed
+// line search) lets it through to the loop.
+struct RunCancelled {};
+
+struct LogRow {
+    uint64_t evaluation = 0;
+    int effective_iteration = 0;
+    lo_phase phase = LO_PHASE_START;
+    double objective = 0.0;
+    double normalized = 0.0;
+    uint32_t light_count = 0;
+    double elapsed = 0.0;
+};
+
+// A light set with what it scored: a checkpoint, or the best seen lately.
+struct Snapshot {
+    LightSet lights;
+    double phi = 0.0;
+    double penalty = 0.0;
+    double normalized = 0.0;
+    uint64_t evaluation = 0;
+    int effective_iteration = 0;
+
+    double total() const { return phi + penalty; }
+};
+
+// Called after every evaluation; returns true to cancel.
+using ProgressFunction = std::function<bool(const lo_progress &)>;
+
+class RunContext {
+public:
+    RunContext(Objective &objective, const std::atomic<bool> &cancel, int max_effective_iterations);
+
+    void setProgress(ProgressFunction progress) { progress_ = std::move(progress); }
+
+    // Evaluates, logs, reports progress, and throws RunCancelled when asked to stop.
+    Evaluation evaluate(const LightSet &lights, lo_phase phase, bool all_vertices = false);
+    void throwIfCancelled() const;
+
+    void setEffectiveIteration(int iteration) { effective_iteration_ = iteration; }
+    int effectiveIteration() const { return effective_iteration_; }
+
+    // The best (by phi + penalty) light set evaluated since the last call of
+    // startCheckpointInterval, if any.
+    const std::optional<Snapshot> &bestSinceCheckpoint() const { return best_; }
+    void startCheckpointInterval() { best_.reset(); }
+    Snapshot snapshot(const LightSet &lights, const Evaluation &evaluation) const;
+
+    LightSet currentLights() const;  // thread-safe
+    const std::vector<LogRow> &log() const { return log_; }
+    double elapsedSeconds() const;
+    Objective &objective() { return objective_; }
+
+private:
+    Objective &objective_;
+    ProgressFunction progress_;
+    const std::atomic<bool> &cancel_;
+    int max_effective_iterations_;
+    int effective_iteration_ = 0;
+    std::chrono::steady_clock::time_point start_;
+    std::vector<LogRow> log_;
+    double best_normalized_;
+    std::optional<Snapshot> best_;
+    mutable std::mutex current_mutex_;
+    LightSet current_;
+};
+
+}  // namespace lightopt

@@ -1,0 +1,14 @@
+// Starting lights for the baselines (thesis 5.1): nx * ny lights of equal
+// power spread uniformly over the scene's horizontal extent, at the centres
+// of a regular grid over its bounding box, three quarters of the way up.
+#pragma once
+
+#include "light.h"
+#include "scene.h"
+#include "settings.h"
+
+namespace lightopt {
+
+LightSet gridLights(const Scene &scene, Axis up, int nx, int ny, double power);
+
+}  // namespace lightopt

@@ -1,0 +1,67 @@
+// The optimisers' view of a light set: one flat vector of the parameters that
+// are free, and the way back.
+//
+//  - Position: metres, unbounded (lights that leave the scene are removed by
+//    the clean-up, not held in by the optimiser).
+//  - Power: P = 2 pi (u^2 + 2 a |u|). For bright lights this is the
+//    framework's I = q^2 / 2 (P = 4 pi I), so the thesis's step sizes mean
+//    what they meant there: steps scale with sqrt(P), relative to the light.
+//    Unlike q^2 its slope at u = 0 is 4 pi a, not 0, so a light at 0 W still
+//    has a gradient and is not stuck at the boundary; and being even in u it
+//    can never make power negative, whichever optimiser moves u.
+//    a = 0.1 sqrt(P_insert / 2 pi) keeps that linear part below a tenth of the
+//    insertion power and scales with it, so a scaled scene behaves alike.
+//  - Colour: in [0, 1], a box bound. ADAM projects onto it (a white light
+//    that wants to be brighter stays exactly white); L-BFGS, which has no
+//    bounds in LBFGS++'s LBFGSSolver, works on a mirrored variable (see
+//    lbfgs.cpp), which keeps the gradient non-zero at the bound.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "light.h"
+
+namespace lightopt {
+
+class ParameterSpace {
+public:
+    // free_flags[l]: which of LO_LIGHT_FREE_* light l may change here.
+    ParameterSpace(const LightSet &lights, const std::vector<uint32_t> &free_flags,
+                   double insert_power);
+
+    size_t size() const { return entries_.size(); }
+    Eigen::VectorXd pack(const LightSet &lights) const;
+    // Writes the free parameters of x into lights (others stay as they are).
+    void unpack(const Eigen::VectorXd &x, LightSet &lights) const;
+    // d(objective)/dx from d(objective)/d(light parameters).
+    Eigen::VectorXd chain(const Eigen::VectorXd &x, const std::vector<LightGradient> &gradient) const;
+
+    const Eigen::VectorXd &lower() const { return lower_; }
+    const Eigen::VectorXd &upper() const { return upper_; }
+    // A key per entry that names the same parameter of the same light in any
+    // other space (light id and parameter), for ADAM's kept moments.
+    uint64_t key(size_t entry) const;
+
+    double powerOf(double u) const;
+    double unitOf(double power) const;  // the u >= 0 with powerOf(u) = power
+
+private:
+    enum class Kind : uint8_t { PositionX, PositionY, PositionZ, Power, ColorR, ColorG, ColorB };
+    struct Entry {
+        size_t light;
+        Kind kind;
+    };
+
+    std::vector<Entry> entries_;
+    std::vector<uint64_t> light_ids_;
+    Eigen::VectorXd lower_, upper_;
+    double a_;  // the linear part of the power map, in sqrt(W)
+};
+
+// Every free flag of each light, masked by what this phase may change.
+std::vector<uint32_t> freeFlags(const LightSet &lights, uint32_t phase_mask);
+
+}  // namespace lightopt

@@ -1,0 +1,198 @@
+"""The lightopt tool on glTF scenes: what it prints and writes, and a clear
+one-line error with a non-zero exit code for every kind of bad input."""
+import csv
+import json
+import math
+
+import numpy as np
+import pytest
+
+import gltf_fixture
+
+TABLE_CENTRE = 6 * 81 + 3 * 7 + 3  # after the room's six 9 x 9 faces
+
+
+def test_evaluate_prints_the_objective_and_writes_radiance_per_vertex(lightopt, tmp_path):
+    scene = gltf_fixture.room(tmp_path / "room.gltf")
+    out = tmp_path / "radiance.csv"
+    result = lightopt("evaluate", scene, "--out", out)
+    assert result.returncode == 0, result.stderr
+    assert "lights: 1" in result.stdout
+    assert "normalized objective:" in result.stdout
+    rows = list(csv.reader(out.open()))
+    assert rows[0] == ["vertex", "r", "g", "b"]
+    assert len(rows) - 1 == 6 * 81 + 49
+    # The table's centre, 2.05 m below the 40 W light: L = rho P / (4 pi^2 h^2).
+    expected = 0.7 * 40.0 / (4 * math.pi ** 2 * 2.05 ** 2)
+    assert float(rows[1 + TABLE_CENTRE][1]) == pytest.approx(expected, rel=1e-5)
+
+
+def test_a_binary_glb_reads_the_same_as_gltf(lightopt, tmp_path):
+    text = lightopt("evaluate", gltf_fixture.room(tmp_path / "room.gltf"))
+    binary = lightopt("evaluate", gltf_fixture.room(tmp_path / "room.glb", binary=True))
+    assert binary.returncode == 0, binary.stderr
+    pick = lambda out: [line for line in out.splitlines() if "objective" in line]
+    assert pick(text.stdout) == pick(binary.stdout)
+
+
+def test_a_dark_scene_has_normalized_objective_one(lightopt, tmp_path):
+    result = lightopt("evaluate", gltf_fixture.room(tmp_path / "dark.gltf", lights=()))
+    assert result.returncode == 0, result.stderr
+    assert "normalized objective: 1 (100.0000%)" in result.stdout
+
+
+def test_optimize_writes_the_lights_the_report_and_the_log(lightopt, tmp_path):
+    scene = gltf_fixture.room(tmp_path / "room.gltf", lights=())
+    out, report, log = tmp_path / "lit.gltf", tmp_path / "report.json", tmp_path / "log.csv"
+    result = lightopt("optimize", scene, "--out", out, "--report", report, "--log", log,
+                      "--insert-threshold", "0.01", "--seed", "3")
+    assert result.returncode == 0, result.stderr
+    summary = json.loads(report.read_text())
+    lights = summary["result"]["lights"]
+    assert len(lights) >= 1
+    assert summary["result"]["normalized_objective"] < 0.05
+    written = json.loads(out.read_text())
+    gltf_lights = written["extensions"]["KHR_lights_punctual"]["lights"]
+    assert len(gltf_lights) == len(lights)
+    for light, gltf in zip(lights, gltf_lights):
+        assert gltf["type"] == "point"
+        assert gltf["intensity"] * 4 * math.pi / 683 == pytest.approx(light["power_watts"], rel=1e-9)
+    rows = list(csv.DictReader(log.open()))
+    assert len(rows) == summary["evaluations"]
+    assert {row["phase"] for row in rows} >= {"start", "insert", "lbfgs", "adam"}
+    # The result reads back: evaluating it gives the reported objective.
+    again = lightopt("evaluate", out)
+    assert again.returncode == 0, again.stderr
+    line = next(l for l in again.stdout.splitlines() if l.startswith("normalized objective"))
+    assert float(line.split()[2]) == pytest.approx(summary["result"]["normalized_objective"], rel=1e-6)
+
+
+def test_the_same_seed_gives_the_same_lights(lightopt, tmp_path):
+    scene = gltf_fixture.room(tmp_path / "room.gltf", lights=())
+    reports = []
+    for name in ("a", "b"):
+        report = tmp_path / f"{name}.json"
+        result = lightopt("optimize", scene, "--out", tmp_path / f"{name}.gltf", "--report", report,
+                          "--insert-threshold", "0.01", "--seed", "11")
+        assert result.returncode == 0, result.stderr
+        reports.append(json.loads(report.read_text())["result"]["lights"])
+    assert reports[0] == reports[1]
+
+
+def test_baselines_start_from_a_grid(lightopt, tmp_path):
+    scene = gltf_fixture.room(tmp_path / "room.gltf", lights=())
+    report = tmp_path / "report.json"
+    result = lightopt("optimize", scene, "--out", tmp_path / "lit.glb", "--report", report,
+                      "--method", "lbfgs", "--grid", "2x2", "--grid-power", "5", "--iterations", "20")
+    assert result.returncode == 0, result.stderr
+    summary = json.loads(report.read_text())
+    assert summary["method"] == "lbfgs"
+    assert len(summary["checkpoints"][0]["lights"]) == 4
+    assert summary["result"]["normalized_objective"] < 1.0
+
+
+def mutate(tmp_path, change, name="bad.gltf"):
+    """Writes the room, lets `change` edit its JSON, and returns the path."""
+    path = gltf_fixture.room(tmp_path / name)
+    doc = json.loads(path.read_text())
+    change(doc)
+    path.write_text(json.dumps(doc))
+    return path
+
+
+def set_nan_position(doc):
+    # Overwrite the first position's x with a NaN in the embedded buffer.
+    import base64
+    uri = doc["buffers"][0]["uri"]
+    head, data = uri.split(",", 1)
+    blob = bytearray(base64.b64decode(data))
+    blob[0:4] = np.float32(np.nan).tobytes()
+    doc["buffers"][0]["uri"] = head + "," + base64.b64encode(bytes(blob)).decode()
+
+
+BAD_SCENES = {
+    "no POSITION": (lambda d: d["meshes"][0]["primitives"][0]["attributes"].pop("POSITION"),
+                    "meshes[0].primitives[0] has no POSITION attribute"),
+    "index out of range": (lambda d: d["accessors"][d["meshes"][0]["primitives"][6]["indices"]].update(
+        bufferView=d["meshes"][0]["primitives"][6]["attributes"]["POSITION"], componentType=5125, count=3),
+                           "meshes[0].primitives[6].indices[0] ="),
+    "accessor past its view": (lambda d: d["accessors"][0].update(count=10 ** 6),
+                               "meshes[0].primitives[0].attributes.POSITION: 1000000 elements do not fit"),
+    "normal count mismatch": (lambda d: d["meshes"][0]["primitives"][0]["attributes"].update(
+        NORMAL=d["meshes"][0]["primitives"][6]["attributes"]["NORMAL"]),
+                              "meshes[0].primitives[0].attributes.NORMAL has 49 elements, but POSITION has 81"),
+    "spot light": (lambda d: d["extensions"]["KHR_lights_punctual"]["lights"][0].update(
+        type="spot", spot={"innerConeAngle": 0.2, "outerConeAngle": 0.7}),
+                   "lights[0] ('') is a spot light; lightopt models point lights only"),
+    "albedo out of range": (lambda d: d["materials"][0]["pbrMetallicRoughness"].update(
+        baseColorFactor=[-0.5, 0.7, 0.7, 1]), "materials[0].pbrMetallicRoughness.baseColorFactor[0] = -0.5"),
+    "NaN position": (set_nan_position, "meshes[0].primitives[0].attributes.POSITION[0][0] is not finite"),
+    "lines": (lambda d: d["meshes"][0]["primitives"][0].update(mode=1),
+              "meshes[0].primitives[0]: mode 1 (LINES) is not supported"),
+    "node cycle": (lambda d: d["nodes"][0].update(children=[0]), "nested more than 1024 deep"),
+    "bad mesh index": (lambda d: d["nodes"][0].update(mesh=7), "mesh index 7 is out of range (1 meshes)"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD_SCENES))
+def test_a_bad_scene_gets_an_error_naming_the_element(lightopt, tmp_path, case):
+    change, message = BAD_SCENES[case]
+    result = lightopt("evaluate", mutate(tmp_path, change))
+    assert result.returncode != 0
+    assert message in result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1, result.stderr
+
+
+@pytest.mark.parametrize("name, content, message", [
+    ("missing.gltf", None, "missing.gltf"),
+    ("text.gltf", b"this is not json", "text.gltf"),
+    ("truncated.glb", b"glTF\x02\x00\x00\x00\xff\xff", "truncated.glb"),
+    ("model.obj", b"v 0 0 0\n", "unknown scene format '.obj' (expected .gltf or .glb)"),
+])
+def test_an_unreadable_file_gets_an_error_naming_it(lightopt, tmp_path, name, content, message):
+    path = tmp_path / name
+    if content is not None:
+        path.write_bytes(content)
+    result = lightopt("evaluate", path)
+    assert result.returncode != 0
+    assert message in result.stderr
+    assert result.stderr.startswith("lightopt: error:")
+
+
+def test_a_truncated_copy_of_a_good_glb_is_refused_at_every_length(lightopt, tmp_path):
+    good = gltf_fixture.room(tmp_path / "good.glb", binary=True).read_bytes()
+    for length in (0, 11, 12, 20, len(good) // 2, len(good) - 1):
+        path = tmp_path / f"cut{length}.glb"
+        path.write_bytes(good[:length])
+        result = lightopt("evaluate", path)
+        assert result.returncode != 0, length
+        assert f"cut{length}.glb" in result.stderr
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--adam-step", "fast"], "option adam.step: 'fast' is not a number"),
+    (["--method", "newton"], "option method: 'newton' is not one of dynamic adam lbfgs"),
+    (["--merge-threshold", "-1"], "option merge.threshold: '-1' is not a number in [0, inf]"),
+    (["--grid", "3"], "--grid '3' is not of the form NxM"),
+])
+def test_a_bad_option_value_gets_an_error_naming_it(lightopt, tmp_path, args, message):
+    scene = gltf_fixture.room(tmp_path / "room.gltf")
+    result = lightopt("optimize", scene, "--out", tmp_path / "out.gltf", *args)
+    assert result.returncode != 0
+    assert message in result.stderr
+    assert not (tmp_path / "out.gltf").exists()
+
+
+def test_an_unknown_option_is_refused(lightopt, tmp_path):
+    result = lightopt("optimize", gltf_fixture.room(tmp_path / "room.gltf"), "--out", tmp_path / "o.gltf",
+                      "--adam-stepsize", "1")
+    assert result.returncode != 0
+    assert "--adam-stepsize" in result.stderr
+
+
+def test_a_failed_write_leaves_no_partial_file(lightopt, tmp_path):
+    scene = gltf_fixture.room(tmp_path / "room.gltf", lights=())
+    result = lightopt("optimize", scene, "--out", tmp_path / "no" / "such" / "dir.gltf")
+    assert result.returncode != 0
+    assert "cannot write" in result.stderr
+    assert list(tmp_path.iterdir()) == [tmp_path / "room.gltf"]

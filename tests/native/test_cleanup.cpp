@@ -1,0 +1,100 @@
+// Merging (thesis eq. 3.9-3.11) and removal (3.4.2).
+#include <gtest/gtest.h>
+
+#include "dynamic/merge.h"
+#include "dynamic/removal.h"
+#include "scenes.h"
+
+namespace lightopt {
+namespace {
+
+TEST(Merge, InterpolatesPositionByPowerAndSumsPower) {
+    Settings settings;
+    settings.merge_range = 0.0;
+    LightSet lights = {Light{{0, 0, 2}, 30.0, {1, 1, 1}}, Light{{1, 0, 2}, 6.0, {1, 0, 0}}};
+    EXPECT_EQ(mergeDimLights(lights, settings), 1u);
+    ASSERT_EQ(lights.size(), 1u);
+    const double r = 30.0 / 36.0;  // eq. 3.9
+    EXPECT_DOUBLE_EQ(lights[0].position.x, r * 0.0 + (1 - r) * 1.0);  // eq. 3.10
+    EXPECT_DOUBLE_EQ(lights[0].power, 36.0);                            // eq. 3.11
+    // Each channel's intensity c * P is kept: red 30 + 6, green and blue 30.
+    EXPECT_DOUBLE_EQ(lights[0].color.x * lights[0].power, 36.0);
+    EXPECT_DOUBLE_EQ(lights[0].color.y * lights[0].power, 30.0);
+}
+
+TEST(Merge, PicksTheNearestBrightLightWithinRange) {
+    Settings settings;
+    settings.merge_range = 2.0;
+    LightSet lights = {Light{{0, 0, 0}, 20.0, {1, 1, 1}}, Light{{5, 0, 0}, 20.0, {1, 1, 1}},
+                       Light{{4, 0, 0}, 5.0, {1, 1, 1}}, Light{{10, 0, 0}, 5.0, {1, 1, 1}}};
+    EXPECT_EQ(mergeDimLights(lights, settings), 1u);  // the one at 10 m has nothing within 2 m
+    ASSERT_EQ(lights.size(), 3u);
+    EXPECT_DOUBLE_EQ(lights[1].power, 25.0);
+    EXPECT_DOUBLE_EQ(lights[0].power, 20.0);
+}
+
+TEST(Merge, LeavesKeptLightsAlone) {
+    Settings settings;
+    LightSet lights = {Light{{0, 0, 0}, 20.0, {1, 1, 1}}, Light{{0.5, 0, 0}, 5.0, {1, 1, 1}}};
+    lights[1].flags |= LO_LIGHT_KEEP;
+    EXPECT_EQ(mergeDimLights(lights, settings), 0u);
+    lights[1].flags &= ~LO_LIGHT_KEEP;
+    lights[0].flags |= LO_LIGHT_KEEP;  // nor does a kept light absorb
+    EXPECT_EQ(mergeDimLights(lights, settings), 0u);
+}
+
+class Removal : public ::testing::Test {
+protected:
+    void SetUp() override {
+        mesh = test::roomWithOneTable();
+        mesh.addBox({0.5f, 0.5f, 0.0f}, {1.0f, 1.0f, 0.5f}, 2, false);  // a closed crate
+        scene = std::make_unique<Scene>(mesh.arrays());
+        settings.up = Axis::Z;
+    }
+
+    RemovalCounts remove(LightSet &lights) {
+        Objective objective(*scene, settings);
+        const Evaluation at = objective.evaluate(lights, true);
+        return removeLights(lights, at, *scene, settings);
+    }
+
+    test::Mesh mesh;
+    std::unique_ptr<Scene> scene;
+    Settings settings;
+};
+
+TEST_F(Removal, TakesOutDimStuckAndEscapedLights) {
+    LightSet lights = {Light{{3.0, 2.0, 2.5}, 40.0, {1, 1, 1}},    // useful
+                       Light{{2.0, 2.0, 2.5}, 3.14, {1, 1, 1}},    // never got going
+                       Light{{0.75, 0.75, 0.25}, 30.0, {1, 1, 1}},  // inside the crate
+                       Light{{3.0, 2.0, 3.5}, 30.0, {1, 1, 1}}};   // above the ceiling
+    const RemovalCounts counts = remove(lights);
+    EXPECT_EQ(counts.dim, 1u);
+    EXPECT_EQ(counts.stuck, 1u);
+    EXPECT_EQ(counts.out_of_bounds, 1u);
+    ASSERT_EQ(lights.size(), 1u);
+    EXPECT_EQ(lights[0].position, glm::dvec3(3.0, 2.0, 2.5));
+}
+
+TEST_F(Removal, NeverTouchesKeptLights) {
+    LightSet lights = {Light{{2.0, 2.0, 2.5}, 1.0, {1, 1, 1}}, Light{{0.75, 0.75, 0.25}, 30.0, {1, 1, 1}}};
+    for (Light &light : lights) light.flags |= LO_LIGHT_KEEP;
+    EXPECT_EQ(remove(lights).total(), 0u);
+    EXPECT_EQ(lights.size(), 2u);
+}
+
+TEST_F(Removal, StuckMeansTheSameAtEveryScale) {
+    // The crate light in a model a thousand times smaller, with powers scaled
+    // by 1e-6 to light it the same: still stuck, and the useful light not.
+    mesh.scale(1e-3f);
+    scene = std::make_unique<Scene>(mesh.arrays());
+    settings.insert_power *= 1e-6;
+    LightSet lights = {Light{{3e-3, 2e-3, 2.5e-3}, 40e-6, {1, 1, 1}},
+                       Light{{0.75e-3, 0.75e-3, 0.25e-3}, 30e-6, {1, 1, 1}}};
+    const RemovalCounts counts = remove(lights);
+    EXPECT_EQ(counts.stuck, 1u);
+    EXPECT_EQ(counts.total(), 1u);
+}
+
+}  // namespace
+}  // namespace lightopt
