@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <string>
 #include <vector>
 
@@ -106,7 +107,13 @@ TEST_F(CliConvert, EvaluatesAMap) {
     ASSERT_EQ(run.status, 0) << run.output;
     EXPECT_NE(run.output.find("(8 vertices, 4 triangles)"), std::string::npos) << run.output;
     EXPECT_NE(run.output.find("lights: 0"), std::string::npos) << run.output;
-    EXPECT_NE(run.output.find("normalized objective: 1.000000"), std::string::npos) << run.output;
+    // No lights: the objective is the dark objective, and not zero (the
+    // target is the map's light).
+    std::smatch objective, dark;
+    ASSERT_TRUE(std::regex_search(run.output, objective, std::regex("\\nobjective: (\\S+)"))) << run.output;
+    ASSERT_TRUE(std::regex_search(run.output, dark, std::regex("dark objective: (\\S+)"))) << run.output;
+    EXPECT_EQ(objective[1], dark[1]);
+    EXPECT_GT(std::stod(objective[1]), 0.0);
 }
 
 TEST_F(CliConvert, NamesWhatIsWrongWithABrokenMap) {
