@@ -23,4 +23,7 @@ add_subdirectory(native)
 if(LIGHTOPT_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  if(LIGHTOPT_BUILD_BENCHMARKS)
+    add_subdirectory(bench)  # uses the tests' procedural scenes
+  endif()
 endif()

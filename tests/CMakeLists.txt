@@ -1,9 +1,13 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# Procedural rooms for the tests and the benchmarks.
+add_library(lightopt_test_scenes STATIC native/mesh_builder.cpp)
+target_link_libraries(lightopt_test_scenes PUBLIC lightopt_core)
+target_include_directories(lightopt_test_scenes PUBLIC native)
+
 # Tests of the library's insides, linked against the static core.
 add_executable(native_tests
-  native/mesh_builder.cpp
   native/test_direct_radiance.cpp
   native/test_objective.cpp
   native/test_gradients.cpp
@@ -12,17 +16,16 @@ add_executable(native_tests
   native/test_optimizers.cpp
   native/test_cleanup.cpp
 )
-target_link_libraries(native_tests PRIVATE lightopt_core GTest::gtest_main)
+target_link_libraries(native_tests PRIVATE lightopt_test_scenes GTest::gtest_main)
 gtest_discover_tests(native_tests DISCOVERY_TIMEOUT 60)
 
 # Tests of the C ABI, linked against liblightopt.so as any client would be.
 # (The procedural meshes come from the core; every lo_* call goes to the .so.)
 add_executable(capi_tests
-  native/mesh_builder.cpp
   native/test_capi_validation.cpp
   native/test_capi_run.cpp
 )
-target_link_libraries(capi_tests PRIVATE lightopt lightopt_core GTest::gtest_main)
+target_link_libraries(capi_tests PRIVATE lightopt lightopt_test_scenes GTest::gtest_main)
 gtest_discover_tests(capi_tests DISCOVERY_TIMEOUT 60)
 
 # The command-line tool, with pytest from Debian's python.

@@ -27,6 +27,7 @@ public:
 
     // Sets ray.tfar of each valid lane to -inf where the segment is blocked
     // (Embree's convention). Rays of one packet should share an end point.
+    // valid and rays must be 64-byte aligned.
     void occluded16(const int valid[16], RTCRay16 &rays) const;
 
     Hit intersect(const glm::vec3 &origin, const glm::vec3 &direction, float t_near,

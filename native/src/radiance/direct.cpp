@@ -75,8 +75,8 @@ uint64_t DirectLighting::traceWord(size_t word, const Light &light, bool weighte
     uint64_t bits = 0;
     uint64_t traced = 0;
     for (size_t packet = 0; packet < kWord / kPacket; ++packet) {
-        RTCRay16 rays;
-        int valid[kPacket];
+        RTCRay16 rays;  // Embree wants the packet and its mask 64-byte aligned
+        alignas(64) int valid[kPacket];
         bool any = false;
         const size_t first = word * kWord + packet * kPacket;
         for (size_t lane = 0; lane < kPacket; ++lane) {

@@ -1,0 +1,8 @@
+# Benchmarks: programs that print their figures and write them to
+# docs/RESULTS.md (scripts/bench.sh runs them all). Never run as tests.
+add_library(lightopt_bench_results STATIC results_file.cpp ${PROJECT_SOURCE_DIR}/native/src/io/atomic_file.cpp)
+target_link_libraries(lightopt_bench_results PUBLIC lightopt_core)
+target_include_directories(lightopt_bench_results PUBLIC .)
+
+add_executable(bench_direct bench_direct.cpp)
+target_link_libraries(bench_direct PRIVATE lightopt_bench_results lightopt_test_scenes)
