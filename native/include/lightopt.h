@@ -117,6 +117,9 @@ typedef struct lo_progress {
     uint32_t light_count;
     double objective;
     double normalized_objective;
+    /* The lowest of any evaluation so far: what a cancel now would return
+     * at best. A finished run returns its best checkpoint (lights after a
+     * clean-up), which can be higher. */
     double best_normalized_objective;
     double elapsed_seconds;
 } lo_progress;
