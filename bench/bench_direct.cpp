@@ -147,9 +147,12 @@ int main(int argc, char **argv) {
     const auto build_start = Clock::now();
     const Scene scene(mesh.arrays());
     const double build = secondsSince(build_start);
+    // The solver's own peak: the scene, its BVH and an evaluation with 64
+    // lights, before the benchmark's packets of bare rays add theirs.
+    Objective(scene, Settings{}).evaluate(randomLights(64, 1234), true);
+    const double bytes_per_vertex = double(bench::peakResidentBytes() - before) / double(scene.vertexCount());
     std::vector<Row> rows;
     for (const size_t count : {16, 64}) rows.push_back(measure(scene, count));
-    const double bytes_per_vertex = double(bench::peakResidentBytes() - before) / double(scene.vertexCount());
 
     std::ostringstream md;
     md.precision(3);
@@ -163,8 +166,9 @@ int main(int argc, char **argv) {
     for (const Row &row : rows)
         md << "| " << row.lights << " | " << row.rays << " | " << row.evaluation << " | "
            << row.rays / row.evaluation / 1e6 << " | " << row.bare << " | " << row.ratio << " |\n";
-    md << "\nPeak memory of the scene, its BVH and the evaluations (with 64 lights): " << bytes_per_vertex
-       << " bytes per vertex (target 512).\n";
+    md << "\nPeak memory of the scene, its BVH and an evaluation with 64 lights (the BVH build's scratch "
+          "included): "
+       << bytes_per_vertex << " bytes per vertex (target 512).\n";
     std::printf("%s", md.str().c_str());
     bench::writeResultsSection(results, "bench_direct", md.str());
     return 0;

@@ -13,7 +13,6 @@ namespace lightopt {
 namespace {
 
 constexpr size_t kPacket = 16;
-constexpr size_t kWord = 64;
 // Words per TBB task: large enough to amortise scheduling, small enough to
 // balance two cores on a 10k-vertex scene.
 constexpr size_t kGrainWords = 8;
@@ -47,16 +46,6 @@ struct LightSums {
     glm::dvec3 position{0.0};  // sum_v (h_v . c) dK/dp
 };
 
-using SumVector = std::vector<LightSums>;
-
-SumVector addSums(SumVector a, const SumVector &b) {
-    for (size_t l = 0; l < a.size(); ++l) {
-        a[l].channel += b[l].channel;
-        a[l].position += b[l].position;
-    }
-    return a;
-}
-
 }  // namespace
 
 DirectLighting::DirectLighting(const Scene &scene)
@@ -65,8 +54,10 @@ DirectLighting::DirectLighting(const Scene &scene)
       words_((scene.vertexCount() + kWord - 1) / kWord) {}
 
 // Traces the shadow rays of 64 vertices to one light, 16 at a time, and
-// returns the bits of the vertices that face the light and see it.
-uint64_t DirectLighting::traceWord(size_t word, const Light &light, bool weighted_only) const {
+// returns the bits of the vertices that face the light and see it, with the
+// geometric kernel of each such pair in kernel[bit].
+uint64_t DirectLighting::traceWord(size_t word, const Light &light, bool weighted_only,
+                                   double kernel[kWord]) const {
     const auto &x = scene_.positions();
     const auto &n = scene_.normals();
     const auto &w = scene_.weight();
@@ -83,11 +74,12 @@ uint64_t DirectLighting::traceWord(size_t word, const Light &light, bool weighte
             valid[lane] = 0;
             const size_t v = first + lane;
             if (v >= count || (weighted_only && w[v] == 0.0f)) continue;
+            const size_t bit = packet * kPacket + lane;
+            kernel[bit] = makePair(x[v], n[v], light.position, epsilon2_).kernel;
+            if (kernel[bit] == 0.0) continue;  // facing away
             const glm::dvec3 origin = glm::dvec3(x[v]) + offset * glm::dvec3(n[v]);
             const glm::dvec3 to_light = light.position - origin;
             const double length = glm::length(to_light);
-            if (glm::dot(glm::dvec3(n[v]), light.position - glm::dvec3(x[v])) <= 0.0) continue;
-            const size_t bit = packet * kPacket + lane;
             if (length <= 2.0 * offset) {  // touching: nothing fits in between
                 bits |= uint64_t(1) << bit;
                 continue;
@@ -120,29 +112,30 @@ uint64_t DirectLighting::traceWord(size_t word, const Light &light, bool weighte
     return bits;
 }
 
+// Light by light, so that consecutive packets share their end point and their
+// region of the BVH; each vertex sums its lights in the same order every time.
 void DirectLighting::radiance(const LightSet &lights, bool weighted_only,
                               std::vector<glm::dvec3> &out) {
-    const size_t count = scene_.vertexCount();
-    out.assign(count, glm::dvec3(0.0));
+    out.assign(scene_.vertexCount(), glm::dvec3(0.0));
     visible_.assign(lights.size() * words_, 0);
-    const auto &x = scene_.positions();
-    const auto &n = scene_.normals();
     const auto &rho = scene_.albedo();
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, words_, kGrainWords), [&](const auto &range) {
-        for (size_t word = range.begin(); word != range.end(); ++word)
-            for (size_t l = 0; l < lights.size(); ++l) {
-                const Light &light = lights[l];
-                uint64_t bits = traceWord(word, light, weighted_only);
+    for (size_t l = 0; l < lights.size(); ++l) {
+        const Light &light = lights[l];
+        const glm::dvec3 emitted = light.color * (light.power * kDirectFactor);
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, words_, kGrainWords), [&](const auto &range) {
+            double kernel[kWord];
+            for (size_t word = range.begin(); word != range.end(); ++word) {
+                uint64_t bits = traceWord(word, light, weighted_only, kernel);
                 visible_[l * words_ + word] = bits;
-                const glm::dvec3 emitted = light.color * (light.power * kDirectFactor);
                 while (bits) {
-                    const size_t v = word * kWord + size_t(__builtin_ctzll(bits));
+                    const size_t bit = size_t(__builtin_ctzll(bits));
                     bits &= bits - 1;
-                    const double kernel = makePair(x[v], n[v], light.position, epsilon2_).kernel;
-                    out[v] += glm::dvec3(rho[v]) * emitted * kernel;
+                    const size_t v = word * kWord + bit;
+                    out[v] += glm::dvec3(rho[v]) * emitted * kernel[bit];
                 }
             }
-    });
+        });
+    }
 }
 
 void DirectLighting::gradient(const LightSet &lights, const std::vector<glm::dvec3> &dphi_dL,
@@ -150,34 +143,36 @@ void DirectLighting::gradient(const LightSet &lights, const std::vector<glm::dve
     const auto &x = scene_.positions();
     const auto &n = scene_.normals();
     const auto &rho = scene_.albedo();
-    // A deterministic reduction: the same split and join order for any
-    // number of threads, so the same inputs give the same bits.
-    const SumVector sums = tbb::parallel_deterministic_reduce(
-        tbb::blocked_range<size_t>(0, words_, kGrainWords), SumVector(lights.size()),
-        [&](const tbb::blocked_range<size_t> &range, SumVector partial) {
-            for (size_t word = range.begin(); word != range.end(); ++word)
-                for (size_t l = 0; l < lights.size(); ++l) {
+    out.assign(lights.size(), LightGradient{});
+    for (size_t l = 0; l < lights.size(); ++l) {
+        const Light &light = lights[l];
+        // A deterministic reduction: the same split and join order for any
+        // number of threads, so the same inputs give the same bits.
+        const LightSums sums = tbb::parallel_deterministic_reduce(
+            tbb::blocked_range<size_t>(0, words_, kGrainWords), LightSums{},
+            [&](const tbb::blocked_range<size_t> &range, LightSums partial) {
+                for (size_t word = range.begin(); word != range.end(); ++word) {
                     uint64_t bits = visible_[l * words_ + word];
                     while (bits) {
                         const size_t v = word * kWord + size_t(__builtin_ctzll(bits));
                         bits &= bits - 1;
                         const glm::dvec3 h = dphi_dL[v] * glm::dvec3(rho[v]) * kDirectFactor;
                         if (h == glm::dvec3(0.0)) continue;
-                        const Pair pair = makePair(x[v], n[v], lights[l].position, epsilon2_);
-                        partial[l].channel += h * pair.kernel;
-                        partial[l].position +=
-                            glm::dot(h, lights[l].color) * kernelGradient(pair, n[v]);
+                        const Pair pair = makePair(x[v], n[v], light.position, epsilon2_);
+                        partial.channel += h * pair.kernel;
+                        partial.position += glm::dot(h, light.color) * kernelGradient(pair, n[v]);
                     }
                 }
-            return partial;
-        },
-        addSums);
-    out.assign(lights.size(), LightGradient{});
-    for (size_t l = 0; l < lights.size(); ++l) {
-        const Light &light = lights[l];
-        out[l].power = glm::dot(light.color, sums[l].channel);
-        out[l].color = light.power * sums[l].channel;
-        out[l].position = light.power * sums[l].position;
+                return partial;
+            },
+            [](LightSums a, const LightSums &b) {
+                a.channel += b.channel;
+                a.position += b.position;
+                return a;
+            });
+        out[l].power = glm::dot(light.color, sums.channel);
+        out[l].color = light.power * sums.channel;
+        out[l].position = light.power * sums.position;
     }
 }
 

@@ -47,11 +47,12 @@ public:
     uint64_t shadowRaysTraced() const { return rays_traced_.load(); }
 
 private:
-    uint64_t traceWord(size_t word, const Light &light, bool weighted_only) const;
+    static constexpr size_t kWord = 64;  // vertices per visibility word
+    uint64_t traceWord(size_t word, const Light &light, bool weighted_only, double kernel[kWord]) const;
 
     const Scene &scene_;
     double epsilon2_;  // regularises 1/r^2 for a light touching a surface
-    size_t words_;     // 64 vertices per visibility word
+    size_t words_;
     std::vector<uint64_t> visible_;  // light-major bit matrix
     mutable std::atomic<uint64_t> rays_traced_{0};
 };
