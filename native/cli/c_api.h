@@ -47,12 +47,21 @@ inline SceneHandle loadScene(const Library &library, const std::string &path) {
     return SceneHandle(scene);
 }
 
-inline std::vector<lo_light> fileLights(const Library &library, const lo_scene *scene) {
+// Calls a getter of the ABI's (capacity, out, count) kind twice: once for
+// the count, once for the items. get(capacity, items, &count) -> lo_status.
+template <typename Item, typename Getter>
+std::vector<Item> fetchAll(const Library &library, Getter get) {
     size_t count = 0;
-    library.check(lo_scene_file_lights(scene, 0, nullptr, &count));
-    std::vector<lo_light> lights(count);
-    library.check(lo_scene_file_lights(scene, lights.size(), lights.data(), &count));
-    return lights;
+    library.check(get(0, nullptr, &count));
+    std::vector<Item> items(count);
+    library.check(get(items.size(), items.data(), &count));
+    return items;
+}
+
+inline std::vector<lo_light> fileLights(const Library &library, const lo_scene *scene) {
+    return fetchAll<lo_light>(library, [scene](size_t capacity, lo_light *out, size_t *count) {
+        return lo_scene_file_lights(scene, capacity, out, count);
+    });
 }
 
 }  // namespace lightopt::cli

@@ -78,10 +78,9 @@ private:
         std::vector<lo_light> lights;
         if (!grid_text_.empty()) {
             const Grid grid = parseGrid(grid_text_);
-            size_t count = 0;
-            library.check(lo_scene_grid_lights(scene, options, grid.nx, grid.ny, grid_power_, 0, nullptr, &count));
-            lights.resize(count);
-            library.check(lo_scene_grid_lights(scene, options, grid.nx, grid.ny, grid_power_, count, lights.data(), &count));
+            lights = fetchAll<lo_light>(library, [&](size_t capacity, lo_light *out, size_t *count) {
+                return lo_scene_grid_lights(scene, options, grid.nx, grid.ny, grid_power_, capacity, out, count);
+            });
         } else if (!dark_) {
             lights = fileLights(library, scene);
         }
@@ -90,11 +89,9 @@ private:
     }
 
     static std::vector<lo_light> resultLights(const Library &library, const lo_run *run) {
-        size_t count = 0;
-        library.check(lo_run_lights(run, 0, nullptr, &count));
-        std::vector<lo_light> lights(count);
-        library.check(lo_run_lights(run, lights.size(), lights.data(), &count));
-        return lights;
+        return fetchAll<lo_light>(library, [run](size_t capacity, lo_light *out, size_t *count) {
+            return lo_run_lights(run, capacity, out, count);
+        });
     }
 
     void printSummary(const lo_run_summary &s, const std::vector<lo_light> &lights) const {
