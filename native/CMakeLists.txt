@@ -17,6 +17,9 @@ add_library(lightopt_core STATIC
   src/effects.cpp
   src/objective.cpp
   src/radiance/direct.cpp
+  src/radiance/convex_interior.cpp
+  src/radiance/transport.cpp
+  src/radiance/indirect.cpp
   src/io/atomic_file.cpp
   src/io/gltf_reader.cpp
   src/io/gltf_writer.cpp
@@ -51,3 +54,11 @@ set_target_properties(lightopt_cli PROPERTIES OUTPUT_NAME lightopt)
 target_link_libraries(lightopt_cli PRIVATE lightopt CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(lightopt_cli PRIVATE -Wall -Wextra)
 
+
+# Benchmarks: programs that print their figures and write them to docs/RESULTS.md.
+if(LIGHTOPT_BUILD_BENCHMARKS)
+  add_executable(bench_indirect bench/bench_indirect.cpp ${PROJECT_SOURCE_DIR}/tests/native/mesh_builder.cpp)
+  target_include_directories(bench_indirect PRIVATE ${PROJECT_SOURCE_DIR}/tests/native)
+  target_link_libraries(bench_indirect PRIVATE lightopt_core)
+  target_compile_options(bench_indirect PRIVATE -Wall -Wextra)
+endif()

@@ -1,7 +1,10 @@
 #include "effects.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
+
+#include "radiance/indirect.h"
 
 namespace lightopt {
 
@@ -45,12 +48,171 @@ EffectDecision decideColor(const Scene &scene, Toggle toggle) {
     return {chroma > kGreyChroma, reason.str()};
 }
 
+std::string percent(double fraction) {
+    if (!std::isfinite(fraction)) return "an unbounded share";
+    std::ostringstream text;
+    text.precision(3);
+    text << 100.0 * fraction << "%";
+    return text.str();
+}
+
+bool everyAlbedoBlack(const Scene &scene) {
+    return std::all_of(scene.albedo().begin(), scene.albedo().end(),
+                       [](const glm::vec3 &rho) { return rho == glm::vec3(0.0f); });
+}
+
+// The largest target radiance (any channel) of a vertex the objective weighs.
+double largestTarget(const Scene &scene) {
+    double largest = 0.0;
+    for (size_t v = 0; v < scene.vertexCount(); ++v)
+        if (scene.weight()[v] > 0.0f && scene.area()[v] > 0.0)
+            largest = std::max({largest, double(scene.target()[v].x), double(scene.target()[v].y),
+                                double(scene.target()[v].z)});
+    return largest;
+}
+
+std::string indirectReason(const EffectsPlan &plan, const Settings &settings) {
+    std::ostringstream reason;
+    const std::string tail = percent(plan.bounce_tail);
+    if (settings.indirect == Toggle::On) {
+        reason << "forced on: " << plan.bounces << " bounces; the ones past them add at most " << tail
+               << " of the brightest direct radiance";
+    } else if (plan.bounces == 0 && plan.bounce_norms[1] == 0.0) {
+        reason << "no sample ray of any vertex reaches the lit side of a surface: nothing is "
+                  "reflected onto the scene";
+    } else if (plan.bounces == 0) {
+        reason << "all reflected light together adds at most " << tail
+               << " of the brightest direct radiance, within the tolerance of "
+               << percent(plan.tolerance);
+    } else if (plan.bounce_tail <= plan.tolerance) {
+        reason << plan.bounces << " bounces: the ones past them add at most " << tail
+               << " of the brightest direct radiance (tolerance " << percent(plan.tolerance) << ")";
+    } else {
+        reason << plan.bounces << " bounces, the most indirect.bounces allows: the ones past them "
+               << "may add up to " << tail << " of the brightest direct radiance (tolerance "
+               << percent(plan.tolerance) << ")";
+    }
+    return reason.str();
+}
+
+void decideIndirect(const Scene &scene, const Settings &settings, const Transport *transport,
+                    EffectsPlan &plan) {
+    plan.samples = settings.indirect_samples;
+    plan.bounce_samples = std::min(settings.indirect_samples, settings.indirect_bounce_samples);
+    if (settings.indirect == Toggle::Off) {
+        plan.indirect = {false, "forced off"};
+        return;
+    }
+    if (settings.indirect_bounces == 0) {
+        plan.indirect = {false, "indirect.bounces is 0: direct light only"};
+        return;
+    }
+    if (everyAlbedoBlack(scene)) {
+        plan.indirect = {false, "every albedo is black: surfaces reflect nothing"};
+        return;
+    }
+    std::unique_ptr<Transport> own;
+    if (!transport)
+        transport = (own = std::make_unique<Transport>(scene, settings.indirect_samples,
+                                                        settings.indirect_bounce_samples))
+                        .get();
+    // Forced on: a tolerance no bound meets, so exactly indirect.bounces.
+    const double tolerance = settings.indirect == Toggle::On ? -1.0 : plan.tolerance;
+    const BounceBounds bounds = boundBounces(scene, *transport, settings.indirect_bounces, tolerance);
+    plan.bounces = bounds.bounces();
+    plan.bounce_tail = bounds.tail();
+    plan.bounce_gain = bounds.gain();
+    for (int b = 0; b < int(bounds.gather.size()); ++b) plan.bounce_norms.push_back(bounds.norm(b));
+    plan.indirect = {plan.bounces > 0, indirectReason(plan, settings)};
+}
+
+// gain: how much an error of the direct light can grow through the bounces.
+void decideShadows(const Scene &scene, const Settings &settings, double gain, EffectsPlan &plan) {
+    if (settings.shadows != Toggle::Auto) {
+        plan.shadows = {settings.shadows == Toggle::On,
+                        settings.shadows == Toggle::On ? "forced on: every shadow ray is traced"
+                                                       : "forced off: nothing casts a shadow"};
+        return;
+    }
+    std::ostringstream reason;
+    reason.precision(3);
+    std::string not_convex;
+    if (auto region = ConvexInterior::find(scene, &not_convex)) {
+        reason << "the scene bounds a convex region from inside (" << region->planeCount()
+               << " planes): a light inside it casts no shadow, rays are traced only for lights "
+                  "outside it";
+        plan.clear_region = std::make_shared<const ConvexInterior>(std::move(*region));
+    } else {
+        reason << "shadows can fall (" << not_convex << ")";
+    }
+    plan.negligible_radiance = plan.tolerance * largestTarget(scene) / gain;
+    if (plan.negligible_radiance > 0.0)
+        reason << "; pairs whose unshadowed radiance is below " << plan.negligible_radiance
+               << " W/(m^2 sr), shared among the lights (tolerance x largest target / " << gain
+               << ", the gain of the bounces), are not traced";
+    else
+        reason << "; the target is black, so no pair is negligible";
+    plan.shadows = {!plan.clear_region, reason.str()};
+}
+
 }  // namespace
 
-EffectsPlan planEffects(const Scene &scene, const Settings &settings) {
+bool mayNeedTransport(const Scene &scene, const Settings &settings) {
+    return settings.indirect != Toggle::Off && settings.indirect_bounces > 0 &&
+           !everyAlbedoBlack(scene);
+}
+
+std::shared_ptr<const Transport> transportFor(const Scene &scene, const Settings &settings,
+                                              std::shared_ptr<const Transport> cached) {
+    if (!mayNeedTransport(scene, settings)) return nullptr;
+    if (cached && cached->gather().samples() == settings.indirect_samples &&
+        cached->bounce().samples() == std::min(settings.indirect_samples, settings.indirect_bounce_samples))
+        return cached;
+    return std::make_shared<const Transport>(scene, settings.indirect_samples,
+                                             settings.indirect_bounce_samples);
+}
+
+EffectsPlan planEffects(const Scene &scene, const Settings &settings, const Transport *transport) {
     EffectsPlan plan;
+    plan.tolerance = settings.effects_tolerance;
     plan.color = decideColor(scene, settings.color);
+    decideIndirect(scene, settings, transport, plan);
+    decideShadows(scene, settings, plan.indirect.on ? plan.bounce_gain : 1.0, plan);
     return plan;
+}
+
+std::vector<std::string> planLines(const EffectsPlan &plan) {
+    auto line = [](const char *name, const EffectDecision &d, const std::string &detail = "") {
+        return std::string(name) + ": " + (d.on ? "on" : "off") + detail + " - " + d.reason;
+    };
+    const std::string bounces = plan.indirect.on ? ", " + std::to_string(plan.bounces) + " bounces, " +
+                                                       std::to_string(plan.samples) + " + " +
+                                                       std::to_string(plan.bounce_samples) +
+                                                       " samples per vertex"
+                                                 : "";
+    return {line("color", plan.color), line("shadows", plan.shadows),
+            line("indirect light", plan.indirect, bounces)};
+}
+
+nlohmann::json planJson(const EffectsPlan &plan) {
+    auto decision = [](const EffectDecision &d) { return nlohmann::json{{"on", d.on}, {"reason", d.reason}}; };
+    nlohmann::json json;
+    json["tolerance"] = plan.tolerance;
+    json["color"] = decision(plan.color);
+    json["shadows"] = decision(plan.shadows);
+    json["shadows"]["clear_region_planes"] = plan.clear_region ? plan.clear_region->planeCount() : 0;
+    json["shadows"]["negligible_radiance"] = plan.negligible_radiance;
+    json["indirect"] = decision(plan.indirect);
+    json["indirect"]["bounces"] = plan.bounces;
+    json["indirect"]["samples"] = plan.samples;
+    json["indirect"]["bounce_samples"] = plan.bounce_samples;
+    // JSON has no infinity: an unbounded tail is null.
+    json["indirect"]["bounce_gain"] = plan.bounce_gain;
+    json["indirect"]["bounce_tail"] = std::isfinite(plan.bounce_tail) ? nlohmann::json(plan.bounce_tail)
+                                                                       : nlohmann::json(nullptr);
+    json["indirect"]["bounce_norms"] = plan.bounce_norms;
+    json["lines"] = planLines(plan);
+    return json;
 }
 
 }  // namespace lightopt

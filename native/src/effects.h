@@ -2,10 +2,25 @@
 // from the scene and its target, which effects it must simulate, states each
 // decision with its reason, and follows it. Every effect can be forced on or
 // off by the user (Toggle::On / Toggle::Off).
+//
+// What "effects.tolerance" (tau) guarantees, per vertex and channel:
+//  - indirect light: the bounces not simulated add at most tau times the
+//    brightest direct radiance of the scene, for any lights (radiance/indirect.h,
+//    BounceBounds);
+//  - shadows: the shadow rays not traced for being negligible change the
+//    total radiance by at most tau times the largest target radiance. Those
+//    not traced because nothing can block them (radiance/convex_interior.h)
+//    change nothing.
 #pragma once
 
+#include <memory>
 #include <string>
+#include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include "radiance/convex_interior.h"
+#include "radiance/transport.h"
 #include "scene.h"
 #include "settings.h"
 
@@ -17,12 +32,53 @@ struct EffectDecision {
 };
 
 struct EffectsPlan {
+    double tolerance = 0.0;
+
     // Colour: optimised only where the target has colour. White lights can
     // match a grey target (relative to the albedo) exactly, so colour would
     // add three parameters per light and buy nothing.
     EffectDecision color;
+
+    // Shadows of the direct light. Off when no light inside clear_region can
+    // be shadowed; rays are then traced only for lights outside it.
+    EffectDecision shadows;
+    std::shared_ptr<const ConvexInterior> clear_region;  // null: none
+    // ShadowRays::negligible (radiance/direct.h): a vertex's budget for
+    // untraced pairs, in W/(m^2 sr); 0 traces every pair that can be shadowed.
+    double negligible_radiance = 0.0;
+
+    // Indirect light: bounces of the transport operator with samples
+    // directions per vertex in the last gather and bounce_samples in the
+    // bounces before it; bounce_tail bounds what the bounces past them
+    // could add (a fraction of the brightest direct radiance), bounce_gain how
+    // much an error of the direct light can grow through them, bounce_norms
+    // the m_b of radiance/indirect.h (m_0 .. m_{bounces+1}).
+    EffectDecision indirect;
+    int bounces = 0;
+    int samples = 0;
+    int bounce_samples = 0;
+    double bounce_tail = 0.0;
+    double bounce_gain = 1.0;
+    std::vector<double> bounce_norms;
 };
 
-EffectsPlan planEffects(const Scene &scene, const Settings &settings);
+// Whether the plan can ask for indirect light, so that a transport operator
+// must be built: not forced off, some bounce allowed, some albedo not black.
+bool mayNeedTransport(const Scene &scene, const Settings &settings);
+
+// The operator the plan and the objective use: the cached one when it was
+// built with the same samples, a new one when the plan may need it, else null.
+std::shared_ptr<const Transport> transportFor(const Scene &scene, const Settings &settings,
+                                              std::shared_ptr<const Transport> cached = nullptr);
+
+// transport: from transportFor; when it is null and mayNeedTransport, one is
+// built for the plan and dropped.
+EffectsPlan planEffects(const Scene &scene, const Settings &settings,
+                        const Transport *transport = nullptr);
+
+// The plan for people (one line per effect) and for programs; the JSON holds
+// the lines too, so every client shows the same text.
+std::vector<std::string> planLines(const EffectsPlan &plan);
+nlohmann::json planJson(const EffectsPlan &plan);
 
 }  // namespace lightopt

@@ -28,18 +28,31 @@ double weightedSquaredError(const Scene &scene, const std::vector<glm::dvec3> &r
 
 }  // namespace
 
-Objective::Objective(const Scene &scene, const Settings &settings)
+Objective::Objective(const Scene &scene, const Settings &settings,
+                     std::shared_ptr<const Transport> transport)
     : scene_(scene), settings_(settings), direct_(scene) {
+    transport = transportFor(scene_, settings_, std::move(transport));
+    plan_ = planEffects(scene_, settings_, transport.get());
+    // Shadows off with a clear region: still traced for lights outside it.
+    direct_.setShadowRays({plan_.shadows.on || plan_.clear_region != nullptr, plan_.clear_region,
+                           plan_.negligible_radiance});
+    if (plan_.indirect.on) indirect_.emplace(scene_, std::move(transport), plan_.bounces);
     phi0_ = weightedSquaredError(scene_, std::vector<glm::dvec3>(scene_.vertexCount()), nullptr);
 }
 
 Evaluation Objective::evaluate(const LightSet &lights, bool with_gradient, bool all_vertices) {
     Evaluation result;
     result.phi0 = phi0_;
-    direct_.radiance(lights, !all_vertices, result.radiance);
+    // Indirect light needs the direct light of every vertex: unweighted walls
+    // light the weighted ones.
+    direct_.radiance(lights, !all_vertices && !indirect_, result.radiance);
+    if (indirect_) indirect_->addBounces(result.radiance);
     std::vector<glm::dvec3> dphi_dL;
     result.phi = weightedSquaredError(scene_, result.radiance, with_gradient ? &dphi_dL : nullptr);
-    if (with_gradient) direct_.gradient(lights, dphi_dL, result.gradient);
+    if (with_gradient) {
+        if (indirect_) indirect_->pullBack(dphi_dL);  // now dphi/dL_direct
+        direct_.gradient(lights, dphi_dL, result.gradient);
+    }
     result.penalty =
         softConstraintPenalty(lights, settings_, with_gradient ? &result.gradient : nullptr);
     return result;

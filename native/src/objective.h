@@ -4,16 +4,23 @@
 //
 // A_v the vertex area, plus the soft-constraint penalty. phi_0 is phi with no
 // light at all, the thesis's "100% = dark scene"; the normalised objective is
-// phi / phi_0. Gradients are exact for the model (see radiance/direct.h for
-// what visibility means for them); all sums are accumulated in double.
+// phi / phi_0. L is the total radiance: direct light plus the bounces of
+// indirect light that the effects plan asks for (effects.h). Gradients are
+// exact for the model (see radiance/direct.h for what visibility means for
+// them, radiance/indirect.h for the adjoint of the bounces); all sums are
+// accumulated in double.
 #pragma once
 
+#include <memory>
+#include <optional>
 #include <vector>
 
 #include <glm/vec3.hpp>
 
+#include "effects.h"
 #include "light.h"
 #include "radiance/direct.h"
+#include "radiance/indirect.h"
 #include "scene.h"
 #include "settings.h"
 
@@ -34,21 +41,30 @@ struct Evaluation {
 
 class Objective {
 public:
-    Objective(const Scene &scene, const Settings &settings);
+    // Plans the effects and follows the plan. transport: a transport operator
+    // already built for this scene (see transportFor); without one, it is
+    // built here when the plan may need indirect light.
+    Objective(const Scene &scene, const Settings &settings,
+              std::shared_ptr<const Transport> transport = nullptr);
 
     // all_vertices: radiance for every vertex, not only those the objective
-    // weighs (which is all it needs).
+    // weighs (which is all it needs when there is no indirect light).
     Evaluation evaluate(const LightSet &lights, bool with_gradient, bool all_vertices = false);
 
     double darkObjective() const { return phi0_; }
     const Scene &scene() const { return scene_; }
     const Settings &settings() const { return settings_; }
+    const EffectsPlan &plan() const { return plan_; }
     const DirectLighting &direct() const { return direct_; }
+    // Null when the plan simulates no indirect light.
+    const IndirectLighting *indirect() const { return indirect_ ? &*indirect_ : nullptr; }
 
 private:
     const Scene &scene_;
     Settings settings_;
+    EffectsPlan plan_;
     DirectLighting direct_;
+    std::optional<IndirectLighting> indirect_;
     double phi0_ = 0.0;
 };
 

@@ -139,6 +139,23 @@ const std::vector<Option> &registry() {
         number("max_lights", &Settings::max_lights, 1, big, "most lights a run may hold"),
         choice("color", &Settings::color, {"auto", "on", "off"},
                "optimise the lights' colour in phase 2; auto: only when the target has colour"),
+        choice("shadows", &Settings::shadows, {"auto", "on", "off"},
+               "shadows of the direct light; auto: no shadow ray where nothing can block it "
+               "or where it changes less than effects.tolerance"),
+        choice("indirect", &Settings::indirect, {"auto", "on", "off"},
+               "light reflected between surfaces; auto: as many bounces as effects.tolerance asks "
+               "for, up to indirect.bounces; on: exactly indirect.bounces"),
+        number("indirect.bounces", &Settings::indirect_bounces, 0, 10000,
+               "most bounces of indirect light; 0 for direct light only"),
+        number("indirect.samples", &Settings::indirect_samples, 1, 1 << 16,
+               "directions per vertex of the last bounce into each vertex (traced once per scene)"),
+        number("indirect.bounce_samples", &Settings::indirect_bounce_samples, 1, 1 << 16,
+               "directions per vertex of the bounces before the last (smooth light needs few); "
+               "at or above indirect.samples, the same directions serve both"),
+        number("effects.tolerance", &Settings::effects_tolerance, 0.0, 1.0,
+               "what a skipped effect may change: the bounces not simulated carry at most this "
+               "fraction of the brightest direct radiance, the shadow rays not traced change "
+               "a vertex by at most this fraction of the largest target radiance"),
         flag("merge.enabled", &Settings::merge, "merge dim lights into bright ones"),
         number("merge.threshold", &Settings::merge_threshold, 0.0, inf,
                "lights below this power (W) are dim"),

@@ -52,6 +52,14 @@ struct Settings {
     int max_lights = 256;
     Toggle color = Toggle::Auto;  // optimise colour in phase 2 (effects.h)
 
+    // Effects the objective simulates (effects.h), and the accuracy asked for.
+    Toggle shadows = Toggle::Auto;
+    Toggle indirect = Toggle::Auto;
+    int indirect_bounces = 64;   // the most; exactly this many when forced on
+    int indirect_samples = 128;       // directions per vertex of the last gather
+    int indirect_bounce_samples = 16;  // of the bounces before it (radiance/indirect.h)
+    double effects_tolerance = 1e-3;
+
     // Clean-up (thesis 3.4)
     bool merge = true;
     double merge_threshold = 10.0;  // W: lights below it are dim

@@ -26,8 +26,11 @@ size_t vertexAt(const test::Mesh &mesh, glm::vec3 p) {
     return 0;
 }
 
+// Direct light alone: the model of these tests (indirect light has its own).
 std::vector<glm::dvec3> radianceOf(const Scene &scene, const LightSet &lights) {
-    Objective objective(scene, Settings{});
+    Settings direct_only;
+    direct_only.indirect = Toggle::Off;
+    Objective objective(scene, direct_only);
     return objective.evaluate(lights, false, true).radiance;
 }
 

@@ -1,5 +1,6 @@
 #include "radiance/direct.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -65,11 +66,16 @@ DirectLighting::DirectLighting(const Scene &scene)
       words_((scene.vertexCount() + kWord - 1) / kWord) {}
 
 // Traces the shadow rays of 64 vertices to one light, 16 at a time, and
-// returns the bits of the vertices that face the light and see it.
-uint64_t DirectLighting::traceWord(size_t word, const Light &light, bool weighted_only) const {
+// returns the bits of the vertices that face the light and see it. Pairs
+// that cannot be shadowed, or whose unshadowed radiance stays below
+// negligible in every channel, count as visible without a ray.
+uint64_t DirectLighting::traceWord(size_t word, const Light &light, bool weighted_only,
+                                   bool can_be_shadowed, double negligible) const {
     const auto &x = scene_.positions();
     const auto &n = scene_.normals();
     const auto &w = scene_.weight();
+    const auto &rho = scene_.albedo();
+    const glm::dvec3 emitted = light.color * (light.power * kDirectFactor);
     const size_t count = scene_.vertexCount();
     const double offset = scene_.rayOffset();
     uint64_t bits = 0;
@@ -88,9 +94,18 @@ uint64_t DirectLighting::traceWord(size_t word, const Light &light, bool weighte
             const double length = glm::length(to_light);
             if (glm::dot(glm::dvec3(n[v]), light.position - glm::dvec3(x[v])) <= 0.0) continue;
             const size_t bit = packet * kPacket + lane;
-            if (length <= 2.0 * offset) {  // touching: nothing fits in between
+            // Touching (nothing fits in between) or in the clear: no ray.
+            if (length <= 2.0 * offset || !can_be_shadowed) {
                 bits |= uint64_t(1) << bit;
                 continue;
+            }
+            if (negligible > 0.0) {
+                const glm::dvec3 unshadowed = glm::dvec3(rho[v]) * emitted *
+                                              makePair(x[v], n[v], light.position, epsilon2_).kernel;
+                if (std::max({unshadowed.x, unshadowed.y, unshadowed.z}) < negligible) {
+                    bits |= uint64_t(1) << bit;
+                    continue;
+                }
             }
             rays.org_x[lane] = float(origin.x);
             rays.org_y[lane] = float(origin.y);
@@ -98,7 +113,11 @@ uint64_t DirectLighting::traceWord(size_t word, const Light &light, bool weighte
             rays.dir_x[lane] = float(to_light.x);
             rays.dir_y[lane] = float(to_light.y);
             rays.dir_z[lane] = float(to_light.z);
-            rays.tnear[lane] = 0.0f;
+            // Skip the first ray offset as well: at a concave edge of a mesh
+            // whose faces do not share vertices (a room's floor and wall),
+            // the offset origin still lies on the adjacent wall, which would
+            // otherwise block every ray at t = 0 and darken the edge.
+            rays.tnear[lane] = float(offset / length);
             rays.tfar[lane] = float(1.0 - offset / length);
             rays.time[lane] = 0.0f;
             rays.mask[lane] = 0xFFFFFFFFu;
@@ -128,11 +147,16 @@ void DirectLighting::radiance(const LightSet &lights, bool weighted_only,
     const auto &x = scene_.positions();
     const auto &n = scene_.normals();
     const auto &rho = scene_.albedo();
+    std::vector<char> can_be_shadowed(lights.size());
+    for (size_t l = 0; l < lights.size(); ++l)
+        can_be_shadowed[l] = shadow_rays_.trace &&
+                             !(shadow_rays_.clear && shadow_rays_.clear->holds(lights[l].position));
+    const double negligible = lights.empty() ? 0.0 : shadow_rays_.negligible / double(lights.size());
     tbb::parallel_for(tbb::blocked_range<size_t>(0, words_, kGrainWords), [&](const auto &range) {
         for (size_t word = range.begin(); word != range.end(); ++word)
             for (size_t l = 0; l < lights.size(); ++l) {
                 const Light &light = lights[l];
-                uint64_t bits = traceWord(word, light, weighted_only);
+                uint64_t bits = traceWord(word, light, weighted_only, can_be_shadowed[l], negligible);
                 visible_[l * words_ + word] = bits;
                 const glm::dvec3 emitted = light.color * (light.power * kDirectFactor);
                 while (bits) {

@@ -16,11 +16,13 @@
 
 #include <atomic>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include <glm/vec3.hpp>
 
 #include "light.h"
+#include "radiance/convex_interior.h"
 #include "scene.h"
 
 namespace lightopt {
@@ -29,9 +31,23 @@ namespace lightopt {
 // point light's intensity.
 inline constexpr double kDirectFactor = 1.0 / (4.0 * 3.14159265358979323846 * 3.14159265358979323846);
 
+// Which shadow rays may stay untraced (the effects plan decides, effects.h).
+// An untraced pair counts as visible.
+struct ShadowRays {
+    bool trace = true;                         // false: nothing casts a shadow
+    std::shared_ptr<const ConvexInterior> clear;  // lights inside it cast no shadow
+    // A vertex's radiance may be off by at most this in each channel: a pair
+    // whose unshadowed radiance is below it divided by the number of lights
+    // is not traced (visibility can only lower a pair's radiance, so its
+    // unshadowed value bounds what its shadow ray could change).
+    double negligible = 0.0;
+};
+
 class DirectLighting {
 public:
     explicit DirectLighting(const Scene &scene);
+
+    void setShadowRays(const ShadowRays &rays) { shadow_rays_ = rays; }
 
     // The direct radiance of every vertex, or only of those with a non-zero
     // weight when weighted_only is set (all the objective needs without
@@ -47,9 +63,11 @@ public:
     uint64_t shadowRaysTraced() const { return rays_traced_.load(); }
 
 private:
-    uint64_t traceWord(size_t word, const Light &light, bool weighted_only) const;
+    uint64_t traceWord(size_t word, const Light &light, bool weighted_only, bool can_be_shadowed,
+                       double negligible) const;
 
     const Scene &scene_;
+    ShadowRays shadow_rays_;
     double epsilon2_;  // regularises 1/r^2 for a light touching a surface
     size_t words_;     // 64 vertices per visibility word
     std::vector<uint64_t> visible_;  // light-major bit matrix

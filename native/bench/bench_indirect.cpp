@@ -1,0 +1,313 @@
+// bench_indirect: what indirect light and the effects plan cost, on synthetic
+// rooms of about 100k vertices (walls subdivided, furniture boxes inside).
+//
+//   bench_indirect [--results docs/RESULTS.md] [--quick]
+//
+// Prints every figure and writes them as the "Indirect light" section of the
+// results file (replacing the section of an earlier run). Figures:
+//  1. the transport operator: build time, rays per second, entries and
+//     memory per vertex; one bounce forward and adjoint; a whole evaluation;
+//  2. the sampling error of the default samples per vertex against a
+//     reference with many more, on a smaller room;
+//  3. the time each effects-plan decision saves: the effect forced on
+//     against the plan.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <tbb/info.h>
+
+#include "io/atomic_file.h"
+#include "mesh_builder.h"
+#include "objective.h"
+
+namespace lightopt {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double secondsOf(const std::function<void()> &work) {
+    const auto start = Clock::now();
+    work();
+    return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// The median of a few runs: steadier than one on a shared machine.
+double medianSeconds(int runs, const std::function<void()> &work) {
+    std::vector<double> times;
+    for (int i = 0; i < runs; ++i) times.push_back(secondsOf(work));
+    std::sort(times.begin(), times.end());
+    return times[times.size() / 2];
+}
+
+// Resident memory of this process, from /proc (kB).
+long residentKilobytes(const char *field) {
+    std::ifstream status("/proc/self/status");
+    std::string line;
+    while (std::getline(status, line))
+        if (line.rfind(field, 0) == 0) return std::stol(line.substr(std::strlen(field)));
+    return -1;
+}
+
+// A 6 x 3 x 4 m room (y up) with walls of albedo 0.7 and `boxes` pieces of
+// furniture of albedo (0.6, 0.45, 0.3); a desk-sized patch of the floor and
+// the top of every box carry the target.
+test::Mesh furnishedRoom(int wall_subdivisions, int boxes, int box_subdivisions) {
+    test::Mesh mesh;
+    mesh.addBox({0, 0, 0}, {6, 3, 4}, wall_subdivisions, true, glm::vec3(0.7f));
+    for (int i = 0; i < boxes; ++i) {
+        const float x = 0.4f + 1.3f * float(i % 4), z = 0.5f + 1.2f * float(i / 4);
+        const float h = 0.4f + 0.15f * float(i % 3);
+        mesh.addBox({x, 0.0f, z}, {x + 0.8f, h, z + 0.6f}, box_subdivisions, false,
+                    {0.6f, 0.45f, 0.3f});
+    }
+    mesh.paintTarget({1.5f, -0.01f, 1.0f}, {4.5f, 0.01f, 3.0f}, glm::vec3(0.15f));
+    mesh.paintTarget({0.0f, 0.39f, 0.0f}, {6.0f, 0.71f, 4.0f}, glm::vec3(0.25f));
+    return mesh;
+}
+
+LightSet ceilingLights() {
+    LightSet lights;
+    for (int i = 0; i < 8; ++i)
+        lights.push_back(Light{{0.75 + 1.5 * (i % 4), 2.6, 1.0 + 2.0 * (i / 4)}, 40.0, {1, 1, 1}});
+    return lights;
+}
+
+Settings with(std::initializer_list<std::pair<const char *, const char *>> options) {
+    Settings settings;
+    for (const auto &[name, value] : options) setOption(settings, name, value);
+    return settings;
+}
+
+struct Report {
+    std::ostringstream markdown;
+    template <typename... Parts>
+    void line(const Parts &...parts) {
+        std::ostringstream text;
+        (text << ... << parts);
+        std::printf("%s\n", text.str().c_str());
+        markdown << text.str() << "\n";
+    }
+};
+
+std::string fixed(double value, int digits) {
+    char text[64];
+    std::snprintf(text, sizeof text, "%.*f", digits, value);
+    return text;
+}
+
+void benchTransport(Report &report, const Scene &scene, int runs) {
+    const Settings settings;
+    const long rss_before = residentKilobytes("VmRSS:");
+    std::shared_ptr<const Transport> transport;
+    const double build = secondsOf([&] { transport = transportFor(scene, settings); });
+    const long rss_after = residentKilobytes("VmRSS:");
+    const double v = double(scene.vertexCount());
+    report.line("| transport build (", settings.indirect_samples, " + ", settings.indirect_bounce_samples,
+                " rays per vertex) | ",
+                fixed(build, 2), " s | ", fixed(1e6 * build / v, 2), " us per vertex | ",
+                fixed(double(transport->raysTraced()) / build / 1e6, 2), " Mrays/s |");
+    report.line("| memory of both estimates, each with its transpose | ",
+                fixed(double(transport->memoryBytes()) / 1048576.0, 1), " MiB | ",
+                fixed(double(transport->memoryBytes()) / v, 0), " bytes per vertex | RSS grew ",
+                fixed(double(rss_after - rss_before) / 1024.0, 1), " MiB |");
+    std::vector<glm::dvec3> x(scene.vertexCount(), glm::dvec3(1.0)), y;
+    for (const auto &[name, m] : {std::pair{"gather G", &transport->gather()},
+                                  std::pair{"bounce C", &transport->bounce()}}) {
+        report.line("| entries of ", name, " (", m->samples(), " samples) | ", m->nonZeros(), " | ",
+                    fixed(double(m->nonZeros()) / v, 1), " per vertex | |");
+        const double forward = medianSeconds(runs, [&] { m->apply(x, y); });
+        const double adjoint = medianSeconds(runs, [&] { m->applyTransposed(x, y); });
+        report.line("| one product with ", name, ", forward / adjoint | ", fixed(1e3 * forward, 2), " / ",
+                    fixed(1e3 * adjoint, 2), " ms | ", fixed(1e9 * forward / v, 1), " / ",
+                    fixed(1e9 * adjoint / v, 1), " ns per vertex | |");
+    }
+
+    Objective objective(scene, settings, transport);
+    const LightSet lights = ceilingLights();
+    const double evaluation = medianSeconds(runs, [&] { objective.evaluate(lights, true); });
+    Objective direct_only(scene, with({{"indirect", "off"}}));
+    const double direct = medianSeconds(runs, [&] { direct_only.evaluate(lights, true); });
+    report.line("| evaluation with gradient, 8 lights, plan (", objective.plan().bounces,
+                " bounces) | ", fixed(1e3 * evaluation, 1), " ms | ", fixed(1e6 * evaluation / v, 2),
+                " us per vertex | direct light only: ", fixed(1e3 * direct, 1), " ms |");
+}
+
+// Mean over the weighted vertices of |L - L_ref| / L_ref (RGB summed), and
+// the same for the indirect part alone.
+struct SamplingError {
+    double total = 0.0, indirect = 0.0;
+};
+
+SamplingError samplingError(const Scene &scene, const std::vector<glm::dvec3> &direct,
+                            const std::vector<glm::dvec3> &reference, const std::vector<glm::dvec3> &test) {
+    SamplingError error;
+    size_t count = 0;
+    for (size_t v = 0; v < scene.vertexCount(); ++v) {
+        if (scene.weight()[v] == 0.0f) continue;
+        auto sum = [](const glm::dvec3 &c) { return c.x + c.y + c.z; };
+        const double ref = sum(reference[v]), ref_indirect = ref - sum(direct[v]);
+        if (!(ref_indirect > 0.0)) continue;
+        error.total += std::abs(sum(test[v]) - ref) / ref;
+        error.indirect += std::abs(sum(test[v]) - ref) / ref_indirect;
+        ++count;
+    }
+    error.total /= double(count);
+    error.indirect /= double(count);
+    return error;
+}
+
+void benchSampling(Report &report, const Scene &scene, const std::vector<int> &samples, int reference) {
+    const LightSet lights = ceilingLights();
+    auto radiance = [&](const Settings &settings) {
+        Objective objective(scene, settings);
+        return objective.evaluate(lights, false, true).radiance;
+    };
+    const auto direct = radiance(with({{"indirect", "off"}}));
+    // The same bounces for every sample count, so only the sampling differs.
+    const std::string ref_text = std::to_string(reference);
+    const auto exact = radiance(with({{"indirect", "on"}, {"indirect.samples", ref_text.c_str()}}));
+    for (const int n : samples) {
+        const std::string text = std::to_string(n);
+        const auto test = radiance(with({{"indirect", "on"}, {"indirect.samples", text.c_str()}}));
+        const SamplingError e = samplingError(scene, direct, exact, test);
+        report.line("| ", n, " | ", fixed(100.0 * e.total, 2), "% | ", fixed(100.0 * e.indirect, 2), "% |");
+    }
+}
+
+struct Measured {
+    double setup = 0.0;       // s: planning and building what the plan needs
+    double evaluation = 0.0;  // s: one evaluation with gradient
+    double phi = 0.0;
+    double shadow_rays = 0.0;  // per evaluation
+    std::string plan;
+};
+
+Measured measure(const Scene &scene, const Settings &settings, int runs) {
+    const LightSet lights = ceilingLights();
+    Measured m;
+    std::unique_ptr<Objective> objective;
+    m.setup = secondsOf([&] { objective = std::make_unique<Objective>(scene, settings); });
+    const EffectsPlan &plan = objective->plan();
+    m.plan = plan.indirect.on ? std::to_string(plan.bounces) + " bounces" : "no bounce";
+    m.plan += plan.shadows.on ? ", shadows on" : ", shadows off";
+    Evaluation e;
+    m.evaluation = medianSeconds(runs, [&] { e = objective->evaluate(lights, true); });
+    m.phi = e.phi;
+    m.shadow_rays = double(objective->direct().shadowRaysTraced()) / runs;
+    return m;
+}
+
+// The effect forced on against the plan that leaves it off (or shorter).
+void benchDecision(Report &report, const char *what, const Scene &scene,
+                   std::initializer_list<std::pair<const char *, const char *>> forced, int runs) {
+    const Measured planned = measure(scene, Settings{}, runs);
+    const Measured on = measure(scene, with(forced), runs);
+    report.line("| ", what, " (", scene.vertexCount(), " vertices) | ", planned.plan, " | ",
+                fixed(1e3 * planned.evaluation, 1), " ms, ", fixed(planned.shadow_rays / 1e6, 2),
+                "M rays | ", on.plan, " | ", fixed(1e3 * on.evaluation, 1), " ms, ",
+                fixed(on.shadow_rays / 1e6, 2), "M rays | ", fixed(1e3 * (on.evaluation - planned.evaluation), 1),
+                " ms | ", fixed(on.setup - planned.setup, 2), " s | ",
+                std::abs(on.phi - planned.phi) / on.phi, " |");
+}
+
+std::string replaceSection(const std::string &old_text, const std::string &section) {
+    const std::string begin = "<!-- bench_indirect: begin -->", end = "<!-- bench_indirect: end -->";
+    const std::string block = begin + "\n" + section + end + "\n";
+    const size_t a = old_text.find(begin), b = old_text.find(end);
+    if (a == std::string::npos || b == std::string::npos) return old_text + (old_text.empty() ? "" : "\n") + block;
+    return old_text.substr(0, a) + block + old_text.substr(b + end.size() + 1);
+}
+
+int run(const std::string &results, bool quick) {
+    Report report;
+    const int runs = quick ? 1 : 5;
+    report.line("## Indirect light and the effects plan (bench_indirect)\n");
+    report.line("Machine: ", tbb::info::default_concurrency(), " threads. Defaults: indirect.samples ",
+                Settings{}.indirect_samples, ", indirect.bounces ", Settings{}.indirect_bounces,
+                " (most), effects.tolerance ", Settings{}.effects_tolerance, ".\n");
+
+    const test::Mesh room = quick ? furnishedRoom(40, 12, 8) : furnishedRoom(112, 12, 18);
+    const Scene scene = room.scene();
+    report.line("### Transport operator, furnished room: ", scene.vertexCount(), " vertices, ",
+                scene.triangleCount(), " triangles\n");
+    report.line("| what | time or size | per vertex | |");
+    report.line("|---|---|---|---|");
+    benchTransport(report, scene, runs);
+
+    const test::Mesh small = furnishedRoom(40, 12, 8);
+    const Scene small_scene = small.scene();
+    const int reference = quick ? 512 : 4096;
+    report.line("\n### Sampling error against ", reference, " samples per vertex, furnished room of ",
+                small_scene.vertexCount(), " vertices\n");
+    report.line("Mean relative error of the radiance of the weighted vertices (RGB summed), and of its "
+                "indirect part alone; same bounces for all.\n");
+    report.line("| samples per vertex | total radiance | indirect part |");
+    report.line("|---|---|---|");
+    benchSampling(report, small_scene, quick ? std::vector<int>{16, 64} : std::vector<int>{16, 32, 64, 128, 256},
+                  reference);
+
+    report.line("\n### Time saved by the effects plan (8 lights, evaluation with gradient)\n");
+    report.line("| decision | plan | per evaluation | forced on | per evaluation | saved per evaluation "
+                "| set-up saved | relative change of phi |");
+    report.line("|---|---|---|---|---|---|---|---|");
+    const int s = quick ? 40 : 128;
+    test::Mesh bare;
+    bare.addBox({0, 0, 0}, {6, 3, 4}, s, true, glm::vec3(0.7f));
+    bare.paintTarget({1.5f, -0.01f, 1.0f}, {4.5f, 0.01f, 3.0f}, glm::vec3(0.15f));
+    const Scene bare_scene = bare.scene();
+    benchDecision(report, "shadows in a bare convex room", bare_scene, {{"shadows", "on"}}, runs);
+    benchDecision(report, "negligible shadow rays, furnished room", scene, {{"shadows", "on"}}, runs);
+    test::Mesh dark = bare;
+    std::fill(dark.albedo.begin(), dark.albedo.end(), 0.04f);
+    const Scene dark_scene = dark.scene();
+    benchDecision(report, "bounces in a dark room (albedo 0.04)", dark_scene,
+                  {{"indirect", "on"}, {"indirect.bounces", "64"}}, runs);
+    test::Mesh floor;
+    floor.addGrid({0, 0, 0}, {12, 0, 0}, {0, 0, 8}, quick ? 100 : 320, quick ? 60 : 300);
+    floor.paintTarget({3, -0.01f, 2}, {9, 0.01f, 6}, glm::vec3(0.15f));
+    const Scene floor_scene = floor.scene();
+    benchDecision(report, "indirect light on an open floor", floor_scene,
+                  {{"indirect", "on"}, {"indirect.bounces", "8"}}, runs);
+    report.line("");
+
+    std::string old_text;
+    if (std::ifstream in{results}) {
+        std::stringstream buffer;
+        buffer << in.rdbuf();
+        old_text = buffer.str();
+    }
+    writeTextAtomically(results, replaceSection(old_text, report.markdown.str()));
+    std::printf("written: %s\n", results.c_str());
+    return 0;
+}
+
+}  // namespace
+}  // namespace lightopt
+
+int main(int argc, char **argv) {
+    std::string results = "docs/RESULTS.md";
+    bool quick = false;
+    for (int i = 1; i < argc; ++i) {
+        if (std::strcmp(argv[i], "--results") == 0 && i + 1 < argc) results = argv[++i];
+        else if (std::strcmp(argv[i], "--quick") == 0) quick = true;
+        else {
+            std::fprintf(stderr, "usage: bench_indirect [--results FILE] [--quick]\n");
+            return 2;
+        }
+    }
+    try {
+        return lightopt::run(results, quick);
+    } catch (const std::exception &error) {
+        std::fprintf(stderr, "bench_indirect: %s\n", error.what());
+        return 1;
+    }
+}

@@ -1,0 +1,90 @@
+// Indirect diffuse light: interreflection between the scene's surfaces, up to
+// B bounces, with the exact adjoint for the gradient.
+//
+//   L = L_direct + rho G sum_{b=0..B-1} (rho C)^b L_direct,
+//
+// G and C two estimates of the transport operator T (radiance/transport.h):
+// G, the gather, with many directions per vertex, C, the bounce, with few;
+// rho the per-vertex albedo (a diagonal, channel by channel). With C = G
+// this is the plain series sum_{b=0..B} (rho T)^b L_direct.
+//
+// Design choice: a precomputed sparse vertex-to-vertex operator rather than
+// photons or paths traced per evaluation, because
+//  - T does not depend on the lights, so it is traced once per scene and an
+//    evaluation costs B sparse products instead of B ray passes;
+//  - the model is linear in L_direct with fixed matrices, so the objective is
+//    deterministic and noise-free (the same lights give the same bits), and
+//    its adjoint, dphi/dL_direct = dphi/dL + sum_b (C^T rho)^b G^T rho dphi/dL,
+//    is exact for the discrete model: one transposed pass per evaluation,
+//    then the direct model's own exact chain rule (radiance/direct.h);
+//  - radiance lives on vertices, so it is view-independent like the target.
+// Why two estimates ("final gather", as in photon mapping): the light that
+// reaches a vertex after several bounces is smooth, so the inner bounces
+// need few directions; their noise, and the sharp detail of the direct
+// light, is averaged away by the last gather into each vertex, the one that
+// decides what the vertex shows. Most of the cost is the B - 1 inner
+// bounces, so few directions there buy many bounces (docs/RESULTS.md).
+// What the model leaves out: light arriving between the sample directions
+// (a fixed error per scene, falling as the samples grow) and bounces past B
+// (whose size the effects plan bounds, see BounceBounds).
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "radiance/transport.h"
+#include "scene.h"
+
+namespace lightopt {
+
+class IndirectLighting {
+public:
+    IndirectLighting(const Scene &scene, std::shared_ptr<const Transport> transport, int bounces);
+
+    int bounces() const { return bounces_; }
+    const Transport &transport() const { return *transport_; }
+
+    // radiance: L_direct in, L = L_direct + the B bounces out.
+    void addBounces(std::vector<glm::dvec3> &radiance) const;
+    // dphi: dphi/dL in, dphi/dL_direct out: the transpose of addBounces.
+    void pullBack(std::vector<glm::dvec3> &dphi) const;
+
+private:
+    const Scene &scene_;
+    std::shared_ptr<const Transport> transport_;
+    int bounces_;
+};
+
+// How much light each bounce can carry, whatever the lights. Bounce b
+// (b >= 1) is the operator M_b = rho G (rho C)^(b-1); neither has a negative
+// entry, so infinity norms are exact and cheap:
+//
+//   m_b = ||M_b||_inf = max_v (M_b 1)_v,   c_j = ||(rho C)^j||_inf   (per channel),
+//
+// m_0 = c_0 = 1, and bounce b adds at most m_b times the brightest direct
+// radiance to any vertex. M_b = M_{B+1} (rho C)^(b-B-1) and norms are
+// submultiplicative, which bounds the bounces never simulated.
+struct BounceBounds {
+    std::vector<glm::dvec3> gather;  // m_0 .. m_{B+1}
+    std::vector<glm::dvec3> bounce;  // c_0 .. c_{B+1}
+
+    int bounces() const { return int(gather.size()) - 2; }  // B
+    // An upper bound on sum_{b > B} m_b (the largest channel): what the
+    // bounces past B can add, as a fraction of the brightest direct radiance.
+    // Infinite when the series may not converge.
+    double tail() const;
+    // sum_{b = 0..B} m_b (largest channel): how much an error in L_direct can
+    // grow through the B bounces.
+    double gain() const;
+    // The largest channel of m_b.
+    double norm(int b) const;
+};
+
+// The fewest bounces B <= max_bounces whose tail() is at most tolerance (or
+// max_bounces when none is), with the norms that show it.
+BounceBounds boundBounces(const Scene &scene, const Transport &transport, int max_bounces,
+                          double tolerance);
+
+}  // namespace lightopt

@@ -1,0 +1,255 @@
+#include "radiance/transport.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <glm/geometric.hpp>
+#include <glm/vec2.hpp>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include "error.h"
+
+namespace lightopt {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+// Rows per TBB task, for the build and for every product: a fixed split, so
+// results do not depend on the thread count (rows are independent anyway).
+constexpr size_t kGrainRows = 256;
+// The directions' sequence is part of the model: a fixed seed, not a setting.
+constexpr uint64_t kSequenceSeed = 0x6c696768746f7074ull;  // "lightopt"
+
+uint64_t splitmix64(uint64_t x) {
+    x += 0x9e3779b97f4a7c15ull;
+    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+    x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+    return x ^ (x >> 31);
+}
+
+double unitInterval(uint64_t bits) { return double(bits >> 11) * 0x1.0p-53; }
+
+double fraction(double x) { return x - std::floor(x); }
+
+// Shirley and Chiu's concentric map of the unit square onto the unit disk
+// (as pbrt-v4's SampleUniformDiskConcentric): it keeps strata compact.
+glm::dvec2 concentricDisk(double a, double b) {
+    const double x = 2.0 * a - 1.0, y = 2.0 * b - 1.0;
+    if (x == 0.0 && y == 0.0) return {0.0, 0.0};
+    if (std::abs(x) > std::abs(y)) {
+        const double phi = kPi / 4.0 * (y / x);
+        return {x * std::cos(phi), x * std::sin(phi)};
+    }
+    const double phi = kPi / 2.0 - kPi / 4.0 * (x / y);
+    return {y * std::cos(phi), y * std::sin(phi)};
+}
+
+// Duff et al.'s branchless orthonormal basis around a unit vector.
+void tangentFrame(const glm::dvec3 &n, glm::dvec3 &s, glm::dvec3 &t) {
+    const double sign = std::copysign(1.0, n.z);
+    const double a = -1.0 / (sign + n.z);
+    const double b = n.x * n.y * a;
+    s = {1.0 + sign * n.x * n.x * a, sign * b, -sign * n.x};
+    t = {b, sign + n.y * n.y * a, -n.y};
+}
+
+// Sample i of N over the cosine-weighted hemisphere around n: a Fibonacci
+// lattice point, shifted (Cranley-Patterson) by the vertex's own offset.
+glm::dvec3 cosineDirection(int i, int count, const glm::dvec2 &shift, const glm::dvec3 &n,
+                           const glm::dvec3 &s, const glm::dvec3 &t) {
+    constexpr double kGoldenFraction = 0.61803398874989484820;
+    const double a = fraction((i + 0.5) / count + shift.x);
+    const double b = fraction(i * kGoldenFraction + shift.y);
+    const glm::dvec2 disk = concentricDisk(a, b);
+    const double z = std::sqrt(std::max(0.0, 1.0 - glm::dot(disk, disk)));
+    return disk.x * s + disk.y * t + z * n;
+}
+
+struct Entry {
+    int32_t column;
+    float value;
+};
+
+// The rows of one block of vertices.
+struct RowBlock {
+    std::vector<int32_t> counts;  // entries per row
+    std::vector<Entry> entries;   // row after row, columns ascending
+    uint64_t rays = 0;
+};
+
+class RowTracer {
+public:
+    RowTracer(const Scene &scene, int samples) : scene_(scene), samples_(samples) {}
+
+    // Appends row v's entries to block.entries and returns how many.
+    int32_t traceRow(size_t v, RowBlock &block) const {
+        const glm::dvec3 n = scene_.normals()[v];
+        if (n == glm::dvec3(0.0) || scene_.albedo()[v] == glm::vec3(0.0f)) return 0;
+        glm::dvec3 s, t;
+        tangentFrame(n, s, t);
+        // The vertex and the sample count pick the shift: the two estimates
+        // of a scene see different directions.
+        const uint64_t hash = splitmix64(kSequenceSeed ^ splitmix64(v) ^ uint64_t(samples_));
+        const glm::dvec2 shift(unitInterval(hash), unitInterval(splitmix64(hash)));
+        const glm::vec3 origin(glm::dvec3(scene_.positions()[v]) + scene_.rayOffset() * n);
+        const size_t first = block.entries.size();
+        const double share = 1.0 / samples_;
+        for (int i = 0; i < samples_; ++i) {
+            const glm::dvec3 d = cosineDirection(i, samples_, shift, n, s, t);
+            const Hit hit = closestLitHit(origin, d);
+            if (!hit.found) continue;
+            const glm::uvec3 &tri = scene_.triangles()[hit.triangle];
+            const double u = std::clamp(double(hit.u), 0.0, 1.0);
+            const double w = std::clamp(double(hit.v), 0.0, 1.0 - u);
+            block.entries.push_back({int32_t(tri.x), float(share * (1.0 - u - w))});
+            block.entries.push_back({int32_t(tri.y), float(share * u)});
+            block.entries.push_back({int32_t(tri.z), float(share * w)});
+        }
+        block.rays += uint64_t(samples_);
+        return mergeColumns(block.entries, first);
+    }
+
+private:
+    // The closest hit of the ray, or none when it escapes or reaches the
+    // back of a surface. A back face within two ray offsets of the origin is
+    // the surface the ray starts on, not a blocker: at a concave edge of a
+    // mesh whose faces do not share vertices, the offset origin of a floor
+    // vertex still lies on the wall, and rays into the room start through
+    // the wall's back. Those rays go on past it.
+    Hit closestLitHit(const glm::vec3 &origin, const glm::dvec3 &d) const {
+        constexpr float far = std::numeric_limits<float>::infinity();
+        const float start = float(2.0 * scene_.rayOffset());
+        Hit hit = scene_.rays().intersect(origin, glm::vec3(d), 0.0f, far);
+        if (hit.found && !litSide(hit.triangle, d) && hit.distance < start)
+            hit = scene_.rays().intersect(origin, glm::vec3(d), start, far);
+        if (hit.found && !litSide(hit.triangle, d)) hit.found = false;
+        return hit;
+    }
+
+    // True when a ray of direction d arrives on the side of the triangle its
+    // vertex normals point to. The face's own normal decides (it is exact at
+    // any hit point); the vertex normals only orient it, so a mesh whose
+    // winding disagrees with its normals is still read the way it is lit.
+    bool litSide(uint32_t triangle, const glm::dvec3 &d) const {
+        const glm::uvec3 &tri = scene_.triangles()[triangle];
+        const auto &p = scene_.positions();
+        const auto &n = scene_.normals();
+        glm::dvec3 face = glm::cross(glm::dvec3(p[tri.y]) - glm::dvec3(p[tri.x]),
+                                     glm::dvec3(p[tri.z]) - glm::dvec3(p[tri.x]));
+        if (glm::dot(face, glm::dvec3(n[tri.x] + n[tri.y] + n[tri.z])) < 0.0) face = -face;
+        return glm::dot(face, d) < 0.0;
+    }
+
+    // Sorts the entries from first on by column, sums duplicates and drops
+    // zeros; returns how many remain.
+    static int32_t mergeColumns(std::vector<Entry> &entries, size_t first) {
+        std::sort(entries.begin() + first, entries.end(),
+                  [](const Entry &a, const Entry &b) { return a.column < b.column; });
+        size_t out = first;
+        for (size_t i = first; i < entries.size();) {
+            double sum = 0.0;
+            const int32_t column = entries[i].column;
+            for (; i < entries.size() && entries[i].column == column; ++i) sum += entries[i].value;
+            if (sum > 0.0) entries[out++] = {column, float(sum)};
+        }
+        entries.resize(out);
+        return int32_t(out - first);
+    }
+
+    const Scene &scene_;
+    int samples_;
+};
+
+template <typename Matrix>
+void gatherRows(const Matrix &m, const std::vector<glm::dvec3> &x, std::vector<glm::dvec3> &out) {
+    out.resize(size_t(m.rows()));
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, out.size(), kGrainRows), [&](const auto &range) {
+        for (size_t row = range.begin(); row != range.end(); ++row) {
+            glm::dvec3 sum(0.0);
+            for (typename Matrix::InnerIterator it(m, Eigen::Index(row)); it; ++it)
+                sum += double(it.value()) * x[size_t(it.index())];
+            out[row] = sum;
+        }
+    });
+}
+
+}  // namespace
+
+TransportMatrix::TransportMatrix(const Scene &scene, int samples) : samples_(samples) {
+    if (samples < 1) fail(LO_ERROR_INVALID_ARGUMENT, "a transport estimate needs at least 1 sample, not ", samples);
+    const size_t count = scene.vertexCount();
+    const RowTracer tracer(scene, samples);
+    std::vector<RowBlock> blocks((count + kGrainRows - 1) / kGrainRows);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, blocks.size(), 1), [&](const auto &range) {
+        for (size_t b = range.begin(); b != range.end(); ++b) {
+            RowBlock &block = blocks[b];
+            const size_t end = std::min(count, (b + 1) * kGrainRows);
+            for (size_t v = b * kGrainRows; v < end; ++v) block.counts.push_back(tracer.traceRow(v, block));
+        }
+    });
+
+    // Assemble the CSR arrays of T in place: row offsets first, then every
+    // block copies its entries to its own range.
+    std::vector<size_t> block_start(blocks.size() + 1, 0);
+    for (size_t b = 0; b < blocks.size(); ++b) {
+        block_start[b + 1] = block_start[b] + blocks[b].entries.size();
+        rays_traced_ += blocks[b].rays;
+    }
+    const size_t nnz = block_start.back();
+    if (nnz > size_t(std::numeric_limits<int32_t>::max()))
+        fail(LO_ERROR_OUT_OF_MEMORY, "the transport operator would hold ", nnz,
+             " entries, more than 2^31: lower the samples (", samples, ")");
+    forward_.resize(Eigen::Index(count), Eigen::Index(count));
+    forward_.resizeNonZeros(Eigen::Index(nnz));
+    int32_t *outer = forward_.outerIndexPtr();
+    outer[0] = 0;
+    size_t row = 0;
+    for (const RowBlock &block : blocks)
+        for (const int32_t c : block.counts) {
+            outer[row + 1] = outer[row] + c;
+            ++row;
+        }
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, blocks.size(), 1), [&](const auto &range) {
+        for (size_t b = range.begin(); b != range.end(); ++b) {
+            for (size_t i = 0; i < blocks[b].entries.size(); ++i) {
+                forward_.innerIndexPtr()[block_start[b] + i] = blocks[b].entries[i].column;
+                forward_.valuePtr()[block_start[b] + i] = blocks[b].entries[i].value;
+            }
+            blocks[b] = RowBlock{};  // keeps the peak near one copy of T
+        }
+    });
+    transposed_ = forward_.transpose();
+}
+
+size_t TransportMatrix::memoryBytes() const {
+    auto bytes = [](const Matrix &m) {
+        return size_t(m.nonZeros()) * (sizeof(float) + sizeof(int32_t)) +
+               size_t(m.outerSize() + 1) * sizeof(int32_t);
+    };
+    return bytes(forward_) + bytes(transposed_);
+}
+
+void TransportMatrix::apply(const std::vector<glm::dvec3> &x, std::vector<glm::dvec3> &out) const {
+    gatherRows(forward_, x, out);
+}
+
+void TransportMatrix::applyTransposed(const std::vector<glm::dvec3> &y, std::vector<glm::dvec3> &out) const {
+    gatherRows(transposed_, y, out);
+}
+
+Transport::Transport(const Scene &scene, int gather_samples, int bounce_samples)
+    : gather_(scene, gather_samples) {
+    if (bounce_samples < gather_samples) bounce_.emplace(scene, bounce_samples);
+}
+
+size_t Transport::memoryBytes() const {
+    return gather_.memoryBytes() + (bounce_ ? bounce_->memoryBytes() : 0);
+}
+
+uint64_t Transport::raysTraced() const {
+    return gather_.raysTraced() + (bounce_ ? bounce_->raysTraced() : 0);
+}
+
+}  // namespace lightopt

@@ -1,0 +1,87 @@
+// The vertex-to-vertex transport operator T of diffuse interreflection,
+// built once per scene and independent of the lights.
+//
+// Row v of T estimates what vertex v gathers from the rest of the scene: N
+// cosine-weighted directions over v's hemisphere, each traced to its closest
+// hit; a hit's radiance is the barycentric blend of its triangle's vertex
+// radiances. With cosine-weighted sampling the Lambertian estimator is
+//
+//   L_ind_v = rho_v * (1/N) sum_i L(hit_i),   so   T_vw = (1/N) sum_i beta_i,w,
+//
+// beta_i,w the barycentric weight of vertex w at hit i. Every row sums to the
+// fraction of v's rays that reach a lit side of a surface, at most 1.
+//
+// Two estimates are kept (radiance/indirect.h says how they are used): the
+// gather, with many directions, for the last bounce into each vertex, and
+// the bounce, with few, for the bounces before it.
+//
+// Choices, and why:
+//  - Directions come from a fixed, stratified sequence (a Fibonacci lattice
+//    shifted per vertex by a hash of its index, mapped to the cosine-weighted
+//    hemisphere): deterministic, and much less noisy than independent random
+//    samples for the smooth incident light of a room.
+//  - A ray that reaches the back of a surface is blocked and brings nothing:
+//    vertex radiance is the light leaving the side a surface's normals point
+//    to, and the direct model lights no back side either, so the back of a
+//    wall or the inside of a closed object is dark. A ray that escapes sees a
+//    black world.
+//  - Rows of black vertices (albedo 0 in every channel) or vertices without a
+//    normal stay empty: they reflect nothing, so rho T is the same without them.
+//  - Each estimate is stored twice, as Eigen row-major sparse matrices of T
+//    and of T^T: the forward pass gathers rows of T, the adjoint pass rows of
+//    T^T, so both are parallel over rows, need no atomics, and give the same
+//    bits for any number of threads. Values are float (1/N times a
+//    barycentric weight), sums are double.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include <Eigen/SparseCore>
+#include <glm/vec3.hpp>
+
+#include "scene.h"
+
+namespace lightopt {
+
+// One estimate of T, with `samples` directions per vertex.
+class TransportMatrix {
+public:
+    TransportMatrix(const Scene &scene, int samples);
+
+    int samples() const { return samples_; }
+    size_t vertexCount() const { return size_t(forward_.rows()); }
+    size_t nonZeros() const { return size_t(forward_.nonZeros()); }
+    size_t memoryBytes() const;  // of both matrices
+    uint64_t raysTraced() const { return rays_traced_; }
+
+    // out = T x and out = T^T y (one RGB triple per vertex).
+    void apply(const std::vector<glm::dvec3> &x, std::vector<glm::dvec3> &out) const;
+    void applyTransposed(const std::vector<glm::dvec3> &y, std::vector<glm::dvec3> &out) const;
+
+private:
+    using Matrix = Eigen::SparseMatrix<float, Eigen::RowMajor, int32_t>;
+
+    int samples_;
+    uint64_t rays_traced_ = 0;
+    Matrix forward_;     // T
+    Matrix transposed_;  // T^T, stored row-major as well
+};
+
+struct Transport {
+    // bounce_samples >= gather_samples: one estimate serves both.
+    Transport(const Scene &scene, int gather_samples, int bounce_samples);
+
+    const TransportMatrix &gather() const { return gather_; }
+    const TransportMatrix &bounce() const { return bounce_ ? *bounce_ : gather_; }
+    size_t memoryBytes() const;
+    uint64_t raysTraced() const;
+
+private:
+    TransportMatrix gather_;
+    std::optional<TransportMatrix> bounce_;
+};
+
+}  // namespace lightopt
