@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "lightopt.h"
 
 namespace lightopt::cli {
@@ -45,6 +47,16 @@ inline SceneHandle loadScene(const Library &library, const std::string &path) {
     lo_scene *scene = nullptr;
     library.check(lo_scene_load(library.context(), path.c_str(), &scene));
     return SceneHandle(scene);
+}
+
+// The effects plan of the scene for these options, as lo_scene_plan's JSON.
+inline nlohmann::json scenePlan(const Library &library, lo_scene *scene, const lo_options *options) {
+    size_t needed = 0;
+    library.check(lo_scene_plan(scene, options, nullptr, 0, &needed));
+    std::string text(needed, '\0');
+    library.check(lo_scene_plan(scene, options, text.data(), text.size(), &needed));
+    text.resize(needed - 1);
+    return nlohmann::json::parse(text);
 }
 
 inline std::vector<lo_light> fileLights(const Library &library, const lo_scene *scene) {

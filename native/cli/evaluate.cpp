@@ -26,15 +26,19 @@ public:
         size_t vertex_count = 0, triangle_count = 0;
         library.check(lo_scene_counts(scene.get(), &vertex_count, &triangle_count, nullptr));
         std::vector<float> radiance(csv_path_.empty() ? 0 : 3 * vertex_count);
+        // First: planning traces what the evaluation then reuses.
+        const nlohmann::json plan = scenePlan(library, scene.get(), options.get());
         lo_evaluation result{};
         library.check(lo_scene_evaluate(scene.get(), options.get(), lights.size(), lights.data(),
                                         radiance.empty() ? nullptr : radiance.data(), &result, nullptr));
         std::printf("scene: %s (%zu vertices, %zu triangles)\n", scene_path_.c_str(), vertex_count,
                     triangle_count);
         std::printf("lights: %zu\n", lights.size());
+        std::printf("effects plan:\n");
+        for (const auto &line : plan["lines"]) std::printf("  %s\n", line.get<std::string>().c_str());
         std::printf("objective: %.9g\n", result.objective);
         std::printf("dark objective: %.9g\n", result.dark_objective);
-        std::printf("normalized objective: %.6f (%.3f%%)\n", result.normalized_objective,
+        std::printf("normalized objective: %.9g (%.4f%%)\n", result.normalized_objective,
                     100.0 * result.normalized_objective);
         if (!csv_path_.empty()) writeCsv(radiance);
         return 0;

@@ -8,6 +8,7 @@
 
 #include "error.h"
 #include "io/gltf.h"
+#include "radiance/transport.h"
 #include "lightopt.h"
 #include "scene.h"
 #include "settings.h"
@@ -26,6 +27,8 @@ struct lo_scene {
     std::unique_ptr<lightopt::Scene> scene;
     lightopt::LightSet file_lights;
     std::shared_ptr<const lightopt::GltfDocument> document;
+    // Traced once and kept while the samples asked for stay the same.
+    std::shared_ptr<const lightopt::Transport> transport;
 };
 
 namespace lightopt::capi {
@@ -67,5 +70,8 @@ void requirePointer(const Pointer *pointer, const char *name) {
 LightSet toLights(size_t count, const lo_light *lights);
 void fromLights(const LightSet &lights, size_t capacity, lo_light *out, size_t *count);
 const Settings &settingsOf(const lo_options *options);
+// The scene's cached transport operator when the settings may need one (it
+// is built and cached on first use), else null.
+std::shared_ptr<const Transport> transportOf(lo_scene &scene, const Settings &settings);
 
 }  // namespace lightopt::capi

@@ -113,11 +113,7 @@ uint64_t DirectLighting::traceWord(size_t word, const Light &light, bool weighte
             rays.dir_x[lane] = float(to_light.x);
             rays.dir_y[lane] = float(to_light.y);
             rays.dir_z[lane] = float(to_light.z);
-            // Skip the first ray offset as well: at a concave edge of a mesh
-            // whose faces do not share vertices (a room's floor and wall),
-            // the offset origin still lies on the adjacent wall, which would
-            // otherwise block every ray at t = 0 and darken the edge.
-            rays.tnear[lane] = float(offset / length);
+            rays.tnear[lane] = 0.0f;
             rays.tfar[lane] = float(1.0 - offset / length);
             rays.time[lane] = 0.0f;
             rays.mask[lane] = 0xFFFFFFFFu;
