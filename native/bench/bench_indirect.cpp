@@ -57,6 +57,14 @@ long residentKilobytes(const char *field) {
     return -1;
 }
 
+// The 1, 5 and 15 minute load averages, as /proc/loadavg gives them.
+std::string loadAverage() {
+    std::ifstream in("/proc/loadavg");
+    std::string one, five, fifteen;
+    in >> one >> five >> fifteen;
+    return one + " " + five + " " + fifteen;
+}
+
 // A 6 x 3 x 4 m room (y up) with walls of albedo 0.7 and `boxes` pieces of
 // furniture of albedo (0.6, 0.45, 0.3); a desk-sized patch of the floor and
 // the top of every box carry the target.
@@ -165,58 +173,65 @@ SamplingError samplingError(const Scene &scene, const std::vector<glm::dvec3> &d
     return error;
 }
 
-void benchSampling(Report &report, const Scene &scene, const std::vector<int> &samples, int reference) {
+void benchSampling(Report &report, const Scene &scene, const std::vector<std::pair<int, int>> &samples,
+                   int reference, int bounce_count) {
     const LightSet lights = ceilingLights();
-    auto radiance = [&](const Settings &settings) {
-        Objective objective(scene, settings);
+    const std::string bounces_text = std::to_string(bounce_count);
+    auto radiance = [&](int gather, int bounce) {
+        const std::string g = std::to_string(gather), c = std::to_string(bounce);
+        Objective objective(scene, with({{"indirect", "on"}, {"indirect.bounces", bounces_text.c_str()},
+                                         {"indirect.samples", g.c_str()}, {"indirect.bounce_samples", c.c_str()}}));
         return objective.evaluate(lights, false, true).radiance;
     };
-    const auto direct = radiance(with({{"indirect", "off"}}));
-    // The same bounces for every sample count, so only the sampling differs.
-    const std::string ref_text = std::to_string(reference);
-    const auto exact = radiance(with({{"indirect", "on"}, {"indirect.samples", ref_text.c_str()}}));
-    for (const int n : samples) {
-        const std::string text = std::to_string(n);
-        const auto test = radiance(with({{"indirect", "on"}, {"indirect.samples", text.c_str()}}));
-        const SamplingError e = samplingError(scene, direct, exact, test);
-        report.line("| ", n, " | ", fixed(100.0 * e.total, 2), "% | ", fixed(100.0 * e.indirect, 2), "% |");
+    Objective direct_only(scene, with({{"indirect", "off"}}));
+    const auto direct = direct_only.evaluate(lights, false, true).radiance;
+    const auto exact = radiance(reference, reference);
+    for (const auto &[gather, bounce] : samples) {
+        const SamplingError e = samplingError(scene, direct, exact, radiance(gather, bounce));
+        report.line("| ", gather, " + ", bounce, " | ", fixed(100.0 * e.total, 2), "% | ",
+                    fixed(100.0 * e.indirect, 2), "% |");
     }
 }
 
 struct Measured {
-    double setup = 0.0;       // s: planning and building what the plan needs
-    double evaluation = 0.0;  // s: one evaluation with gradient
-    double phi = 0.0;
-    double shadow_rays = 0.0;  // per evaluation
-    std::string plan;
+    std::unique_ptr<Objective> objective;
+    double setup = 0.0;  // s: planning and building what the plan needs
+    std::vector<double> evaluations;  // s, one per run
+    Evaluation last;
+
+    std::string plan() const {
+        const EffectsPlan &p = objective->plan();
+        return std::string(p.indirect.on ? std::to_string(p.bounces) + " bounces" : "no bounce") +
+               (p.shadows.on ? ", shadows on" : ", shadows off");
+    }
+    double median() const {
+        std::vector<double> sorted = evaluations;
+        std::sort(sorted.begin(), sorted.end());
+        return sorted[sorted.size() / 2];
+    }
+    double shadowRaysPerEvaluation() const {
+        return double(objective->direct().shadowRaysTraced()) / double(evaluations.size());
+    }
 };
 
-Measured measure(const Scene &scene, const Settings &settings, int runs) {
-    const LightSet lights = ceilingLights();
-    Measured m;
-    std::unique_ptr<Objective> objective;
-    m.setup = secondsOf([&] { objective = std::make_unique<Objective>(scene, settings); });
-    const EffectsPlan &plan = objective->plan();
-    m.plan = plan.indirect.on ? std::to_string(plan.bounces) + " bounces" : "no bounce";
-    m.plan += plan.shadows.on ? ", shadows on" : ", shadows off";
-    Evaluation e;
-    m.evaluation = medianSeconds(runs, [&] { e = objective->evaluate(lights, true); });
-    m.phi = e.phi;
-    m.shadow_rays = double(objective->direct().shadowRaysTraced()) / runs;
-    return m;
-}
-
 // The effect forced on against the plan that leaves it off (or shorter).
+// The two evaluate in turns, so that both see the same load on a shared
+// machine.
 void benchDecision(Report &report, const char *what, const Scene &scene,
-                   std::initializer_list<std::pair<const char *, const char *>> forced, int runs) {
-    const Measured planned = measure(scene, Settings{}, runs);
-    const Measured on = measure(scene, with(forced), runs);
-    report.line("| ", what, " (", scene.vertexCount(), " vertices) | ", planned.plan, " | ",
-                fixed(1e3 * planned.evaluation, 1), " ms, ", fixed(planned.shadow_rays / 1e6, 2),
-                "M rays | ", on.plan, " | ", fixed(1e3 * on.evaluation, 1), " ms, ",
-                fixed(on.shadow_rays / 1e6, 2), "M rays | ", fixed(1e3 * (on.evaluation - planned.evaluation), 1),
-                " ms | ", fixed(on.setup - planned.setup, 2), " s | ",
-                std::abs(on.phi - planned.phi) / on.phi, " |");
+                   std::initializer_list<std::pair<const char *, const char *>> forced, int runs,
+                   const LightSet &lights = ceilingLights()) {
+    Measured planned, on;
+    planned.setup = secondsOf([&] { planned.objective = std::make_unique<Objective>(scene, Settings{}); });
+    on.setup = secondsOf([&] { on.objective = std::make_unique<Objective>(scene, with(forced)); });
+    for (int run = 0; run < runs; ++run)
+        for (Measured *m : {&planned, &on})
+            m->evaluations.push_back(secondsOf([&] { m->last = m->objective->evaluate(lights, true); }));
+    report.line("| ", what, " (", scene.vertexCount(), " vertices) | ", planned.plan(), " | ",
+                fixed(1e3 * planned.median(), 1), " ms, ", fixed(planned.shadowRaysPerEvaluation() / 1e3, 1),
+                "k shadow rays | ", on.plan(), " | ", fixed(1e3 * on.median(), 1), " ms, ",
+                fixed(on.shadowRaysPerEvaluation() / 1e3, 1), "k shadow rays | ",
+                fixed(1e3 * (on.median() - planned.median()), 1), " ms | ", fixed(on.setup - planned.setup, 2),
+                " s | ", std::abs(on.last.phi - planned.last.phi) / on.last.phi, " |");
 }
 
 std::string replaceSection(const std::string &old_text, const std::string &section) {
@@ -229,10 +244,12 @@ std::string replaceSection(const std::string &old_text, const std::string &secti
 
 int run(const std::string &results, bool quick) {
     Report report;
-    const int runs = quick ? 1 : 5;
+    const int runs = quick ? 1 : 7;
     report.line("## Indirect light and the effects plan (bench_indirect)\n");
-    report.line("Machine: ", tbb::info::default_concurrency(), " threads. Defaults: indirect.samples ",
-                Settings{}.indirect_samples, ", indirect.bounces ", Settings{}.indirect_bounces,
+    report.line("Machine: ", tbb::info::default_concurrency(), " threads, load average at the start ",
+                loadAverage(), " (the machine is shared: times grow with the load). Defaults: "
+                "indirect.samples ", Settings{}.indirect_samples, ", indirect.bounce_samples ",
+                Settings{}.indirect_bounce_samples, ", indirect.bounces ", Settings{}.indirect_bounces,
                 " (most), effects.tolerance ", Settings{}.effects_tolerance, ".\n");
 
     const test::Mesh room = quick ? furnishedRoom(40, 12, 8) : furnishedRoom(112, 12, 18);
@@ -246,14 +263,19 @@ int run(const std::string &results, bool quick) {
     const test::Mesh small = furnishedRoom(40, 12, 8);
     const Scene small_scene = small.scene();
     const int reference = quick ? 512 : 4096;
+    const int small_bounces = Objective(small_scene, Settings{}).plan().bounces;
     report.line("\n### Sampling error against ", reference, " samples per vertex, furnished room of ",
                 small_scene.vertexCount(), " vertices\n");
-    report.line("Mean relative error of the radiance of the weighted vertices (RGB summed), and of its "
-                "indirect part alone; same bounces for all.\n");
-    report.line("| samples per vertex | total radiance | indirect part |");
+    report.line("Mean relative error, over the weighted vertices that receive light, of the total radiance "
+                "(RGB summed) and of its indirect part, with the plan's ", small_bounces,
+                " bounces for every row; the reference uses ", reference, " directions in every bounce.\n");
+    report.line("| indirect.samples + indirect.bounce_samples | total radiance | indirect part |");
     report.line("|---|---|---|");
-    benchSampling(report, small_scene, quick ? std::vector<int>{16, 64} : std::vector<int>{16, 32, 64, 128, 256},
-                  reference);
+    benchSampling(report, small_scene,
+                  quick ? std::vector<std::pair<int, int>>{{64, 16}, {128, 16}}
+                        : std::vector<std::pair<int, int>>{{32, 16}, {64, 16}, {128, 8}, {128, 16},
+                                                           {128, 32}, {128, 128}, {256, 16}, {512, 16}},
+                  reference, small_bounces);
 
     report.line("\n### Time saved by the effects plan (8 lights, evaluation with gradient)\n");
     report.line("| decision | plan | per evaluation | forced on | per evaluation | saved per evaluation "
@@ -266,6 +288,20 @@ int run(const std::string &results, bool quick) {
     const Scene bare_scene = bare.scene();
     benchDecision(report, "shadows in a bare convex room", bare_scene, {{"shadows", "on"}}, runs);
     benchDecision(report, "negligible shadow rays, furnished room", scene, {{"shadows", "on"}}, runs);
+    benchDecision(report, "bounces past the tolerance, furnished room", scene,
+                  {{"indirect", "on"}, {"indirect.bounces", "64"}}, runs);
+    // A hall of 80 m with pillars, lit along its length: far pairs are
+    // negligible against the target.
+    test::Mesh hall;
+    hall.addGrid({0, 0, 0}, {0, 0, 6}, {80, 0, 0}, quick ? 10 : 60, quick ? 100 : 800, glm::vec3(0.5f));
+    for (int i = 1; i < 16; ++i)
+        hall.addBox({5.0f * float(i), 0.0f, 2.8f}, {5.0f * float(i) + 0.4f, 3.0f, 3.2f}, quick ? 2 : 8, false);
+    hall.paintTarget({-0.01f, -0.01f, -0.01f}, {80.01f, 0.01f, 6.01f}, glm::vec3(0.15f));
+    const Scene hall_scene = hall.scene();
+    LightSet hall_lights;
+    for (int i = 0; i < 8; ++i) hall_lights.push_back(Light{{5.0 + 10.0 * i, 2.5, 1.5}, 40.0, {1, 1, 1}});
+    benchDecision(report, "negligible shadow rays, 80 m hall", hall_scene, {{"shadows", "on"}}, runs,
+                  hall_lights);
     test::Mesh dark = bare;
     std::fill(dark.albedo.begin(), dark.albedo.end(), 0.04f);
     const Scene dark_scene = dark.scene();
@@ -277,7 +313,7 @@ int run(const std::string &results, bool quick) {
     const Scene floor_scene = floor.scene();
     benchDecision(report, "indirect light on an open floor", floor_scene,
                   {{"indirect", "on"}, {"indirect.bounces", "8"}}, runs);
-    report.line("");
+    report.line("\nLoad average at the end: ", loadAverage(), ".\n");
 
     std::string old_text;
     if (std::ifstream in{results}) {
