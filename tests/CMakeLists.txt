@@ -8,6 +8,7 @@ target_include_directories(lightopt_test_scenes PUBLIC native)
 
 # Tests of the library's insides, linked against the static core.
 add_executable(native_tests
+  native/finite_differences.cpp
   native/test_direct_radiance.cpp
   native/test_objective.cpp
   native/test_gradients.cpp
@@ -18,6 +19,8 @@ add_executable(native_tests
   native/bsp_builder.cpp
   native/test_bsp_reader.cpp
   native/test_cli_convert.cpp
+  native/test_indirect.cpp
+  native/test_effects_plan.cpp
 )
 target_link_libraries(native_tests PRIVATE lightopt_test_scenes GTest::gtest_main)
 # test_cli_convert.cpp runs the real command-line tool.
@@ -30,6 +33,7 @@ gtest_discover_tests(native_tests DISCOVERY_TIMEOUT 60)
 add_executable(capi_tests
   native/test_capi_validation.cpp
   native/test_capi_run.cpp
+  native/test_capi_plan.cpp
 )
 target_link_libraries(capi_tests PRIVATE lightopt lightopt_test_scenes GTest::gtest_main)
 gtest_discover_tests(capi_tests DISCOVERY_TIMEOUT 60)

@@ -206,10 +206,21 @@ LO_API lo_status lo_scene_grid_lights(const lo_scene *scene, const lo_options *o
 
 /* Evaluate radiance (3 floats per vertex, NULL to skip), the objective and,
  * when gradient is not NULL, d(phi + penalty)/d(light): 7 doubles per light
- * (position xyz, power, color rgb). options may be NULL for the defaults. */
+ * (position xyz, power, color rgb). options may be NULL for the defaults.
+ * Radiance is direct light plus the indirect light the plan asks for. */
 LO_API lo_status lo_scene_evaluate(lo_scene *scene, const lo_options *options,
                                    size_t light_count, const lo_light *lights, float *radiance,
                                    lo_evaluation *evaluation, double *gradient);
+
+/* The effects plan: which effects the solver simulates for this scene and
+ * options (colour, shadows, indirect light), each with the reason, as JSON
+ * text: {"tolerance", "color", "shadows", "indirect": {"on", "reason", ...},
+ * "lines": [one line of text per effect]}. *needed receives its size with the
+ * terminating NUL; a NULL buffer only asks for it, a smaller buffer is an
+ * error. Planning indirect light traces the scene's transport operator once;
+ * the scene keeps it for lo_scene_evaluate. options may be NULL. */
+LO_API lo_status lo_scene_plan(lo_scene *scene, const lo_options *options, char *buffer,
+                               size_t size, size_t *needed);
 
 /* ---- candidates ("Find Candidates" in the thesis's UI) ---------------------- */
 LO_API lo_status lo_scene_find_candidates(lo_scene *scene, const lo_options *options,

@@ -1,6 +1,15 @@
 // The Embree BVH of a scene, built once, and the two queries the solver needs:
 // 16-wide shadow-ray packets (direct light) and single closest-hit rays
 // (candidate placement, indirect transport).
+//
+// Both ignore a hit on the back of a surface nearer to the ray's origin than
+// near_distance: the ray starts on that surface and leaves it. Rays start a
+// small offset along the vertex normal, and at a concave edge of a mesh whose
+// faces do not share vertices (a room's floor against its wall, each its own
+// grid) that origin still lies on the other face; without the rule, every
+// ray out of the edge would hit it at t = 0 and the edge would be dark. A ray
+// that enters a surface through its front, near or far, is blocked as ever,
+// so a box standing on the floor still hides a light inside it.
 #pragma once
 
 #include <cstdint>
@@ -20,7 +29,10 @@ struct Hit {
 
 class RayTracer {
 public:
-    RayTracer(const std::vector<glm::vec3> &positions, const std::vector<glm::uvec3> &triangles);
+    // normals: the vertex normals, which orient each face (front: the side
+    // they point to; faces without any keep their winding's normal).
+    RayTracer(const std::vector<glm::vec3> &positions, const std::vector<glm::uvec3> &triangles,
+              const std::vector<glm::vec3> &normals, double near_distance);
     ~RayTracer();
     RayTracer(const RayTracer &) = delete;
     RayTracer &operator=(const RayTracer &) = delete;
@@ -33,7 +45,14 @@ public:
     Hit intersect(const glm::vec3 &origin, const glm::vec3 &direction, float t_near,
                   float t_far) const;
 
+    // Unit normal of a triangle's front; zero for a triangle without area.
+    const glm::vec3 &faceNormal(uint32_t triangle) const { return face_normals_[triangle]; }
+
 private:
+    static void ignoreSurfaceLeftBehind(const RTCFilterFunctionNArguments *args);
+
+    std::vector<glm::vec3> face_normals_;
+    float near_distance_ = 0.0f;
     RTCDevice device_ = nullptr;
     RTCScene scene_ = nullptr;
 };

@@ -2,6 +2,7 @@
 #include <cstring>
 
 #include "capi/handles.h"
+#include "effects.h"
 
 using namespace lightopt;
 using lightopt::capi::guarded;
@@ -39,6 +40,12 @@ void fromLights(const LightSet &lights, size_t capacity, lo_light *out, size_t *
 const Settings &settingsOf(const lo_options *options) {
     static const Settings defaults;
     return options ? options->settings : defaults;
+}
+
+std::shared_ptr<const Transport> transportOf(lo_scene &scene, const Settings &settings) {
+    auto transport = transportFor(*scene.scene, settings, scene.transport);
+    if (transport) scene.transport = transport;
+    return transport;
 }
 
 }  // namespace lightopt::capi

@@ -69,7 +69,7 @@ lo_status lo_scene_find_candidates(lo_scene *scene, const lo_options *options, s
     *out = nullptr;
     return guarded(scene->context, [&] {
         const Settings &settings = capi::settingsOf(options);
-        Objective objective(*scene->scene, settings);
+        Objective objective(*scene->scene, settings, capi::transportOf(*scene, settings));
         const Evaluation evaluation = objective.evaluate(capi::toLights(light_count, lights), false);
         Random random(settings.seed);
         *out = new lo_candidates{scene->context,

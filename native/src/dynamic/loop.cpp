@@ -21,7 +21,7 @@ LightOptimization::LightOptimization(const Scene &scene, const Settings &setting
 RunResult LightOptimization::run(ProgressFunction progress) {
     context_.setProgress(std::move(progress));
     RunResult result;
-    result.plan = planEffects(scene_, settings_);
+    result.plan = objective_.plan();  // the plan the objective follows
     try {
         const Evaluation start = context_.evaluate(lights_, LO_PHASE_START);
         checkpoint(result, start);

@@ -1,0 +1,16 @@
+// The gradient of the objective against central finite differences, for
+// every parameter of every light (position, power, colour).
+#pragma once
+
+#include "light.h"
+#include "scene.h"
+#include "settings.h"
+
+namespace lightopt::test {
+
+// Expects every analytic derivative within tolerance (relative) of the
+// central difference with a step of 1e-6 of the parameter.
+void expectGradientMatchesFiniteDifferences(const Scene &scene, const Settings &settings,
+                                            const LightSet &lights, double tolerance);
+
+}  // namespace lightopt::test
