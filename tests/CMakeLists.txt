@@ -18,3 +18,36 @@ add_executable(capi_tests
 )
 target_link_libraries(capi_tests PRIVATE lightopt GTest::gtest_main)
 gtest_discover_tests(capi_tests DISCOVERY_TIMEOUT 60)
+
+# The Blender add-on. Its Blender-independent part runs in the system
+# python (/usr/bin/python3, which has numpy and pytest; the python3 first on
+# PATH may not), the rest inside headless Blender. Both load the
+# liblightopt.so built here.
+find_program(LIGHTOPT_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+find_program(LIGHTOPT_BLENDER blender)
+enable_language(C)
+# The struct layouts a C compiler makes of lightopt.h, for the ctypes mirror.
+add_executable(abi_layout addon/abi_layout.c)
+target_link_libraries(abi_layout PRIVATE lightopt)
+set(LIGHTOPT_ADDON_ENV
+  "LIGHTOPT_LIBRARY=$<TARGET_FILE:lightopt>"
+  "LIGHTOPT_ABI_LAYOUT=$<TARGET_FILE:abi_layout>"
+  "LIGHTOPT_CLI=$<TARGET_FILE:lightopt_cli>")
+if(LIGHTOPT_SYSTEM_PYTHON)
+  add_test(NAME addon_pure
+    COMMAND ${LIGHTOPT_SYSTEM_PYTHON} -m pytest -q -p no:cacheprovider
+            ${CMAKE_CURRENT_SOURCE_DIR}/addon/pure)
+  set_tests_properties(addon_pure PROPERTIES ENVIRONMENT "${LIGHTOPT_ADDON_ENV}")
+endif()
+if(LIGHTOPT_BLENDER)
+  # One ctest per file, so ctest -j2 runs two Blenders side by side.
+  file(GLOB LIGHTOPT_BLENDER_TESTS CONFIGURE_DEPENDS
+       ${CMAKE_CURRENT_SOURCE_DIR}/addon/blender/test_*.py)
+  foreach(test_file ${LIGHTOPT_BLENDER_TESTS})
+    get_filename_component(test_name ${test_file} NAME_WE)
+    add_test(NAME addon_blender_${test_name}
+      COMMAND ${LIGHTOPT_BLENDER} -b --factory-startup --python-exit-code 1
+              --python ${CMAKE_CURRENT_SOURCE_DIR}/addon/run_pytest.py -- -q ${test_file})
+    set_tests_properties(addon_blender_${test_name} PROPERTIES ENVIRONMENT "${LIGHTOPT_ADDON_ENV}")
+  endforeach()
+endif()

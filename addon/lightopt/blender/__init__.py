@@ -1,0 +1,25 @@
+"""The bpy side of the add-on: properties, panel, operators, lamps, overlay."""
+import bpy
+
+from . import operators, panel, properties, session
+
+
+def register():
+    properties.register()
+    for cls in operators.CLASSES + panel.CLASSES:
+        bpy.utils.register_class(cls)
+    # Load the library now: the solver settings are made from its option
+    # registry. When it is missing the add-on still registers and the panel
+    # says how to fix it.
+    try:
+        properties.register_solver(session.registry())
+    except (session.UserError, ValueError) as error:
+        session.settings_error = str(error)
+        print(f"lightopt: {error}")
+
+
+def unregister():
+    session.clear()
+    for cls in reversed(operators.CLASSES + panel.CLASSES):
+        bpy.utils.unregister_class(cls)
+    properties.unregister()

@@ -1,0 +1,180 @@
+"""What the solver sees of a Blender scene: every rendered mesh of the
+evaluated depsgraph (modifiers applied, instances expanded), in world space.
+
+Per vertex, with foreach_get into flat numpy buffers:
+- positions and normals (normals through the inverse transpose, renormalised);
+- albedo: the base colour of each triangle's material (see material_albedo),
+  averaged over the triangles around the vertex weighted by their area, so a
+  vertex on the border of two materials takes both in proportion;
+- target: the colour attribute `lightopt_target` (POINT domain; a CORNER one
+  is averaged per vertex) times the panel's target strength, in radiance or
+  lux (core.units);
+- weight: the vertex group `lightopt_weight` (0 where a vertex is not in the
+  group). A mesh without the group weighs 1 where it has the target
+  attribute and 0 where it has none: painting a target makes the whole mesh
+  count, painting weight narrows it.
+
+Reading the weights is the one Python loop over vertices: Blender 3.4 has no
+foreach access to vertex-group weights (about 1 microsecond per vertex).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..core import packing, units
+
+TARGET_ATTRIBUTE = "lightopt_target"
+WEIGHT_GROUP = "lightopt_weight"
+# Objects lightopt made (lamps, overlay) carry this custom property.
+TAG = "lightopt_generated"
+# Blender's own default surface colour, for a triangle without a material.
+DEFAULT_ALBEDO = (0.8, 0.8, 0.8)
+
+
+@dataclass
+class MeshSource:
+    """Which vertices of the scene came from which object."""
+    name: str
+    start: int
+    count: int
+    has_target: bool
+    has_weight: bool
+    instance: bool
+
+
+@dataclass
+class Gathered:
+    arrays: packing.SceneArrays
+    sources: list[MeshSource]
+
+    @property
+    def has_target(self) -> bool:
+        return any(s.has_target or s.has_weight for s in self.sources)
+
+
+def _principled_node(tree):
+    principled = [n for n in tree.nodes if n.type == "BSDF_PRINCIPLED"]
+    outputs = [n for n in tree.nodes if n.type == "OUTPUT_MATERIAL" and n.is_active_output]
+    for output in outputs:  # the Principled BSDF that feeds the active output
+        for link in output.inputs["Surface"].links:
+            if link.from_node.type == "BSDF_PRINCIPLED":
+                return link.from_node
+    return principled[0] if principled else None
+
+
+def material_albedo(material) -> tuple[float, float, float]:
+    """The diffuse reflectance of a material, in [0, 1].
+
+    The Principled BSDF's Base Color (the one feeding the active output, else
+    the first); its unlinked value only, since textures are not sampled. A
+    material without nodes or without a Principled BSDF gives its viewport
+    colour (diffuse_color); no material gives Blender's default 0.8 grey."""
+    if material is None:
+        return DEFAULT_ALBEDO
+    if material.use_nodes and material.node_tree is not None:
+        node = _principled_node(material.node_tree)
+        if node is not None:
+            colour = node.inputs["Base Color"].default_value
+            return tuple(float(min(max(c, 0.0), 1.0)) for c in colour[:3])
+    return tuple(float(min(max(c, 0.0), 1.0)) for c in material.diffuse_color[:3])
+
+
+def _foreach(collection, attribute: str, count: int, width: int, dtype) -> np.ndarray:
+    buffer = np.empty(count * width, dtype)
+    collection.foreach_get(attribute, buffer)
+    return buffer.reshape(-1, width) if width > 1 else buffer
+
+
+def target_colour(mesh) -> np.ndarray | None:
+    """The painted target (n x 3 linear RGB), or None without the attribute."""
+    attribute = mesh.color_attributes.get(TARGET_ATTRIBUTE)
+    if attribute is None:
+        return None
+    n = len(mesh.vertices)
+    if attribute.domain == "POINT":
+        return _foreach(attribute.data, "color", n, 4, np.float32)[:, :3].copy()
+    corners = _foreach(attribute.data, "color", len(mesh.loops), 4, np.float32)[:, :3]
+    corner_vertices = _foreach(mesh.loops, "vertex_index", len(mesh.loops), 1, np.int32)
+    return packing.corner_to_point(n, corner_vertices, corners)
+
+
+def group_weights(mesh, group_index: int) -> np.ndarray:
+    """Weights of one vertex group per vertex, 0 where a vertex is not in it."""
+    return np.fromiter((next((g.weight for g in v.groups if g.group == group_index), 0.0)
+                        for v in mesh.vertices), np.float32, count=len(mesh.vertices))
+
+
+def read_mesh(mesh, matrix, materials, weight_group, strength: float, target_units: str):
+    """One mesh as scene arrays, or None when it has no triangle.
+
+    materials: the material of each slot (None for an empty slot);
+    weight_group: the index of `lightopt_weight` on the object, or None."""
+    mesh.calc_loop_triangles()
+    n, t = len(mesh.vertices), len(mesh.loop_triangles)
+    if n == 0 or t == 0:
+        return None
+    matrix = np.array(matrix, dtype=np.float64)
+    positions = packing.transform_points(matrix, _foreach(mesh.vertices, "co", n, 3, np.float32))
+    normals = packing.transform_normals(matrix, _foreach(mesh.vertices, "normal", n, 3,
+                                                         np.float32))
+    triangles = _foreach(mesh.loop_triangles, "vertices", t, 3, np.int32)
+    material_index = _foreach(mesh.loop_triangles, "material_index", t, 1, np.int32)
+
+    corners = positions[triangles].astype(np.float64)
+    area = 0.5 * np.linalg.norm(np.cross(corners[:, 1] - corners[:, 0],
+                                         corners[:, 2] - corners[:, 0]), axis=1)
+    slot_albedo = np.array([material_albedo(m) for m in materials] or [DEFAULT_ALBEDO])
+    triangle_albedo = slot_albedo[np.clip(material_index, 0, len(slot_albedo) - 1)]
+    albedo = packing.vertex_albedo(n, triangles, area, triangle_albedo)
+
+    colour = target_colour(mesh)
+    target = (np.zeros((n, 3), np.float32) if colour is None
+              else units.target_radiance(colour, strength, target_units, albedo))
+    if weight_group is not None:
+        weight = group_weights(mesh, weight_group)
+    else:
+        weight = np.full(n, 1.0 if colour is not None else 0.0, np.float32)
+    arrays = packing.scene_arrays(positions, triangles, albedo, target, weight, normals)
+    return arrays, colour is not None, weight_group is not None
+
+
+def _weight_group_index(obj):
+    group = obj.vertex_groups.get(WEIGHT_GROUP)
+    return None if group is None else group.index
+
+
+def gather_scene(depsgraph, strength: float, target_units: str,
+                 original_meshes=frozenset()) -> Gathered:
+    """Every rendered mesh object of the depsgraph as one scene.
+
+    original_meshes: names of objects to read without their modifiers (so
+    that values computed per vertex can be written back to their mesh)."""
+    parts, sources = [], []
+    vertex_start = 0
+    for instance in depsgraph.object_instances:
+        evaluated = instance.object
+        original = evaluated.original
+        if evaluated.type != "MESH" or original.hide_render or original.get(TAG):
+            continue
+        use_original = not instance.is_instance and original.name in original_meshes
+        mesh = original.data if use_original else evaluated.to_mesh()
+        owner = original if use_original else evaluated
+        try:
+            part = read_mesh(mesh, owner.matrix_world if use_original else instance.matrix_world,
+                             [slot.material for slot in owner.material_slots],
+                             _weight_group_index(owner), strength, target_units)
+        finally:
+            if not use_original:
+                evaluated.to_mesh_clear()
+        if part is None:
+            continue
+        arrays, has_target, has_weight = part
+        parts.append(arrays)
+        sources.append(MeshSource(original.name, vertex_start, arrays.vertex_count, has_target,
+                                  has_weight, bool(instance.is_instance)))
+        vertex_start += arrays.vertex_count
+    if not parts:
+        return Gathered(None, [])
+    return Gathered(packing.concatenate(parts), sources)

@@ -1,0 +1,350 @@
+"""Operators of the panel. Every operator that changes the scene is one
+undo step; every failure is reported (self.report) and changes nothing."""
+from __future__ import annotations
+
+import bpy
+import numpy as np
+from bpy.props import EnumProperty
+
+from ..core import job as jobs
+from ..core import native, units
+from . import gather, lamps, overlay, properties, session, solve
+from .session import UserError
+
+
+def _selected_meshes(context) -> list:
+    meshes = [o for o in context.selected_objects if o.type == "MESH"]
+    if not meshes:
+        raise UserError("Select one or more mesh objects first.")
+    return meshes
+
+
+def _active_mesh(context):
+    obj = context.active_object
+    if obj is None or obj.type != "MESH":
+        raise UserError("Make a mesh object active first.")
+    return obj
+
+
+def _object_mode(context) -> None:
+    if context.object is not None and context.object.mode != "OBJECT":
+        bpy.ops.object.mode_set(mode="OBJECT")
+
+
+def ensure_target(mesh):
+    """The target attribute (POINT, FLOAT_COLOR), made black when missing:
+    a fresh target asks for darkness until light is painted onto it."""
+    attribute = mesh.color_attributes.get(gather.TARGET_ATTRIBUTE)
+    if attribute is not None and (attribute.domain != "POINT"
+                                  or attribute.data_type != "FLOAT_COLOR"):
+        mesh.color_attributes.remove(attribute)
+        attribute = None
+    if attribute is None:
+        attribute = mesh.color_attributes.new(gather.TARGET_ATTRIBUTE, "FLOAT_COLOR", "POINT")
+        black = np.zeros((len(mesh.vertices), 4), np.float32)
+        black[:, 3] = 1.0
+        attribute.data.foreach_set("color", black.ravel())
+    mesh.color_attributes.active_color = attribute
+    return attribute
+
+
+class _Operator(bpy.types.Operator):
+    """Turns a UserError or LightoptError into a report and CANCELLED."""
+
+    def execute(self, context):
+        try:
+            message = self.run(context)
+        except (UserError, native.LightoptError) as error:
+            self.report({"ERROR"}, str(error))
+            return {"CANCELLED"}
+        if message:
+            self.report({"INFO"}, message)
+        return {"FINISHED"}
+
+
+class LIGHTOPT_OT_retry_library(_Operator):
+    bl_idname = "lightopt.retry_library"
+    bl_label = "Retry Loading liblightopt"
+    bl_description = "Look for liblightopt.so again (after building or installing it)"
+
+    def run(self, context):
+        try:
+            library = native.load(reload=True)
+        except native.LibraryNotFound as error:
+            raise UserError(str(error)) from error
+        try:
+            properties.register_solver(session.registry())
+        except ValueError as error:
+            raise UserError(str(error)) from error
+        session.settings_error = ""
+        return f"Loaded {library.path} (lightopt {library.version})"
+
+
+class LIGHTOPT_OT_target_create(_Operator):
+    bl_idname = "lightopt.target_create"
+    bl_label = "Create Target"
+    bl_description = (f"Give the selected meshes the colour attribute "
+                      f"'{gather.TARGET_ATTRIBUTE}' (black: keep dark until painted)")
+    bl_options = {"REGISTER", "UNDO"}
+
+    def run(self, context):
+        meshes = _selected_meshes(context)
+        _object_mode(context)
+        for obj in meshes:
+            ensure_target(obj.data)
+        return f"Target on {len(meshes)} mesh(es)"
+
+
+class LIGHTOPT_OT_target_paint(_Operator):
+    bl_idname = "lightopt.target_paint"
+    bl_label = "Paint Target"
+    bl_description = "Vertex Paint the target of the active mesh with Blender's brushes"
+    bl_options = {"REGISTER", "UNDO"}
+
+    def run(self, context):
+        obj = _active_mesh(context)
+        _object_mode(context)
+        ensure_target(obj.data)
+        bpy.ops.object.mode_set(mode="VERTEX_PAINT")
+        brush = context.tool_settings.vertex_paint.brush
+        if brush is not None:
+            brush.color = (1.0, 1.0, 1.0)  # white: full target strength
+        return None
+
+
+class LIGHTOPT_OT_target_clear(_Operator):
+    bl_idname = "lightopt.target_clear"
+    bl_label = "Clear Target"
+    bl_description = "Remove the target attribute from the selected meshes"
+    bl_options = {"REGISTER", "UNDO"}
+
+    def run(self, context):
+        meshes = _selected_meshes(context)
+        _object_mode(context)
+        cleared = 0
+        for obj in meshes:
+            attribute = obj.data.color_attributes.get(gather.TARGET_ATTRIBUTE)
+            if attribute is not None:
+                obj.data.color_attributes.remove(attribute)
+                cleared += 1
+        return f"Cleared the target of {cleared} mesh(es)"
+
+
+class LIGHTOPT_OT_target_from_lighting(_Operator):
+    bl_idname = "lightopt.target_from_lighting"
+    bl_label = "Target From Lighting"
+    bl_description = ("Set the target of the selected meshes to what the point lamps in the "
+                      "scene give now (direct light, as the solver computes it)")
+    bl_options = {"REGISTER", "UNDO"}
+
+    def run(self, context):
+        meshes = _selected_meshes(context)
+        _object_mode(context)
+        names = {o.name for o in meshes}
+        library = session.library()
+        gathered = solve.gather_scene(context, original_meshes=frozenset(names))
+        handle = library.context()
+        scene = solve.native_scene(handle, gathered.arrays)
+        every_lamp = lamps.user_point_lamps(context.scene) + lamps.lightopt_lamps(context.scene)
+        lights = lamps.lights_of(every_lamp, native.LIGHT_KEEP)
+        options = solve.solver_options(handle, context.scene)
+        radiance = scene.evaluate(lights, options, radiance=True).radiance
+        props = context.scene.lightopt
+        written = 0
+        for source in gathered.sources:
+            if source.name not in names or source.instance:
+                continue
+            rows = slice(source.start, source.start + source.count)
+            colour = units.target_colour(radiance[rows], props.target_strength,
+                                         props.target_units, gathered.arrays.albedo[rows])
+            rgba = np.ones((source.count, 4), np.float32)
+            rgba[:, :3] = colour
+            mesh = bpy.data.objects[source.name].data
+            ensure_target(mesh).data.foreach_set("color", rgba.ravel())
+            mesh.update()
+            written += 1
+        return f"Target set from {len(lights)} lamp(s) on {written} mesh(es)"
+
+
+class LIGHTOPT_OT_weight_show(_Operator):
+    bl_idname = "lightopt.weight_show"
+    bl_label = "Show Weight"
+    bl_description = (f"Weight Paint the vertex group '{gather.WEIGHT_GROUP}' of the active "
+                      "mesh (made at weight 1 where the mesh has a target)")
+    bl_options = {"REGISTER", "UNDO"}
+
+    def run(self, context):
+        obj = _active_mesh(context)
+        _object_mode(context)
+        group = obj.vertex_groups.get(gather.WEIGHT_GROUP)
+        if group is None:
+            group = obj.vertex_groups.new(name=gather.WEIGHT_GROUP)
+            if obj.data.color_attributes.get(gather.TARGET_ATTRIBUTE) is not None:
+                # The weight the mesh had without the group: 1 everywhere.
+                group.add(list(range(len(obj.data.vertices))), 1.0, "REPLACE")
+        obj.vertex_groups.active_index = group.index
+        bpy.ops.object.mode_set(mode="WEIGHT_PAINT")
+        return None
+
+
+class LIGHTOPT_OT_find_candidates(_Operator):
+    bl_idname = "lightopt.find_candidates"
+    bl_label = "Find Candidates"
+    bl_description = ("Show where lights would be inserted for the lamps in the scene now "
+                      "(arrows from vertex to proposed light, red to green by difference)")
+    bl_options = {"REGISTER", "UNDO"}
+
+    def run(self, context):
+        prepared = solve.prepare(context)
+        lights = prepared.lights
+        if not context.scene.lightopt.continue_previous:  # prepare() left lightopt's lamps out
+            lights = np.concatenate([lights, lamps.lights_of(lamps.lightopt_lamps(context.scene),
+                                                             native.LIGHT_FREE_ALL)])
+        candidates = prepared.scene.find_candidates(lights, prepared.options)
+        total, _ = candidates.counts()
+        overlay.draw_candidates(context.scene, candidates.shown())
+        return f"{total} candidates above the threshold"
+
+
+class LIGHTOPT_OT_optimize(bpy.types.Operator):
+    bl_idname = "lightopt.optimize"
+    bl_label = "Optimise"
+    bl_description = ("Place and optimise point lamps for the target (Esc or Cancel stops "
+                      "with the best lamps so far)")
+    bl_options = {"REGISTER", "UNDO"}
+
+    _timer = None
+    _ticks = 0
+
+    @classmethod
+    def poll(cls, context):
+        return session.job is None
+
+    def _fail(self, error) -> set:
+        self.report({"ERROR"}, str(error))
+        return {"CANCELLED"}
+
+    def execute(self, context):
+        """The synchronous path: blender -b, scripts, tests."""
+        try:
+            text, prepared = solve.optimise_synchronously(
+                context, report=lambda p: print("lightopt:", p.describe(), flush=True))
+        except (UserError, native.LightoptError) as error:
+            return self._fail(error)
+        for message in prepared.messages:
+            self.report({"WARNING"}, message)
+        self.report({"INFO"}, text)
+        return {"FINISHED"}
+
+    def invoke(self, context, event):
+        if bpy.app.background:  # modal handlers never run there
+            return self.execute(context)
+        try:
+            self._prepared = solve.prepare(context)
+            run = solve.create_run(self._prepared)
+        except (UserError, native.LightoptError) as error:
+            return self._fail(error)
+        session.job = jobs.Job(run).start()
+        session.progress_text = "Starting..."
+        wm = context.window_manager
+        self._timer = wm.event_timer_add(0.1, window=context.window)
+        wm.modal_handler_add(self)
+        wm.progress_begin(0, 1000)
+        from . import preview
+        preview.enable()
+        return {"RUNNING_MODAL"}
+
+    def _show_progress(self, context) -> None:
+        job = session.job
+        progress = job.progress
+        session.progress_text = progress.describe()
+        context.window_manager.progress_update(int(1000 * progress.fraction))
+        if context.workspace is not None:
+            context.workspace.status_text_set(f"lightopt: {session.progress_text} "
+                                              "(Esc to stop)")
+        self._ticks += 1
+        if self._ticks % 3 == 0:  # the lights, about three times a second
+            from . import preview
+            preview.set_lights(job.current_lights())
+        for area in context.screen.areas:
+            if area.type in {"VIEW_3D", "PROPERTIES"}:
+                area.tag_redraw()
+
+    def modal(self, context, event):
+        job = session.job
+        if event.type == "ESC" and event.value == "PRESS":
+            job.cancel()
+            return {"RUNNING_MODAL"}
+        if event.type != "TIMER":
+            return {"PASS_THROUGH"}
+        if not job.finished:
+            self._show_progress(context)
+            return {"RUNNING_MODAL"}
+        self._stop(context)
+        if job.error is not None:
+            return self._fail(job.error)
+        try:
+            text = solve.apply_result(context, self._prepared, job.run)
+        except (UserError, native.LightoptError) as error:
+            return self._fail(error)
+        for message in self._prepared.messages:
+            self.report({"WARNING"}, message)
+        self.report({"INFO"}, text)
+        return {"FINISHED"}
+
+    def _stop(self, context) -> None:
+        from . import preview
+        preview.disable()
+        wm = context.window_manager
+        wm.event_timer_remove(self._timer)
+        wm.progress_end()
+        if context.workspace is not None:
+            context.workspace.status_text_set(None)
+        session.job_done()
+
+    def cancel(self, context):  # Blender closes the window or the file
+        session.job.cancel()
+        session.job.wait()
+        self._stop(context)
+
+
+class LIGHTOPT_OT_cancel(bpy.types.Operator):
+    bl_idname = "lightopt.cancel"
+    bl_label = "Cancel"
+    bl_description = "Stop the run; the best lamps so far are kept"
+
+    @classmethod
+    def poll(cls, context):
+        return session.job is not None
+
+    def execute(self, context):
+        session.job.cancel()
+        return {"FINISHED"}
+
+
+class LIGHTOPT_OT_checkpoint(_Operator):
+    bl_idname = "lightopt.checkpoint"
+    bl_label = "Checkpoint"
+    bl_description = "Put the lamps of another checkpoint of the last run into the scene"
+    bl_options = {"REGISTER", "UNDO"}
+
+    step: EnumProperty(items=[("FIRST", "First", ""), ("PREVIOUS", "Previous", ""),
+                              ("NEXT", "Next", ""), ("LAST", "Last", "")], default="NEXT")
+
+    @classmethod
+    def poll(cls, context):
+        return session.last_run is not None and session.job is None
+
+    def run(self, context):
+        last = session.last_run
+        current = last.checkpoint if last.checkpoint >= 0 else last.checkpoint_count - 1
+        index = {"FIRST": 0, "PREVIOUS": current - 1, "NEXT": current + 1,
+                 "LAST": last.checkpoint_count - 1}[self.step]
+        index = min(max(index, 0), last.checkpoint_count - 1)
+        return solve.apply_checkpoint(context, index)
+
+
+CLASSES = (LIGHTOPT_OT_retry_library, LIGHTOPT_OT_target_create, LIGHTOPT_OT_target_paint,
+           LIGHTOPT_OT_target_clear, LIGHTOPT_OT_target_from_lighting, LIGHTOPT_OT_weight_show,
+           LIGHTOPT_OT_find_candidates, LIGHTOPT_OT_optimize, LIGHTOPT_OT_cancel,
+           LIGHTOPT_OT_checkpoint)

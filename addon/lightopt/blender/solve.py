@@ -1,0 +1,163 @@
+"""From the Blender scene to a native run and back.
+
+prepare() reads everything the solver needs (and fails with a UserError
+before anything changes); apply_result() writes the result into the scene.
+Both are shared by the modal operator, its synchronous execute path and the
+batch script.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..core import job as jobs
+from ..core import native, settings
+from . import gather, lamps, overlay, properties, session
+from .session import UserError
+
+
+@dataclass
+class Prepared:
+    context: native.Context
+    scene: native.Scene
+    options: native.Options
+    lights: np.ndarray
+    user_lamps: list  # bpy objects, in the order of the kept lights
+    optimise_user_lamps: bool
+    messages: list[str] = field(default_factory=list)
+
+
+def solver_options(context_handle: native.Context, scene, overrides=None) -> native.Options:
+    """Options from the panel (only values that differ from the library's
+    defaults), then the overrides: native name -> text as the library reads
+    it (the batch command line), checked by the library itself."""
+    if not properties.solver_registered():
+        raise UserError(session.library_message())
+    try:
+        values = settings.native_values(session.registry(),
+                                        properties.solver_values(scene.lightopt_solver))
+        for name, text in (overrides or {}).items():
+            if name in settings.FIXED_OPTIONS:
+                raise ValueError(f"option {name} is set by the add-on "
+                                 f"({settings.FIXED_OPTIONS[name]})")
+            values[name] = text
+        return context_handle.options(values)
+    except (ValueError, native.LightoptError) as error:
+        raise UserError(f"Settings: {error}") from error
+
+
+def gather_scene(context, original_meshes=frozenset()) -> gather.Gathered:
+    props = context.scene.lightopt
+    gathered = gather.gather_scene(context.evaluated_depsgraph_get(), props.target_strength,
+                                   props.target_units, original_meshes)
+    if not gathered.sources:
+        raise UserError("The scene has no mesh to light (lightopt reads visible, rendered "
+                        "mesh objects).")
+    return gathered
+
+
+def native_scene(library_context: native.Context, arrays) -> native.Scene:
+    try:
+        return library_context.scene(arrays)
+    except native.LightoptError as error:
+        raise UserError(f"The scene cannot be used: {error}") from error
+
+
+def starting_lights(context) -> tuple[np.ndarray, list, bool, list[str]]:
+    """The user's point lamps (kept; free or fixed), then lightopt's previous
+    lamps when the run continues from them."""
+    props = context.scene.lightopt
+    optimise = props.user_lamps == "OPTIMISE"
+    user = lamps.user_point_lamps(context.scene)
+    flags = native.LIGHT_KEEP | (native.LIGHT_FREE_ALL if optimise else 0)
+    parts = [lamps.lights_of(user, flags)]
+    if props.continue_previous:
+        parts.append(lamps.lights_of(lamps.lightopt_lamps(context.scene), native.LIGHT_FREE_ALL))
+    messages = []
+    ignored = lamps.unsupported_lamps(context.scene)
+    if ignored:
+        messages.append(f"Only point lamps are optimised; ignored: {', '.join(ignored)}")
+    return np.concatenate(parts), user, optimise, messages
+
+
+def prepare(context, overrides=None) -> Prepared:
+    """Everything a run needs, or a UserError saying what is missing."""
+    library = session.library()
+    gathered = gather_scene(context)
+    if not gathered.has_target:
+        raise UserError("No mesh has a lightopt target: select meshes and press Create Target "
+                        f"(the colour attribute '{gather.TARGET_ATTRIBUTE}'), then paint it.")
+    if not np.any(gathered.arrays.weight > 0):
+        raise UserError(f"Every vertex weighs 0: paint the vertex group "
+                        f"'{gather.WEIGHT_GROUP}' where the target matters.")
+    handle = library.context()
+    scene = native_scene(handle, gathered.arrays)
+    options = solver_options(handle, context.scene, overrides)
+    lights, user, optimise, messages = starting_lights(context)
+    return Prepared(handle, scene, options, lights, user, optimise, messages)
+
+
+def create_run(prepared: Prepared) -> native.Run:
+    try:
+        return prepared.scene.run(prepared.lights, prepared.options)
+    except native.LightoptError as error:
+        raise UserError(f"The run cannot start: {error}") from error
+
+
+def _describe(summary, created: int) -> str:
+    text = (f"{created} lamps, objective {100.0 * summary.normalized_objective:.2f}% of the "
+            f"dark scene after {summary.effective_iterations} iterations "
+            f"({summary.evaluations} evaluations, {summary.wall_seconds:.1f} s)")
+    return text + (" - cancelled, best so far" if summary.cancelled else "")
+
+
+def apply_lights(context, lights, user_lamps, optimise) -> list:
+    props = context.scene.lightopt
+    return lamps.apply_lights(context.scene, lights, user_lamps, optimise, props.lamp_radius)
+
+
+def apply_result(context, prepared: Prepared, run: native.Run) -> str:
+    """The run's lights as lamps, its candidates as arrows; the run kept for
+    checkpoints, report and log. Returns a one-line description."""
+    summary = run.summary()
+    lights = run.lights()
+    created = apply_lights(context, lights, prepared.user_lamps, prepared.optimise_user_lamps)
+    overlay.draw_candidates(context.scene, run.candidates())
+    session.last_run = session.LastRun(run, [o.name for o in prepared.user_lamps],
+                                       prepared.optimise_user_lamps,
+                                       int(summary.checkpoint_count), -1, prepared.messages)
+    text = _describe(summary, len(created))
+    context.scene.lightopt.result_text = text
+    return text
+
+
+def optimise_synchronously(context, overrides=None, report=None) -> tuple[str, Prepared]:
+    """The whole optimisation on this thread (blender -b, scripts, tests):
+    prepare, run, apply. report(Progress) is called now and then."""
+    prepared = prepare(context, overrides)
+    run = create_run(prepared)
+    try:
+        jobs.run_synchronously(run, report)
+    except native.LightoptError as error:
+        raise UserError(f"The run failed: {error}") from error
+    return apply_result(context, prepared, run), prepared
+
+
+def apply_checkpoint(context, index: int) -> str:
+    last = session.last_run
+    if last is None:
+        raise UserError("No run to step through: optimise first (checkpoints are not saved "
+                        "in the .blend file).")
+    if not 0 <= index < last.checkpoint_count:
+        raise UserError(f"Checkpoint {index} does not exist (0 to {last.checkpoint_count - 1}).")
+    lights, objective = last.run.checkpoint(index)
+    user = [context.scene.objects.get(name) for name in last.user_lamps]
+    if any(o is None for o in user):
+        raise UserError("A lamp of the run was deleted; checkpoints cannot be applied.")
+    created = apply_lights(context, lights, user, last.optimise_user_lamps)
+    last.checkpoint = index
+    text = (f"Checkpoint {index}/{last.checkpoint_count - 1}: {len(created)} lamps, objective "
+            f"{100.0 * objective:.2f}%")
+    context.scene.lightopt.result_text = text
+    return text

@@ -1,0 +1,570 @@
+"""The ctypes bridge to liblightopt (native/include/lightopt.h).
+
+Nothing here imports bpy: the bridge, like everything in `core`, runs in
+Blender's Python and in /usr/bin/python3 alike, so it is tested without
+Blender.
+
+Every lo_* function gets its argtypes and restype below; every status that is
+not LO_OK becomes a LightoptError (a subclass per status) carrying the
+context's lo_last_error text. Handles are owned by small Python objects that
+free them when closed or collected.
+
+Where the library comes from (the first that exists wins):
+  1. the file named by the environment variable LIGHTOPT_LIBRARY;
+  2. lib/liblightopt.so inside the add-on (scripts/install-addon.sh puts it
+     there);
+  3. build/native/liblightopt.so of the repository the add-on lives in
+     (an add-on used straight from a checkout).
+"""
+from __future__ import annotations
+
+import ctypes
+import os
+import threading
+import weakref
+from ctypes import (POINTER, Structure, c_char_p, c_double, c_float, c_int, c_int32, c_size_t,
+                    c_uint32, c_uint64, c_void_p)
+from pathlib import Path
+
+import numpy as np
+
+ABI_VERSION = 1  # LO_ABI_VERSION of the header this file follows
+LIBRARY_NAME = "liblightopt.so"
+ENV_LIBRARY = "LIGHTOPT_LIBRARY"
+
+LO_OK = 0
+LIGHT_FREE_POSITION = 1
+LIGHT_FREE_POWER = 2
+LIGHT_FREE_COLOR = 4
+LIGHT_KEEP = 8
+LIGHT_FREE_ALL = LIGHT_FREE_POSITION | LIGHT_FREE_POWER | LIGHT_FREE_COLOR
+
+PHASES = ("start", "insert", "lbfgs", "adam", "merge", "remove")
+
+
+# ---- errors ------------------------------------------------------------------
+
+class LightoptError(Exception):
+    """A failed lo_* call: status is the lo_status, the text is lo_last_error."""
+
+    status = None
+
+    def __init__(self, message, status=None):
+        super().__init__(message)
+        if status is not None:
+            self.status = status
+
+
+class InvalidArgument(LightoptError):
+    status = 1
+
+
+class InvalidScene(LightoptError):
+    status = 2
+
+
+class FileError(LightoptError):
+    status = 3
+
+
+class OutOfMemory(LightoptError):
+    status = 4
+
+
+class InternalError(LightoptError):
+    status = 5
+
+
+_ERRORS = {cls.status: cls for cls in (InvalidArgument, InvalidScene, FileError, OutOfMemory,
+                                       InternalError)}
+
+
+class LibraryNotFound(LightoptError):
+    """liblightopt could not be found or loaded; the text says how to fix it."""
+
+
+# ---- structs (the layouts of lightopt.h) --------------------------------------
+
+class LoLight(Structure):
+    _fields_ = [("position", c_double * 3), ("power", c_double), ("color", c_double * 3),
+                ("flags", c_uint32)]
+
+
+class LoEvaluation(Structure):
+    _fields_ = [("objective", c_double), ("dark_objective", c_double),
+                ("normalized_objective", c_double), ("penalty", c_double)]
+
+
+class LoCandidate(Structure):
+    _fields_ = [("vertex_position", c_double * 3), ("light_position", c_double * 3),
+                ("delta", c_double), ("probability", c_double), ("color", c_float * 4),
+                ("vertex_index", c_uint32), ("selected", c_int32)]
+
+
+class LoLogRow(Structure):
+    _fields_ = [("evaluation", c_uint64), ("effective_iteration", c_int32), ("phase", c_int32),
+                ("objective", c_double), ("normalized_objective", c_double),
+                ("light_count", c_uint32), ("elapsed_seconds", c_double)]
+
+
+class LoProgress(Structure):
+    _fields_ = [("evaluations", c_uint64), ("effective_iteration", c_int32),
+                ("max_effective_iterations", c_int32), ("phase", c_int32),
+                ("light_count", c_uint32), ("objective", c_double),
+                ("normalized_objective", c_double), ("best_normalized_objective", c_double),
+                ("elapsed_seconds", c_double)]
+
+
+class LoRunSummary(Structure):
+    _fields_ = [("evaluations", c_uint64), ("effective_iterations", c_int32),
+                ("cancelled", c_int32), ("light_count", c_uint32),
+                ("checkpoint_count", c_uint32), ("objective", c_double),
+                ("normalized_objective", c_double), ("penalty", c_double),
+                ("wall_seconds", c_double)]
+
+
+# numpy views of the same layouts: lights, candidates and log rows travel as
+# structured arrays, so no Python loop touches them element by element.
+LIGHT_DTYPE = np.dtype(LoLight)
+CANDIDATE_DTYPE = np.dtype(LoCandidate)
+LOG_ROW_DTYPE = np.dtype(LoLogRow)
+
+PROGRESS_FN = ctypes.CFUNCTYPE(c_int, POINTER(LoProgress), c_void_p)
+
+_ctx, _opt, _scene, _cand, _run = (c_void_p,) * 5
+_f32, _u32, _f64 = POINTER(c_float), POINTER(c_uint32), POINTER(c_double)
+_status = c_int
+
+# name: (restype, argtypes)
+_FUNCTIONS = {
+    "lo_abi_version": (c_int, []),
+    "lo_version_string": (c_char_p, []),
+    "lo_phase_name": (c_char_p, [c_int32]),
+    "lo_context_create": (_status, [POINTER(c_void_p)]),
+    "lo_context_destroy": (None, [_ctx]),
+    "lo_last_error": (c_char_p, [_ctx]),
+    "lo_option_count": (c_size_t, []),
+    "lo_option_describe": (_status, [c_size_t, POINTER(c_char_p), POINTER(c_char_p),
+                                     POINTER(c_char_p)]),
+    "lo_options_create": (_status, [_ctx, POINTER(c_void_p)]),
+    "lo_options_destroy": (None, [_opt]),
+    "lo_options_set": (_status, [_opt, c_char_p, c_char_p]),
+    "lo_options_get": (_status, [_opt, c_char_p, ctypes.c_char_p, c_size_t]),
+    "lo_scene_create": (_status, [_ctx, c_size_t, _f32, _f32, _f32, _f32, _f32, c_size_t, _u32,
+                                  POINTER(c_void_p)]),
+    "lo_scene_load": (_status, [_ctx, c_char_p, POINTER(c_void_p)]),
+    "lo_scene_destroy": (None, [_scene]),
+    "lo_scene_counts": (_status, [_scene, POINTER(c_size_t), POINTER(c_size_t),
+                                  POINTER(c_size_t)]),
+    "lo_scene_arrays": (_status, [_scene, _f32, _f32, _f32, _f32, _f32, _u32]),
+    "lo_scene_bounds": (_status, [_scene, _f64, _f64]),
+    "lo_scene_file_lights": (_status, [_scene, c_size_t, POINTER(LoLight), POINTER(c_size_t)]),
+    "lo_scene_write_gltf": (_status, [_scene, _opt, c_size_t, POINTER(LoLight), c_char_p]),
+    "lo_scene_evaluate": (_status, [_scene, _opt, c_size_t, POINTER(LoLight), _f32,
+                                    POINTER(LoEvaluation), _f64]),
+    "lo_scene_find_candidates": (_status, [_scene, _opt, c_size_t, POINTER(LoLight),
+                                           POINTER(c_void_p)]),
+    "lo_candidates_counts": (_status, [_cand, POINTER(c_size_t), POINTER(c_size_t)]),
+    "lo_candidates_shown": (_status, [_cand, c_size_t, POINTER(LoCandidate), POINTER(c_size_t)]),
+    "lo_candidates_destroy": (None, [_cand]),
+    "lo_run_create": (_status, [_scene, _opt, c_size_t, POINTER(LoLight), POINTER(c_void_p)]),
+    "lo_run_execute": (_status, [_run, PROGRESS_FN, c_void_p]),
+    "lo_run_cancel": (None, [_run]),
+    "lo_run_current_lights": (_status, [_run, c_size_t, POINTER(LoLight), POINTER(c_size_t)]),
+    "lo_run_summary_get": (_status, [_run, POINTER(LoRunSummary)]),
+    "lo_run_lights": (_status, [_run, c_size_t, POINTER(LoLight), POINTER(c_size_t)]),
+    "lo_run_checkpoint": (_status, [_run, c_size_t, c_size_t, POINTER(LoLight),
+                                    POINTER(c_size_t), _f64]),
+    "lo_run_candidates": (_status, [_run, c_size_t, POINTER(LoCandidate), POINTER(c_size_t)]),
+    "lo_run_log": (_status, [_run, c_size_t, POINTER(LoLogRow), POINTER(c_size_t)]),
+    "lo_run_write_log": (_status, [_run, c_char_p]),
+    "lo_run_write_report": (_status, [_run, c_char_p]),
+    "lo_run_destroy": (None, [_run]),
+}
+
+
+# ---- finding and loading the library -----------------------------------------
+
+def addon_directory() -> Path:
+    """The add-on package (the folder holding core/)."""
+    return Path(__file__).resolve().parent.parent
+
+
+def candidate_paths() -> list[Path]:
+    """Where the library is looked for, in order (see the module docstring)."""
+    paths = []
+    explicit = os.environ.get(ENV_LIBRARY)
+    if explicit:
+        paths.append(Path(explicit))
+    addon = addon_directory()
+    paths.append(addon / "lib" / LIBRARY_NAME)
+    # realpath: an add-on linked into Blender's scripts folder still finds
+    # the checkout it was linked from.
+    paths.append(addon.parent.parent / "build" / "native" / LIBRARY_NAME)
+    return paths
+
+
+FIX_HINT = ("Build and install it with scripts/install-addon.sh, or point the environment "
+            "variable LIGHTOPT_LIBRARY at a liblightopt.so, then restart Blender.")
+
+
+class Library:
+    """liblightopt, loaded, with every function's types declared."""
+
+    def __init__(self, path: Path):
+        self.path = Path(path)
+        try:
+            self._dll = ctypes.CDLL(str(self.path))
+        except OSError as error:
+            raise LibraryNotFound(f"cannot load {self.path}: {error}. {FIX_HINT}") from error
+        missing = [name for name in _FUNCTIONS if not hasattr(self._dll, name)]
+        if missing:
+            raise LibraryNotFound(f"{self.path} lacks {', '.join(missing)}: it is older than "
+                                  f"this add-on. {FIX_HINT}")
+        for name, (restype, argtypes) in _FUNCTIONS.items():
+            function = getattr(self._dll, name)
+            function.restype = restype
+            function.argtypes = argtypes
+            setattr(self, name, function)
+        abi = self.lo_abi_version()
+        if abi != ABI_VERSION:
+            raise LibraryNotFound(f"{self.path} has ABI version {abi}; this add-on needs "
+                                  f"{ABI_VERSION}. {FIX_HINT}")
+        self.version = self.lo_version_string().decode()
+
+    def context(self) -> "Context":
+        return Context(self)
+
+    def phase_name(self, phase: int) -> str:
+        return self.lo_phase_name(phase).decode()
+
+    def options_registry(self) -> list[tuple[str, str, str]]:
+        """(name, default text, help) of every solver setting, in the library's order."""
+        out = []
+        name, default, help_text = c_char_p(), c_char_p(), c_char_p()
+        for index in range(self.lo_option_count()):
+            status = self.lo_option_describe(index, ctypes.byref(name), ctypes.byref(default),
+                                             ctypes.byref(help_text))
+            if status != LO_OK:
+                raise InternalError(f"lo_option_describe({index}) failed", status)
+            out.append((name.value.decode(), default.value.decode(), help_text.value.decode()))
+        return out
+
+
+_loaded: Library | None = None
+_load_error: LibraryNotFound | None = None
+_load_lock = threading.Lock()
+
+
+def load(reload: bool = False) -> Library:
+    """The library, loaded on first use (and again when reload is true).
+
+    Raises LibraryNotFound with every path tried and how to fix it."""
+    global _loaded, _load_error
+    with _load_lock:
+        if _loaded is not None and not reload:
+            return _loaded
+        if _load_error is not None and not reload:
+            raise _load_error
+        _loaded, _load_error = None, None
+        tried = []
+        for path in candidate_paths():
+            if path.is_file():
+                try:
+                    _loaded = Library(path)
+                    return _loaded
+                except LibraryNotFound as error:
+                    _load_error = error
+                    raise
+            tried.append(str(path))
+        _load_error = LibraryNotFound(f"{LIBRARY_NAME} not found (looked at: "
+                                      f"{'; '.join(tried)}). {FIX_HINT}")
+        raise _load_error
+
+
+def load_error() -> str | None:
+    """The message of the last failed load, or None."""
+    try:
+        load()
+        return None
+    except LibraryNotFound as error:
+        return str(error)
+
+
+# ---- handles -----------------------------------------------------------------
+
+def _pointer(array: np.ndarray | None, ctype):
+    return None if array is None else array.ctypes.data_as(POINTER(ctype))
+
+
+def _lights_pointer(lights: np.ndarray):
+    return lights.ctypes.data_as(POINTER(LoLight)) if len(lights) else None
+
+
+def as_lights(lights) -> np.ndarray:
+    """lights as a contiguous LIGHT_DTYPE array (None or [] is no light)."""
+    if lights is None:
+        return np.zeros(0, LIGHT_DTYPE)
+    lights = np.asarray(lights)
+    if lights.dtype != LIGHT_DTYPE:
+        raise TypeError(f"lights must have dtype LIGHT_DTYPE, not {lights.dtype}")
+    return np.ascontiguousarray(lights)
+
+
+class Context:
+    """An lo_context: errors of the calls made through it are reported here."""
+
+    def __init__(self, library: Library):
+        self.library = library
+        handle = c_void_p()
+        status = library.lo_context_create(ctypes.byref(handle))
+        if status != LO_OK:
+            raise _ERRORS.get(status, LightoptError)("cannot create a lightopt context", status)
+        self.handle = handle
+        self._finalizer = weakref.finalize(self, library.lo_context_destroy, handle)
+
+    def check(self, status: int) -> None:
+        if status != LO_OK:
+            message = self.library.lo_last_error(self.handle).decode(errors="replace")
+            raise _ERRORS.get(status, LightoptError)(message or f"lightopt status {status}",
+                                                     status)
+
+    def options(self, values: dict[str, str] | None = None) -> "Options":
+        options = Options(self)
+        for name, value in (values or {}).items():
+            options.set(name, value)
+        return options
+
+    def scene(self, arrays) -> "Scene":
+        """A scene from packing.SceneArrays."""
+        return Scene.from_arrays(self, arrays)
+
+    def load_scene(self, path) -> "Scene":
+        return Scene.load(self, path)
+
+
+class _Handle:
+    """Owns one native handle and frees it with its destroy function."""
+
+    def __init__(self, context: Context, handle: c_void_p, destroy):
+        self.context = context
+        self.library = context.library
+        self.handle = handle
+        self._finalizer = weakref.finalize(self, destroy, handle)
+
+    def close(self) -> None:
+        self._finalizer()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+
+class Options(_Handle):
+    def __init__(self, context: Context):
+        handle = c_void_p()
+        context.check(context.library.lo_options_create(context.handle, ctypes.byref(handle)))
+        super().__init__(context, handle, context.library.lo_options_destroy)
+
+    def set(self, name: str, value: str) -> None:
+        self.context.check(self.library.lo_options_set(self.handle, name.encode(),
+                                                       str(value).encode()))
+
+    def get(self, name: str) -> str:
+        buffer = ctypes.create_string_buffer(256)
+        self.context.check(self.library.lo_options_get(self.handle, name.encode(), buffer,
+                                                       len(buffer)))
+        return buffer.value.decode()
+
+
+def _handle_of(options: Options | None):
+    return options.handle if options is not None else None
+
+
+def _fetch(context: Context, call, dtype, guess: int = 64) -> np.ndarray:
+    """Calls a capacity/count getter until the array fits (the count may grow
+    between two calls while a run goes on)."""
+    count = c_size_t()
+    capacity = guess
+    while True:
+        out = np.zeros(capacity, dtype)
+        context.check(call(capacity, out.ctypes.data_as(c_void_p) if capacity else None,
+                           ctypes.byref(count)))
+        if count.value <= capacity:
+            return out[:count.value].copy()
+        capacity = count.value
+
+
+class Evaluation:
+    """lo_evaluation plus the optional radiance (n x 3) and gradient (lights x 7)."""
+
+    def __init__(self, evaluation: LoEvaluation, radiance, gradient):
+        self.objective = evaluation.objective
+        self.dark_objective = evaluation.dark_objective
+        self.normalized_objective = evaluation.normalized_objective
+        self.penalty = evaluation.penalty
+        self.radiance = radiance
+        self.gradient = gradient
+
+
+class Scene(_Handle):
+    @classmethod
+    def from_arrays(cls, context: Context, arrays) -> "Scene":
+        handle = c_void_p()
+        lib = context.library
+        context.check(lib.lo_scene_create(
+            context.handle, arrays.vertex_count, _pointer(arrays.positions, c_float),
+            _pointer(arrays.normals, c_float), _pointer(arrays.albedo, c_float),
+            _pointer(arrays.target, c_float), _pointer(arrays.weight, c_float),
+            arrays.triangle_count, _pointer(arrays.triangles, c_uint32), ctypes.byref(handle)))
+        return cls(context, handle, lib.lo_scene_destroy)
+
+    @classmethod
+    def load(cls, context: Context, path) -> "Scene":
+        handle = c_void_p()
+        context.check(context.library.lo_scene_load(context.handle, os.fsencode(path),
+                                                    ctypes.byref(handle)))
+        return cls(context, handle, context.library.lo_scene_destroy)
+
+    def counts(self) -> tuple[int, int, int]:
+        v, t, l = c_size_t(), c_size_t(), c_size_t()
+        self.context.check(self.library.lo_scene_counts(self.handle, ctypes.byref(v),
+                                                        ctypes.byref(t), ctypes.byref(l)))
+        return v.value, t.value, l.value
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        """The arrays the solver holds (normals as it uses them)."""
+        vertices, triangles, _ = self.counts()
+        out = {name: np.zeros((vertices, 3), np.float32)
+               for name in ("positions", "normals", "albedo", "target")}
+        out["weight"] = np.zeros(vertices, np.float32)
+        out["triangles"] = np.zeros((triangles, 3), np.uint32)
+        self.context.check(self.library.lo_scene_arrays(
+            self.handle, *(_pointer(out[n], c_float) for n in
+                           ("positions", "normals", "albedo", "target", "weight")),
+            _pointer(out["triangles"], c_uint32)))
+        return out
+
+    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        lo, hi = np.zeros(3), np.zeros(3)
+        self.context.check(self.library.lo_scene_bounds(self.handle, _pointer(lo, c_double),
+                                                        _pointer(hi, c_double)))
+        return lo, hi
+
+    def file_lights(self) -> np.ndarray:
+        return _fetch(self.context, lambda cap, out, count: self.library.lo_scene_file_lights(
+            self.handle, cap, ctypes.cast(out, POINTER(LoLight)), count), LIGHT_DTYPE)
+
+    def write_gltf(self, path, lights=None, options: Options | None = None) -> None:
+        lights = as_lights(lights)
+        self.context.check(self.library.lo_scene_write_gltf(
+            self.handle, _handle_of(options), len(lights), _lights_pointer(lights),
+            os.fsencode(path)))
+
+    def evaluate(self, lights=None, options: Options | None = None, radiance: bool = False,
+                 gradient: bool = False) -> Evaluation:
+        lights = as_lights(lights)
+        vertices = self.counts()[0]
+        radiance_out = np.zeros((vertices, 3), np.float32) if radiance else None
+        gradient_out = np.zeros((len(lights), 7)) if gradient else None
+        evaluation = LoEvaluation()
+        self.context.check(self.library.lo_scene_evaluate(
+            self.handle, _handle_of(options), len(lights), _lights_pointer(lights),
+            _pointer(radiance_out, c_float), ctypes.byref(evaluation),
+            _pointer(gradient_out, c_double)))
+        return Evaluation(evaluation, radiance_out, gradient_out)
+
+    def find_candidates(self, lights=None, options: Options | None = None) -> "Candidates":
+        lights = as_lights(lights)
+        handle = c_void_p()
+        self.context.check(self.library.lo_scene_find_candidates(
+            self.handle, _handle_of(options), len(lights), _lights_pointer(lights),
+            ctypes.byref(handle)))
+        return Candidates(self.context, handle, self.library.lo_candidates_destroy)
+
+    def run(self, lights=None, options: Options | None = None) -> "Run":
+        lights = as_lights(lights)
+        handle = c_void_p()
+        self.context.check(self.library.lo_run_create(
+            self.handle, _handle_of(options), len(lights), _lights_pointer(lights),
+            ctypes.byref(handle)))
+        return Run(self, handle)
+
+
+class Candidates(_Handle):
+    def counts(self) -> tuple[int, int]:
+        total, shown = c_size_t(), c_size_t()
+        self.context.check(self.library.lo_candidates_counts(self.handle, ctypes.byref(total),
+                                                             ctypes.byref(shown)))
+        return total.value, shown.value
+
+    def shown(self) -> np.ndarray:
+        return _fetch(self.context, lambda cap, out, count: self.library.lo_candidates_shown(
+            self.handle, cap, ctypes.cast(out, POINTER(LoCandidate)), count), CANDIDATE_DTYPE,
+            guess=128)
+
+
+class Run(_Handle):
+    """An lo_run. execute() blocks (and releases the GIL); cancel() and
+    current_lights() may be called from another thread meanwhile."""
+
+    def __init__(self, scene: Scene, handle: c_void_p):
+        super().__init__(scene.context, handle, scene.library.lo_run_destroy)
+        self.scene = scene  # the run reads the scene: keep it alive
+
+    def execute(self, progress=None) -> "LoRunSummary":
+        """progress(LoProgress) -> bool (true cancels) is called after every
+        evaluation on the calling thread."""
+        def trampoline(pointer, _user):
+            try:
+                return 1 if progress(pointer.contents) else 0
+            except Exception:  # an exception must not unwind through C++
+                return 1
+        callback = PROGRESS_FN(trampoline) if progress else PROGRESS_FN()
+        self.context.check(self.library.lo_run_execute(self.handle, callback, None))
+        return self.summary()
+
+    def cancel(self) -> None:
+        self.library.lo_run_cancel(self.handle)
+
+    def _lights(self, function) -> np.ndarray:
+        return _fetch(self.context, lambda cap, out, count: function(
+            self.handle, cap, ctypes.cast(out, POINTER(LoLight)), count), LIGHT_DTYPE)
+
+    def current_lights(self) -> np.ndarray:
+        return self._lights(self.library.lo_run_current_lights)
+
+    def lights(self) -> np.ndarray:
+        return self._lights(self.library.lo_run_lights)
+
+    def summary(self) -> LoRunSummary:
+        summary = LoRunSummary()
+        self.context.check(self.library.lo_run_summary_get(self.handle, ctypes.byref(summary)))
+        return summary
+
+    def checkpoint(self, index: int) -> tuple[np.ndarray, float]:
+        """The lights after effective iteration index (0: the start) and their
+        normalised objective."""
+        objective = c_double()
+        lights = _fetch(self.context, lambda cap, out, count: self.library.lo_run_checkpoint(
+            self.handle, index, cap, ctypes.cast(out, POINTER(LoLight)), count,
+            ctypes.byref(objective)), LIGHT_DTYPE)
+        return lights, objective.value
+
+    def candidates(self) -> np.ndarray:
+        return _fetch(self.context, lambda cap, out, count: self.library.lo_run_candidates(
+            self.handle, cap, ctypes.cast(out, POINTER(LoCandidate)), count), CANDIDATE_DTYPE,
+            guess=128)
+
+    def log(self) -> np.ndarray:
+        return _fetch(self.context, lambda cap, out, count: self.library.lo_run_log(
+            self.handle, cap, ctypes.cast(out, POINTER(LoLogRow)), count), LOG_ROW_DTYPE,
+            guess=1024)
+
+    def write_log(self, path) -> None:
+        self.context.check(self.library.lo_run_write_log(self.handle, os.fsencode(path)))
+
+    def write_report(self, path) -> None:
+        self.context.check(self.library.lo_run_write_report(self.handle, os.fsencode(path)))

@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Installs the lightopt add-on for the current user: builds liblightopt,
+# copies the add-on with the library inside it into Blender's user scripts
+# (addons/lightopt/) and enables it in the saved preferences, so Blender
+# opens with the "lightopt" tab in the 3D View's sidebar (press N).
+#
+#   scripts/install-addon.sh
+#
+# Environment: BLENDER (the blender to install into; default: blender on
+# PATH), LIGHTOPT_BUILD_DIR (default build/), LIGHTOPT_LIBRARY (install this
+# liblightopt.so instead of building one), and Blender's own
+# BLENDER_USER_SCRIPTS / BLENDER_USER_CONFIG to install elsewhere.
+set -euo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+blender="${BLENDER:-blender}"
+if [ -n "${LIGHTOPT_LIBRARY:-}" ]; then
+  library="$LIGHTOPT_LIBRARY"
+else
+  "$root/scripts/build.sh"
+  library="${LIGHTOPT_BUILD_DIR:-$root/build}/native/liblightopt.so"
+fi
+[ -f "$library" ] || { echo "install-addon: no library at $library" >&2; exit 1; }
+# Not --factory-startup: the user's preferences are loaded, the add-on is
+# enabled in them and they are saved back.
+env -u LIGHTOPT_LIBRARY "$blender" -b --python-exit-code 1 \
+  --python "$root/scripts/install_addon.py" -- "$root/addon/lightopt" "$library"

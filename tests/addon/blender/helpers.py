@@ -1,0 +1,49 @@
+"""Scene building blocks for the Blender tests."""
+import bpy
+import numpy as np
+
+from lightopt.blender import gather, operators
+
+
+def grid_object(name="Grid", size=2.0, cells=8, location=(0, 0, 0)):
+    bpy.ops.mesh.primitive_grid_add(x_subdivisions=cells, y_subdivisions=cells, size=size,
+                                    location=location)
+    obj = bpy.context.object
+    obj.name = name
+    return obj
+
+
+def principled(name, albedo):
+    material = bpy.data.materials.new(name)
+    material.use_nodes = True
+    material.node_tree.nodes["Principled BSDF"].inputs["Base Color"].default_value = (*albedo, 1)
+    return material
+
+
+def paint_target(obj, colour):
+    """colour: (n, 3) per vertex of the original mesh."""
+    rgba = np.ones((len(obj.data.vertices), 4), np.float32)
+    rgba[:, :3] = colour
+    operators.ensure_target(obj.data).data.foreach_set("color", rgba.ravel())
+    obj.data.update()
+
+
+def point_lamp(name, location, energy, color=(1, 1, 1)):
+    data = bpy.data.lights.new(name, "POINT")
+    data.energy = energy
+    data.color = color
+    obj = bpy.data.objects.new(name, data)
+    obj.location = location
+    bpy.context.scene.collection.objects.link(obj)
+    return obj
+
+
+def select_only(*objects):
+    bpy.ops.object.select_all(action="DESELECT")
+    for obj in objects:
+        obj.select_set(True)
+    bpy.context.view_layer.objects.active = objects[0]
+
+
+def gathered(strength=1.0, units="RADIANCE", original=frozenset()):
+    return gather.gather_scene(bpy.context.evaluated_depsgraph_get(), strength, units, original)

@@ -1,0 +1,96 @@
+"""Candidate arrows: one grease-pencil arrow per candidate, endpoints and
+colours as the candidates say, the selected one opaque and thick."""
+import bpy
+import numpy as np
+import pytest
+
+from lightopt.blender import overlay
+from lightopt.core import arrows, native
+
+
+def synthetic_candidates(count=12, selected=5):
+    rng = np.random.default_rng(11)
+    c = np.zeros(count, native.CANDIDATE_DTYPE)
+    c["vertex_position"] = rng.uniform(-2, 2, (count, 3))
+    c["light_position"] = c["vertex_position"] + rng.uniform(0.5, 1.5, (count, 3))
+    c["delta"] = rng.uniform(0, 1, count)
+    c["color"] = np.column_stack([rng.uniform(0, 1, (count, 3)), np.ones(count)])
+    c["selected"][selected] = 1
+    return c
+
+
+def strokes():
+    data = bpy.data.objects[overlay.ARROWS].data
+    return list(data.layers["arrows"].frames[0].strokes)
+
+
+def arrow_pairs():
+    """(shaft, head) strokes per arrow, in drawing order."""
+    s = strokes()
+    assert len(s) % 2 == 0
+    return list(zip(s[0::2], s[1::2]))
+
+
+def check_arrows_match(candidates):
+    order = list(np.flatnonzero(candidates["selected"] == 0)) + list(
+        np.flatnonzero(candidates["selected"] != 0))
+    pairs = arrow_pairs()
+    assert len(pairs) == len(candidates)
+    for (shaft, head), index in zip(pairs, order):
+        c = candidates[index]
+        points = [tuple(p.co) for p in shaft.points]
+        np.testing.assert_allclose(points, [c["vertex_position"], c["light_position"]], atol=1e-5)
+        np.testing.assert_allclose(head.points[1].co, c["light_position"], atol=1e-5)
+        for stroke in (shaft, head):
+            for point in stroke.points:
+                np.testing.assert_allclose(point.vertex_color[:3], c["color"][:3], atol=1e-6)
+                assert point.vertex_color[3] == 1.0
+                expected = arrows.SELECTED_OPACITY if c["selected"] else arrows.OTHER_OPACITY
+                assert point.strength == pytest.approx(expected)
+            assert stroke.line_width == (arrows.SELECTED_WIDTH if c["selected"]
+                                         else arrows.OTHER_WIDTH)
+            assert stroke.display_mode == "3DSPACE"
+
+
+def test_arrows_match_the_candidates():
+    candidates = synthetic_candidates()
+    scene = bpy.context.scene
+    overlay.draw_candidates(scene, candidates)
+    check_arrows_match(candidates)
+    label = bpy.data.objects[overlay.LABEL]
+    selected = candidates[5]
+    assert label.data.body == arrows.delta_label(selected["delta"])
+    assert np.linalg.norm(np.array(label.location) - selected["light_position"]) < 1.0
+    assert scene.lightopt.has_selected_candidate
+    assert scene.lightopt.selected_delta == pytest.approx(selected["delta"])
+
+
+def test_drawing_again_replaces_the_arrows_and_frees_the_old_data():
+    scene = bpy.context.scene
+    overlay.draw_candidates(scene, synthetic_candidates(12))
+    overlay.draw_candidates(scene, synthetic_candidates(4, selected=0))
+    assert len(arrow_pairs()) == 4
+    assert [g.name for g in bpy.data.grease_pencils] == [overlay.ARROWS]
+    assert len([c for c in bpy.data.curves if c.name.startswith(overlay.LABEL)]) == 1
+
+
+def test_no_selected_candidate_means_no_label():
+    scene = bpy.context.scene
+    overlay.draw_candidates(scene, synthetic_candidates())
+    none_selected = synthetic_candidates()
+    none_selected["selected"] = 0
+    overlay.draw_candidates(scene, none_selected)
+    assert overlay.LABEL not in bpy.data.objects
+    assert not scene.lightopt.has_selected_candidate
+
+
+def test_the_toggle_hides_and_shows_the_overlay():
+    scene = bpy.context.scene
+    overlay.draw_candidates(scene, synthetic_candidates())
+    scene.lightopt.show_candidates = False
+    for obj in overlay.overlay_objects():
+        assert obj.hide_viewport and obj.hide_render
+    scene.lightopt.show_candidates = True
+    for obj in overlay.overlay_objects():
+        assert not obj.hide_viewport and not obj.hide_render
+    assert len(overlay.overlay_objects()) == 2
