@@ -8,7 +8,8 @@ normals are not averaged across corners, and the table tops are fine enough
 
 Target: 500 lx on the table tops (EN 12464-1's value for office task areas),
 painted white with the target strength 500 in lux. On the tables' albedo of
-0.6 that is a radiance of 0.6 * 500 / (683 pi) = 0.1398 W/(m^2 sr). Weight
+0.6 that is a radiance of 0.6 * 500 / (683 pi) = 0.1398 W/(m^2 sr); the
+insertion threshold saved with the scene is scaled to it (0.02). Weight
 (vertex group lightopt_weight): 1 on the table tops, 0 on the rest of the
 tables; the room has no target, so it weighs 0.
 
@@ -44,6 +45,9 @@ TABLE_TOP_CELL = 0.05
 LEG = 0.05
 TABLES = {"Table.Left": (-1.5, 0.5), "Table.Right": (1.5, -0.5)}
 TARGET_LUX = 500.0
+# The thesis's insertion threshold, 0.15, is 15% of a full target of 1
+# W/(m^2 sr); 15% of this scene's 0.14 W/(m^2 sr) is 0.02.
+INSERT_THRESHOLD = 0.02
 ALBEDO = {"Wall": 0.7, "Floor": 0.3, "Ceiling": 0.8, "Table": 0.6}
 
 
@@ -162,10 +166,14 @@ def table(scene, name: str, centre, table_material):
 
 
 def camera(scene):
+    """In a corner under the ceiling, looking at the room's middle."""
+    from mathutils import Vector
+
     cam = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
     cam.data.lens = 18.0
-    cam.location = (0.0, -1.95, 2.6)
-    cam.rotation_euler = (math.radians(58.0), 0.0, 0.0)
+    cam.location = (-2.8, -1.55, 2.5)
+    look_at = Vector((1.0, 0.5, 0.3))
+    cam.rotation_euler = (look_at - cam.location).to_track_quat("-Z", "Y").to_euler()
     scene.collection.objects.link(cam)
     scene.camera = cam
 
@@ -184,6 +192,7 @@ def build(scene) -> None:
     scene.world = world
     scene.lightopt.target_units = "ILLUMINANCE"
     scene.lightopt.target_strength = TARGET_LUX
+    scene.lightopt_solver.insert_threshold = INSERT_THRESHOLD
 
 
 def export_glb(context, path: Path) -> tuple[int, int]:

@@ -61,4 +61,14 @@ if(LIGHTOPT_BLENDER)
               --python ${CMAKE_CURRENT_SOURCE_DIR}/addon/run_pytest.py -- -q ${test_file})
     set_tests_properties(addon_blender_${test_name} PROPERTIES ENVIRONMENT "${LIGHTOPT_ADDON_ENV}")
   endforeach()
+  # The interactive path (modal run, Esc, undo) in a real window under Xvfb.
+  find_program(LIGHTOPT_XVFB_RUN xvfb-run)
+  if(LIGHTOPT_XVFB_RUN)
+    add_test(NAME addon_gui_window
+      COMMAND ${LIGHTOPT_XVFB_RUN} -a -s "-screen 0 1600x900x24"
+              ${LIGHTOPT_BLENDER} --factory-startup --enable-event-simulate
+              --python ${CMAKE_CURRENT_SOURCE_DIR}/addon/gui/window_test.py)
+    set_tests_properties(addon_gui_window PROPERTIES ENVIRONMENT "${LIGHTOPT_ADDON_ENV}"
+                         TIMEOUT 600)
+  endif()
 endif()

@@ -3,7 +3,7 @@
     blender -b SCENE.blend --factory-startup --python-exit-code 1 \\
         --python addon/lightopt/batch.py -- \\
         [--method dynamic|adam|lbfgs] [--seed N] [--set NAME=VALUE ...] \\
-        [--user-lamps fixed|optimise] [--continue] \\
+        [--user-lamps fixed|optimise] [--continue] [--grid NXxNY [--grid-power W]] \\
         [--out LIT.blend] [--report REPORT.json] [--log LOG.csv] \\
         [--render RENDER.png [--samples N] [--resolution W H]]
 
@@ -35,6 +35,14 @@ import bpy  # noqa: E402
 PROGRAM = "lightopt-batch"
 
 
+def grid_size(text: str) -> tuple[int, int]:
+    """'5x5' -> (5, 5), as the lightopt CLI's --grid."""
+    nx, x, ny = text.lower().partition("x")
+    if not (x and nx.isdigit() and ny.isdigit() and int(nx) > 0 and int(ny) > 0):
+        raise argparse.ArgumentTypeError(f"{text!r} is not a grid like 5x5")
+    return int(nx), int(ny)
+
+
 def parse_arguments(argv: list[str]) -> argparse.Namespace:
     parser = argparse.ArgumentParser(prog=PROGRAM, description="Optimise the lighting of the "
                                      "open .blend (run inside blender -b).")
@@ -46,6 +54,9 @@ def parse_arguments(argv: list[str]) -> argparse.Namespace:
                         help="your point lamps: light the scene unchanged, or be optimised")
     parser.add_argument("--continue", dest="continue_previous", action="store_true",
                         help="start from the lamps lightopt made before")
+    parser.add_argument("--grid", type=grid_size, metavar="NXxNY",
+                        help="start with a grid of lamps, e.g. 5x5 (ADAM and L-BFGS need a start)")
+    parser.add_argument("--grid-power", type=float, metavar="W", help="power of each grid lamp")
     parser.add_argument("--out", type=Path, help="save the lit scene as this .blend")
     parser.add_argument("--report", type=Path, help="write the run's report (JSON)")
     parser.add_argument("--log", type=Path, help="write the run's log (CSV)")
@@ -71,6 +82,9 @@ def render(scene, path: Path, samples: int, resolution) -> None:
     scene.render.engine = "CYCLES"
     scene.cycles.samples = samples
     scene.cycles.use_denoising = False  # Debian's Blender has no OpenImageDenoise
+    # A preview: clamping indirect light trades a little bias for far less
+    # noise at few samples.
+    scene.cycles.sample_clamp_indirect = 1.0
     scene.render.resolution_x, scene.render.resolution_y = resolution
     scene.render.resolution_percentage = 100
     scene.render.image_settings.file_format = "PNG"
@@ -81,7 +95,7 @@ def render(scene, path: Path, samples: int, resolution) -> None:
 
 
 def run(args: argparse.Namespace) -> None:
-    from lightopt.blender import session, solve
+    from lightopt.blender import lamps, session, solve
 
     context = bpy.context
     props = context.scene.lightopt
@@ -89,13 +103,16 @@ def run(args: argparse.Namespace) -> None:
         props.user_lamps = "OPTIMISE" if args.user_lamps == "optimise" else "FIXED"
     if args.continue_previous:
         props.continue_previous = True
+    if args.grid:
+        props.start_grid = args.grid
+    if args.grid_power is not None:
+        props.start_power = args.grid_power
     print(f"{PROGRAM}: optimising {bpy.data.filepath or 'the open scene'}", flush=True)
     text, prepared = solve.optimise_synchronously(
         context, args.overrides, report=lambda p: print(f"{PROGRAM}: {p.describe()}", flush=True))
     for message in prepared.messages:
         print(f"{PROGRAM}: warning: {message}")
     print(f"{PROGRAM}: {text}")
-    from lightopt.blender import lamps
     for lamp in lamps.lightopt_lamps(context.scene):
         x, y, z = lamp.matrix_world.translation
         print(f"{PROGRAM}:   {lamp.name}: ({x:.3f}, {y:.3f}, {z:.3f}) m, "

@@ -13,8 +13,8 @@
  *  - No C++ exception ever leaves the library.
  *  - Arrays are caller-owned. Mesh arrays are float, light parameters double.
  *  - A context is used by one thread at a time. The exceptions are
- *    lo_run_cancel and lo_run_current_lights, which may be called from any
- *    thread while lo_run_execute runs on another.
+ *    lo_run_cancel, lo_run_current_lights and lo_run_progress, which may be
+ *    called from any thread while lo_run_execute runs on another.
  *  - Units: metres, watts (Blender's point-lamp "energy"), radiance in
  *    W / (m^2 sr), colours linear RGB in [0, 1].
  */
@@ -230,6 +230,11 @@ LO_API void lo_run_cancel(lo_run *run);
 /* A snapshot of the lights being optimised, safe to call during execute. */
 LO_API lo_status lo_run_current_lights(lo_run *run, size_t capacity, lo_light *lights,
                                        size_t *count);
+/* The latest progress (what the callback was last handed; all zero before
+ * the first evaluation), safe to call during execute: a UI can watch a run
+ * that was given no callback, so its worker thread never calls back into
+ * the UI's language runtime. */
+LO_API lo_status lo_run_progress(const lo_run *run, lo_progress *progress);
 LO_API lo_status lo_run_summary_get(const lo_run *run, lo_run_summary *summary);
 LO_API lo_status lo_run_lights(const lo_run *run, size_t capacity, lo_light *lights,
                                size_t *count);

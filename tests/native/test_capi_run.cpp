@@ -1,5 +1,6 @@
 // Runs through the C ABI: progress, cancellation from another thread,
 // results, checkpoints, candidates, the log and the report.
+#include <algorithm>
 #include <atomic>
 #include <fstream>
 #include <string>
@@ -152,6 +153,38 @@ TEST_F(CapiRun, CancelFromAnotherThreadReturnsPromptlyWithTheBestLights) {
     EXPECT_GE(state.lights_seen.load(), 1u);
     EXPECT_LT(summary.normalized_objective, 1.0);
     EXPECT_GE(resultLights().size(), 1u);
+}
+
+TEST_F(CapiRun, ProgressCanBeWatchedFromAnotherThreadWithoutACallback) {
+    set("dynamic.iterations", "3");
+    ASSERT_EQ(lo_run_create(scene, options, 0, nullptr, &run), LO_OK);
+    lo_progress before{};
+    ASSERT_EQ(lo_run_progress(run, &before), LO_OK);
+    EXPECT_EQ(before.evaluations, 0u);
+    std::atomic<bool> done{false};
+    std::atomic<uint64_t> watched_max{0}, decreases{0};
+    std::thread watcher([&] {
+        uint64_t last = 0;
+        while (!done) {
+            lo_progress p{};
+            EXPECT_EQ(lo_run_progress(run, &p), LO_OK);
+            if (p.evaluations < last) ++decreases;
+            last = p.evaluations;
+            watched_max = std::max<uint64_t>(watched_max, p.evaluations);
+        }
+    });
+    ASSERT_EQ(lo_run_execute(run, nullptr, nullptr), LO_OK) << lo_last_error(ctx);
+    done = true;
+    watcher.join();
+    lo_run_summary summary{};
+    ASSERT_EQ(lo_run_summary_get(run, &summary), LO_OK);
+    lo_progress after{};
+    ASSERT_EQ(lo_run_progress(run, &after), LO_OK);
+    EXPECT_EQ(after.evaluations, summary.evaluations);
+    EXPECT_EQ(after.max_effective_iterations, 3);
+    EXPECT_EQ(decreases.load(), 0u);
+    EXPECT_LE(watched_max.load(), summary.evaluations);
+    EXPECT_EQ(lo_run_progress(run, nullptr), LO_ERROR_INVALID_ARGUMENT);
 }
 
 TEST_F(CapiRun, ResultsOfARunNotExecutedAreAnError) {

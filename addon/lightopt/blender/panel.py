@@ -55,6 +55,9 @@ class LIGHTOPT_PT_main(_Panel, bpy.types.Panel):
         box.label(text="Lamps", icon="LIGHT_POINT")
         box.prop(props, "user_lamps")
         box.prop(props, "continue_previous")
+        row = box.row(align=True)
+        row.prop(props, "start_grid", text="Grid")
+        row.prop(props, "start_power", text="W")
         box.prop(props, "lamp_radius")
 
         box = layout.box()

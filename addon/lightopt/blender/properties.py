@@ -8,8 +8,8 @@ the library loads; the panel says why when it does not.
 from __future__ import annotations
 
 import bpy
-from bpy.props import (BoolProperty, EnumProperty, FloatProperty, IntProperty, PointerProperty,
-                       StringProperty)
+from bpy.props import (BoolProperty, EnumProperty, FloatProperty, IntProperty, IntVectorProperty,
+                       PointerProperty, StringProperty)
 
 from ..core import settings, units
 
@@ -39,6 +39,13 @@ class LIGHTOPT_PG_scene(bpy.types.PropertyGroup):
         name="Start From Last Result", default=False,
         description="Start from the lamps lightopt made before (ADAM and L-BFGS need starting "
         "lights); otherwise they are replaced from scratch")
+    start_grid: IntVectorProperty(
+        name="Starting Grid", size=2, default=(0, 0), min=0, soft_max=10,
+        description="Start with nx x ny lamps over the scene, three quarters of the way up "
+        "(the thesis's start for ADAM and L-BFGS); 0 x 0 for none")
+    start_power: FloatProperty(
+        name="Grid Power (W)", default=10.0, min=0.0, soft_max=1000.0,
+        description="Power of each lamp of the starting grid")
     lamp_radius: FloatProperty(
         name="Lamp Radius", default=0.05, min=0.0, soft_max=1.0, unit="LENGTH",
         description="Radius of the lamps lightopt makes (softens shadows only)")

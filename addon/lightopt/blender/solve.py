@@ -25,6 +25,7 @@ class Prepared:
     lights: np.ndarray
     user_lamps: list  # bpy objects, in the order of the kept lights
     optimise_user_lamps: bool
+    largest_target: float  # of w * mean(T) over the vertices: what the dark scene misses most
     messages: list[str] = field(default_factory=list)
 
 
@@ -64,9 +65,10 @@ def native_scene(library_context: native.Context, arrays) -> native.Scene:
         raise UserError(f"The scene cannot be used: {error}") from error
 
 
-def starting_lights(context) -> tuple[np.ndarray, list, bool, list[str]]:
-    """The user's point lamps (kept; free or fixed), then lightopt's previous
-    lamps when the run continues from them."""
+def starting_lights(context, scene: native.Scene, options: native.Options):
+    """The user's point lamps (kept; free or fixed), lightopt's previous
+    lamps when the run continues from them, and the starting grid.
+    Returns (lights, user lamp objects, whether they are free, warnings)."""
     props = context.scene.lightopt
     optimise = props.user_lamps == "OPTIMISE"
     user = lamps.user_point_lamps(context.scene)
@@ -74,6 +76,12 @@ def starting_lights(context) -> tuple[np.ndarray, list, bool, list[str]]:
     parts = [lamps.lights_of(user, flags)]
     if props.continue_previous:
         parts.append(lamps.lights_of(lamps.lightopt_lamps(context.scene), native.LIGHT_FREE_ALL))
+    nx, ny = props.start_grid
+    if nx > 0 and ny > 0:
+        try:
+            parts.append(scene.grid_lights(nx, ny, props.start_power, options))
+        except native.LightoptError as error:
+            raise UserError(f"Starting grid: {error}") from error
     messages = []
     ignored = lamps.unsupported_lamps(context.scene)
     if ignored:
@@ -94,8 +102,14 @@ def prepare(context, overrides=None) -> Prepared:
     handle = library.context()
     scene = native_scene(handle, gathered.arrays)
     options = solver_options(handle, context.scene, overrides)
-    lights, user, optimise, messages = starting_lights(context)
-    return Prepared(handle, scene, options, lights, user, optimise, messages)
+    lights, user, optimise, messages = starting_lights(context, scene, options)
+    if options.get("method") != "dynamic" and not np.any(
+            lights["flags"] & native.LIGHT_FREE_ALL):
+        raise UserError("ADAM and L-BFGS only move the lamps they start with: set a Starting "
+                        "Grid, start from the last result, or let them optimise your lamps.")
+    arrays = gathered.arrays
+    largest = float((arrays.weight * arrays.target.mean(axis=1)).max())
+    return Prepared(handle, scene, options, lights, user, optimise, largest, messages)
 
 
 def create_run(prepared: Prepared) -> native.Run:
@@ -122,6 +136,12 @@ def apply_result(context, prepared: Prepared, run: native.Run) -> str:
     checkpoints, report and log. Returns a one-line description."""
     summary = run.summary()
     lights = run.lights()
+    threshold = float(prepared.options.get("insert.threshold"))
+    if (len(lights) == len(prepared.lights) and prepared.options.get("method") == "dynamic"
+            and prepared.largest_target <= threshold):
+        prepared.messages.append(
+            f"No light was inserted: the largest weighted target, {prepared.largest_target:.4g} "
+            f"W/(m² sr), is below the Insertion Threshold {threshold:.4g}; lower the threshold.")
     created = apply_lights(context, lights, prepared.user_lamps, prepared.optimise_user_lamps)
     overlay.draw_candidates(context.scene, run.candidates())
     session.last_run = session.LastRun(run, [o.name for o in prepared.user_lamps],

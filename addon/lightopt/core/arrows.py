@@ -14,8 +14,8 @@ import numpy as np
 
 SELECTED_OPACITY = 1.0
 OTHER_OPACITY = 0.35
-SELECTED_WIDTH = 12
-OTHER_WIDTH = 5
+SELECTED_WIDTH = 40
+OTHER_WIDTH = 15
 HEAD_FRACTION = 0.15  # head length over arrow length
 HEAD_ANGLE_TAN = 0.5  # half-width of the head over its length
 
@@ -71,4 +71,6 @@ def selected_candidate(candidates: np.ndarray):
 
 
 def delta_label(delta: float) -> str:
-    return f"Δ {delta:.3g}"
+    """The label beside the selected arrow (ASCII: Blender's built-in 3D
+    font has no Greek letters)."""
+    return f"delta {delta:.3g}"

@@ -1,10 +1,11 @@
 """A run of the solver on a worker thread, watched from the UI thread.
 
-The worker only calls into the library (ctypes releases the GIL while it
-does) and writes a plain Progress snapshot under a lock; it never touches
-bpy. The UI thread polls the snapshot from a timer, asks for the current
-lights (lo_run_current_lights is safe during execute) and may cancel
-(lo_run_cancel); a cancelled run still ends with its best lights.
+The worker makes one call, lo_run_execute without a progress callback:
+ctypes releases the GIL for it, and the worker never runs Python (nor bpy)
+until the run ends, so it neither waits for the UI's GIL nor holds it. The
+UI thread polls from a timer: lo_run_progress, lo_run_current_lights (both
+safe during execute) and lo_run_cancel; a cancelled run still ends with its
+best lights.
 """
 from __future__ import annotations
 
@@ -27,6 +28,8 @@ class Progress:
 
     @classmethod
     def from_native(cls, p) -> "Progress":
+        if p.evaluations == 0:  # nothing evaluated yet: lo_progress is all zero
+            return cls()
         return cls(evaluations=int(p.evaluations), effective_iteration=int(p.effective_iteration),
                    max_effective_iterations=int(p.max_effective_iterations),
                    phase=PHASES[p.phase] if 0 <= p.phase < len(PHASES) else "unknown",
@@ -54,8 +57,6 @@ class Job:
 
     def __init__(self, run: Run):
         self.run = run
-        self._lock = threading.Lock()
-        self._progress = Progress()
         self._done = threading.Event()
         self.summary = None
         self.error: Exception | None = None
@@ -66,15 +67,9 @@ class Job:
         self._thread.start()
         return self
 
-    def _on_progress(self, native_progress) -> bool:
-        snapshot = Progress.from_native(native_progress)
-        with self._lock:
-            self._progress = snapshot
-        return False  # cancelling goes through lo_run_cancel
-
     def _work(self) -> None:
         try:
-            self.summary = self.run.execute(self._on_progress)
+            self.summary = self.run.execute()
         except Exception as error:  # LightoptError, or a bug: the UI reports either
             self.error = error
         finally:
@@ -82,8 +77,7 @@ class Job:
 
     @property
     def progress(self) -> Progress:
-        with self._lock:
-            return self._progress
+        return Progress.from_native(self.run.progress())
 
     @property
     def finished(self) -> bool:
@@ -100,11 +94,14 @@ class Job:
         return self.run.current_lights()
 
 
-def run_synchronously(run: Run, report=None, every: int = 50):
-    """execute() on this thread (blender -b), handing report(Progress) every
-    `every` evaluations. Returns the summary."""
+def run_synchronously(run: Run, report=None):
+    """execute() on this thread (blender -b), handing report(Progress) the
+    first evaluation of each effective iteration. Returns the summary."""
+    reported = [-1]
+
     def on_progress(native_progress) -> bool:
-        if report is not None and native_progress.evaluations % every == 0:
+        if native_progress.effective_iteration != reported[0]:
+            reported[0] = native_progress.effective_iteration
             report(Progress.from_native(native_progress))
         return False
-    return run.execute(on_progress)
+    return run.execute(on_progress if report is not None else None)

@@ -160,6 +160,8 @@ _FUNCTIONS = {
     "lo_scene_bounds": (_status, [_scene, _f64, _f64]),
     "lo_scene_file_lights": (_status, [_scene, c_size_t, POINTER(LoLight), POINTER(c_size_t)]),
     "lo_scene_write_gltf": (_status, [_scene, _opt, c_size_t, POINTER(LoLight), c_char_p]),
+    "lo_scene_grid_lights": (_status, [_scene, _opt, c_int, c_int, c_double, c_size_t,
+                                       POINTER(LoLight), POINTER(c_size_t)]),
     "lo_scene_evaluate": (_status, [_scene, _opt, c_size_t, POINTER(LoLight), _f32,
                                     POINTER(LoEvaluation), _f64]),
     "lo_scene_find_candidates": (_status, [_scene, _opt, c_size_t, POINTER(LoLight),
@@ -171,6 +173,7 @@ _FUNCTIONS = {
     "lo_run_execute": (_status, [_run, PROGRESS_FN, c_void_p]),
     "lo_run_cancel": (None, [_run]),
     "lo_run_current_lights": (_status, [_run, c_size_t, POINTER(LoLight), POINTER(c_size_t)]),
+    "lo_run_progress": (_status, [_run, POINTER(LoProgress)]),
     "lo_run_summary_get": (_status, [_run, POINTER(LoRunSummary)]),
     "lo_run_lights": (_status, [_run, c_size_t, POINTER(LoLight), POINTER(c_size_t)]),
     "lo_run_checkpoint": (_status, [_run, c_size_t, c_size_t, POINTER(LoLight),
@@ -463,6 +466,14 @@ class Scene(_Handle):
             self.handle, _handle_of(options), len(lights), _lights_pointer(lights),
             os.fsencode(path)))
 
+    def grid_lights(self, nx: int, ny: int, power: float,
+                    options: Options | None = None) -> np.ndarray:
+        """nx * ny lights over the scene's horizontal extent, three quarters
+        of the way up (the baselines' start, thesis 5.1); flags FREE_ALL."""
+        return _fetch(self.context, lambda cap, out, count: self.library.lo_scene_grid_lights(
+            self.handle, _handle_of(options), nx, ny, power, cap,
+            ctypes.cast(out, POINTER(LoLight)), count), LIGHT_DTYPE)
+
     def evaluate(self, lights=None, options: Options | None = None, radiance: bool = False,
                  gradient: bool = False) -> Evaluation:
         lights = as_lights(lights)
@@ -507,8 +518,9 @@ class Candidates(_Handle):
 
 
 class Run(_Handle):
-    """An lo_run. execute() blocks (and releases the GIL); cancel() and
-    current_lights() may be called from another thread meanwhile."""
+    """An lo_run. execute() blocks (and releases the GIL); cancel(),
+    current_lights() and progress() may be called from another thread
+    meanwhile."""
 
     def __init__(self, scene: Scene, handle: c_void_p):
         super().__init__(scene.context, handle, scene.library.lo_run_destroy)
@@ -528,6 +540,14 @@ class Run(_Handle):
 
     def cancel(self) -> None:
         self.library.lo_run_cancel(self.handle)
+
+    def progress(self) -> LoProgress:
+        """The latest progress (all zero before the first evaluation)."""
+        progress = LoProgress()
+        # Like lo_run_current_lights it leaves the context's message alone.
+        if self.library.lo_run_progress(self.handle, ctypes.byref(progress)) != LO_OK:
+            raise InvalidArgument("lo_run_progress failed")
+        return progress
 
     def _lights(self, function) -> np.ndarray:
         return _fetch(self.context, lambda cap, out, count: function(

@@ -129,6 +129,12 @@ lo_status lo_run_current_lights(lo_run *run, size_t capacity, lo_light *lights, 
     }
 }
 
+lo_status lo_run_progress(const lo_run *run, lo_progress *progress) {
+    if (!run || !progress) return LO_ERROR_INVALID_ARGUMENT;
+    *progress = run->optimization->latestProgress();  // cannot throw: a copy under a mutex
+    return LO_OK;
+}
+
 lo_status lo_run_summary_get(const lo_run *run, lo_run_summary *summary) {
     if (!run) return LO_ERROR_INVALID_ARGUMENT;
     return guarded(run->context, [&] {

@@ -47,6 +47,7 @@ public:
     RunResult run(ProgressFunction progress);
     void cancel() { cancel_.store(true); }
     LightSet currentLights() const { return context_.currentLights(); }
+    lo_progress latestProgress() const { return context_.latestProgress(); }
     const std::vector<LogRow> &log() const { return context_.log(); }
     const Settings &settings() const { return settings_; }
 

@@ -30,6 +30,11 @@ LightSet RunContext::currentLights() const {
     return current_;
 }
 
+lo_progress RunContext::latestProgress() const {
+    std::lock_guard<std::mutex> lock(current_mutex_);
+    return latest_;
+}
+
 Evaluation RunContext::evaluate(const LightSet &lights, lo_phase phase, bool all_vertices) {
     throwIfCancelled();
     {
@@ -48,12 +53,14 @@ Evaluation RunContext::evaluate(const LightSet &lights, lo_phase phase, bool all
     log_.push_back(row);
     if (!best_ || result.total() < best_->total()) best_ = snapshot(lights, result);
     best_normalized_ = std::min(best_normalized_, row.normalized);
-    if (progress_) {
-        const lo_progress report{log_.size(),      effective_iteration_, max_effective_iterations_,
-                                 int32_t(phase),   row.light_count,      row.objective,
-                                 row.normalized,   best_normalized_,     row.elapsed};
-        if (progress_(report)) throw RunCancelled{};
+    const lo_progress report{log_.size(),      effective_iteration_, max_effective_iterations_,
+                             int32_t(phase),   row.light_count,      row.objective,
+                             row.normalized,   best_normalized_,     row.elapsed};
+    {
+        std::lock_guard<std::mutex> lock(current_mutex_);
+        latest_ = report;
     }
+    if (progress_ && progress_(report)) throw RunCancelled{};
     return result;
 }
 

@@ -65,6 +65,7 @@ public:
     Snapshot snapshot(const LightSet &lights, const Evaluation &evaluation) const;
 
     LightSet currentLights() const;  // thread-safe
+    lo_progress latestProgress() const;  // thread-safe
     const std::vector<LogRow> &log() const { return log_; }
     double elapsedSeconds() const;
     Objective &objective() { return objective_; }
@@ -79,8 +80,9 @@ private:
     std::vector<LogRow> log_;
     double best_normalized_;
     std::optional<Snapshot> best_;
-    mutable std::mutex current_mutex_;
+    mutable std::mutex current_mutex_;  // guards current_ and latest_
     LightSet current_;
+    lo_progress latest_{};
 };
 
 }  // namespace lightopt

@@ -35,6 +35,7 @@ def point_lamp(name, location, energy, color=(1, 1, 1)):
     obj = bpy.data.objects.new(name, data)
     obj.location = location
     bpy.context.scene.collection.objects.link(obj)
+    bpy.context.view_layer.update()  # matrix_world follows location
     return obj
 
 
@@ -47,3 +48,15 @@ def select_only(*objects):
 
 def gathered(strength=1.0, units="RADIANCE", original=frozenset()):
     return gather.gather_scene(bpy.context.evaluated_depsgraph_get(), strength, units, original)
+
+
+def without_targets(scene):
+    """Removes every target attribute and weight group."""
+    for obj in scene.objects:
+        if obj.type == "MESH":
+            attribute = obj.data.color_attributes.get(gather.TARGET_ATTRIBUTE)
+            if attribute:
+                obj.data.color_attributes.remove(attribute)
+            group = obj.vertex_groups.get(gather.WEIGHT_GROUP)
+            if group:
+                obj.vertex_groups.remove(group)

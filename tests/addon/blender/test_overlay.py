@@ -94,3 +94,31 @@ def test_the_toggle_hides_and_shows_the_overlay():
     for obj in overlay.overlay_objects():
         assert not obj.hide_viewport and not obj.hide_render
     assert len(overlay.overlay_objects()) == 2
+
+
+def test_find_candidates_draws_the_library_candidates():
+    from office import build
+    from lightopt.blender import session, solve
+
+    scene = build()
+    assert bpy.ops.lightopt.find_candidates() == {"FINISHED"}
+    prepared = solve.prepare(bpy.context)  # the same request, answered again
+    candidates = prepared.scene.find_candidates(prepared.lights, prepared.options).shown()
+    assert 1 < len(candidates) <= scene.lightopt_solver.candidates_shown + 1
+    assert np.count_nonzero(candidates["selected"]) == 1
+    check_arrows_match(candidates)
+    assert session.last_run is None  # nothing was optimised
+
+
+def test_a_run_draws_its_last_candidates():
+    from office import build
+    from lightopt.blender import session
+
+    scene = build()
+    scene.lightopt_solver.candidates_shown = 30
+    bpy.ops.lightopt.optimize()
+    candidates = session.last_run.run.candidates()
+    assert 0 < len(candidates) <= 31
+    check_arrows_match(candidates)
+    greens = candidates["color"][:, 1]
+    assert greens.min() < 0.5 < greens.max()  # the ramp from red to green is used

@@ -43,4 +43,4 @@ def test_a_zero_length_candidate_still_gives_an_arrow():
 def test_the_selected_candidate_and_its_label():
     assert arrows.selected_candidate(candidates())["delta"] == 2.0
     assert arrows.selected_candidate(candidates()[:1]) is None
-    assert arrows.delta_label(0.123456) == "Δ 0.123"
+    assert arrows.delta_label(0.123456) == "delta 0.123"

@@ -1,0 +1,79 @@
+"""The batch script, as a pipeline runs it: blender -b scene.blend --python batch.py."""
+import csv
+import json
+import subprocess
+
+import bpy
+import numpy as np
+from helpers import without_targets
+from office import build
+
+BATCH_TIMEOUT = 300
+
+
+def batch(repo, blend, *arguments):
+    return subprocess.run([bpy.app.binary_path, "-b", "--factory-startup", str(blend),
+                           "--python-exit-code", "1", "--python",
+                           str(repo / "addon" / "lightopt" / "batch.py"), "--", *map(str, arguments)],
+                          capture_output=True, text=True, timeout=BATCH_TIMEOUT)
+
+
+def saved_office(tmp_path, remove_targets=False):
+    scene = build()
+    if remove_targets:
+        without_targets(scene)
+    path = tmp_path / "office.blend"
+    bpy.ops.wm.save_as_mainfile(filepath=str(path))
+    return path
+
+
+def test_batch_writes_the_lit_scene_report_and_log(repo, tmp_path):
+    blend = saved_office(tmp_path)
+    out, report, log = tmp_path / "lit.blend", tmp_path / "report.json", tmp_path / "log.csv"
+    result = batch(repo, blend, "--method", "dynamic", "--seed", "3", "--set", "adam.step=0.2",
+                   "--out", out, "--report", report, "--log", log)
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert "lightopt-batch: wrote the report" in result.stdout
+    data = json.loads(report.read_text())
+    assert data["method"] == "dynamic"
+    assert data["settings"]["seed"] == "3" and data["settings"]["up"] == "z"
+    assert float(data["settings"]["adam.step"]) == 0.2
+    rows = list(csv.DictReader(log.open()))
+    assert len(rows) == data["evaluations"] and rows[0]["phase"] == "start"
+
+    bpy.ops.wm.open_mainfile(filepath=str(out))
+    lamps = sorted((o for o in bpy.data.objects if o.type == "LIGHT"), key=lambda o: o.name)
+    lights = data["result"]["lights"]
+    assert len(lamps) == len(lights) > 0
+    for lamp, light in zip(lamps, lights):
+        np.testing.assert_allclose(lamp.matrix_world.translation, light["position"], atol=1e-5)
+        assert abs(lamp.data.energy - light["power_watts"]) < 1e-4 * light["power_watts"]
+    assert "lightopt candidates" in bpy.data.objects
+
+
+def test_batch_fails_clearly_on_a_scene_without_a_target(repo, tmp_path):
+    blend = saved_office(tmp_path, remove_targets=True)
+    report = tmp_path / "report.json"
+    result = batch(repo, blend, "--report", report)
+    assert result.returncode == 1
+    assert "lightopt-batch: error: No mesh has a lightopt target" in result.stderr
+    assert not report.exists()
+
+
+def test_batch_refuses_a_bad_setting_and_a_bad_command_line(repo, tmp_path):
+    blend = saved_office(tmp_path)
+    bad_value = batch(repo, blend, "--set", "adam.step=-3")
+    assert bad_value.returncode == 1 and "adam.step: '-3' is not a number" in bad_value.stderr
+    bad_syntax = batch(repo, blend, "--set", "adam.step")
+    assert bad_syntax.returncode == 2 and "expected NAME=VALUE" in bad_syntax.stderr
+
+
+def test_batch_runs_a_baseline_from_a_grid(repo, tmp_path):
+    blend = saved_office(tmp_path)
+    report = tmp_path / "report.json"
+    result = batch(repo, blend, "--method", "lbfgs", "--grid", "2x2", "--grid-power", "20",
+                   "--set", "iterations=20", "--report", report)
+    assert result.returncode == 0, result.stdout + result.stderr
+    data = json.loads(report.read_text())
+    assert data["method"] == "lbfgs" and len(data["result"]["lights"]) == 4
+    assert data["checkpoints"][0]["lights"][0]["power_watts"] == 20.0
