@@ -147,7 +147,7 @@ def test_a_bad_scene_gets_an_error_naming_the_element(lightopt, tmp_path, case):
     ("missing.gltf", None, "missing.gltf"),
     ("text.gltf", b"this is not json", "text.gltf"),
     ("truncated.glb", b"glTF\x02\x00\x00\x00\xff\xff", "truncated.glb"),
-    ("model.obj", b"v 0 0 0\n", "unknown scene format '.obj' (expected .gltf or .glb)"),
+    ("model.obj", b"v 0 0 0\n", "unknown scene format '.obj' (expected .gltf, .glb or .bsp)"),
 ])
 def test_an_unreadable_file_gets_an_error_naming_it(lightopt, tmp_path, name, content, message):
     path = tmp_path / name
