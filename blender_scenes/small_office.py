@@ -24,7 +24,6 @@ lo_scene_write_gltf with up = z.
 from __future__ import annotations
 
 import argparse
-import math
 import sys
 from pathlib import Path
 

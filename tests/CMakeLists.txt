@@ -76,7 +76,7 @@ if(LIGHTOPT_BLENDER)
     add_test(NAME addon_gui_window
       COMMAND ${LIGHTOPT_XVFB_RUN} -a -s "-screen 0 1600x900x24"
               ${LIGHTOPT_BLENDER} --factory-startup --enable-event-simulate
-              --python ${CMAKE_CURRENT_SOURCE_DIR}/addon/gui/window_test.py)
+              --python ${CMAKE_CURRENT_SOURCE_DIR}/addon/gui/window_check.py)
     set_tests_properties(addon_gui_window PROPERTIES ENVIRONMENT "${LIGHTOPT_ADDON_ENV}"
                          TIMEOUT 600)
   endif()

@@ -1,6 +1,5 @@
 """Operators of the panel. Every operator that changes the scene is one
 undo step; every failure is reported (self.report) and changes nothing."""
-from __future__ import annotations
 
 import bpy
 import numpy as np

@@ -72,6 +72,8 @@ class LIGHTOPT_PT_main(_Panel, bpy.types.Panel):
         if props.result_text:
             _wrapped(box, props.result_text, icon="INFO")
         last = session.last_run
+        for message in last.messages if last is not None else ():
+            _wrapped(box, message, icon="ERROR")
         if last is not None and last.checkpoint_count > 1:
             row = box.row(align=True)
             shown = last.checkpoint if last.checkpoint >= 0 else last.checkpoint_count - 1

@@ -5,7 +5,6 @@ Scene.lightopt_solver: the solver settings, made at registration from the
 library's option registry (names, defaults, help), so it exists only when
 the library loads; the panel says why when it does not.
 """
-from __future__ import annotations
 
 import bpy
 from bpy.props import (BoolProperty, EnumProperty, FloatProperty, IntProperty, IntVectorProperty,

@@ -88,7 +88,7 @@ def test_arrays_equal_the_modified_transformed_mesh(target_units):
 def test_weight_rules_for_meshes_with_and_without_target_and_group():
     painted = grid_object("Painted", cells=2)
     paint_target(painted, np.full((9, 3), 0.5))
-    plain = grid_object("Plain", cells=2, location=(0, 0, 1))
+    grid_object("Plain", cells=2, location=(0, 0, 1))
     dark = grid_object("Dark", cells=2, location=(0, 0, 2))
     dark.vertex_groups.new(name=gather.WEIGHT_GROUP).add([0, 1], 0.7, "REPLACE")
     result = gathered()
@@ -104,7 +104,7 @@ def test_weight_rules_for_meshes_with_and_without_target_and_group():
 
 
 def test_albedo_fallbacks():
-    no_material = grid_object("NoMaterial", cells=1)
+    grid_object("NoMaterial", cells=1)
     no_nodes = grid_object("NoNodes", cells=1, location=(0, 0, 1))
     material = bpy.data.materials.new("Flat")
     material.use_nodes = False

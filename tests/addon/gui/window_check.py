@@ -2,7 +2,7 @@
 modal operators run:
 
     xvfb-run -a -s "-screen 0 1600x900x24" blender --factory-startup \
-        --enable-event-simulate --python tests/addon/gui/window_test.py -- [--screenshots DIR]
+        --enable-event-simulate --python tests/addon/gui/window_check.py -- [--screenshots DIR]
 
 Steps, driven by a timer: build the small office, open the lightopt tab,
 Optimise (modal: worker thread, progress, lights drawn while they move),
@@ -51,7 +51,7 @@ panel.LIGHTOPT_PT_main.draw = counting_draw
 
 
 def log(*parts):
-    print("window_test:", *parts, flush=True)
+    print("window_check:", *parts, flush=True)
 
 
 def finish(status: int) -> None:
