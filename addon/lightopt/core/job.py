@@ -1,0 +1,107 @@
+"""A run of the solver on a worker thread, watched from the UI thread.
+
+The worker makes one call, lo_run_execute without a progress callback:
+ctypes releases the GIL for it, and the worker never runs Python (nor bpy)
+until the run ends, so it neither waits for the UI's GIL nor holds it. The
+UI thread polls from a timer: lo_run_progress, lo_run_current_lights (both
+safe during execute) and lo_run_cancel; a cancelled run still ends with its
+best lights.
+"""
+from __future__ import annotations
+
+import threading
+from dataclasses import dataclass
+
+from .native import PHASES, Run
+
+
+@dataclass(frozen=True)
+class Progress:
+    evaluations: int = 0
+    effective_iteration: int = 0
+    max_effective_iterations: int = 0
+    phase: str = "start"
+    light_count: int = 0
+    normalized_objective: float = 1.0
+    best_normalized_objective: float = 1.0
+    elapsed_seconds: float = 0.0
+
+    @classmethod
+    def from_native(cls, p) -> "Progress":
+        if p.evaluations == 0:  # nothing evaluated yet: lo_progress is all zero
+            return cls()
+        return cls(evaluations=int(p.evaluations), effective_iteration=int(p.effective_iteration),
+                   max_effective_iterations=int(p.max_effective_iterations),
+                   phase=PHASES[p.phase] if 0 <= p.phase < len(PHASES) else "unknown",
+                   light_count=int(p.light_count),
+                   normalized_objective=float(p.normalized_objective),
+                   best_normalized_objective=float(p.best_normalized_objective),
+                   elapsed_seconds=float(p.elapsed_seconds))
+
+    @property
+    def fraction(self) -> float:
+        """How far the run is, 0..1, by effective iteration (0 when unknown)."""
+        if self.max_effective_iterations <= 0:
+            return 0.0
+        return min(1.0, max(0.0, self.effective_iteration / self.max_effective_iterations))
+
+    def describe(self) -> str:
+        return (f"{self.light_count} lights, iteration {self.effective_iteration}/"
+                f"{self.max_effective_iterations}, {self.phase}, objective "
+                f"{100.0 * self.normalized_objective:.2f}% (best "
+                f"{100.0 * self.best_normalized_objective:.2f}%)")
+
+
+class Job:
+    """Runs run.execute() on a daemon thread."""
+
+    def __init__(self, run: Run):
+        self.run = run
+        self._done = threading.Event()
+        self.summary = None
+        self.error: Exception | None = None
+        self.cancel_requested = False
+        self._thread = threading.Thread(target=self._work, name="lightopt-run", daemon=True)
+
+    def start(self) -> "Job":
+        self._thread.start()
+        return self
+
+    def _work(self) -> None:
+        try:
+            self.summary = self.run.execute()
+        except Exception as error:  # LightoptError, or a bug: the UI reports either
+            self.error = error
+        finally:
+            self._done.set()
+
+    @property
+    def progress(self) -> Progress:
+        return Progress.from_native(self.run.progress())
+
+    @property
+    def finished(self) -> bool:
+        return self._done.is_set()
+
+    def wait(self, timeout: float | None = None) -> bool:
+        return self._done.wait(timeout)
+
+    def cancel(self) -> None:
+        self.cancel_requested = True
+        self.run.cancel()
+
+    def current_lights(self):
+        return self.run.current_lights()
+
+
+def run_synchronously(run: Run, report=None):
+    """execute() on this thread (blender -b), handing report(Progress) the
+    first evaluation of each effective iteration. Returns the summary."""
+    reported = [-1]
+
+    def on_progress(native_progress) -> bool:
+        if native_progress.effective_iteration != reported[0]:
+            reported[0] = native_progress.effective_iteration
+            report(Progress.from_native(native_progress))
+        return False
+    return run.execute(on_progress if report is not None else None)
