@@ -32,6 +32,7 @@ add_library(lightopt_core STATIC
   src/light_grid.cpp
   src/io/report.cpp
   src/io/atomic_file.cpp
+  src/io/bsp.cpp
   src/io/gltf_reader.cpp
   src/io/gltf_writer.cpp
   src/io/scene_file.cpp
@@ -60,17 +61,10 @@ set_target_properties(lightopt PROPERTIES
   LINK_FLAGS "-Wl,--exclude-libs,ALL")
 
 # The command-line tool: a client of the C ABI, like the add-on.
-add_executable(lightopt_cli cli/main.cpp cli/commands.cpp cli/evaluate.cpp cli/optimize.cpp src/io/atomic_file.cpp)
+add_executable(lightopt_cli cli/main.cpp cli/commands.cpp cli/convert.cpp cli/evaluate.cpp
+  cli/optimize.cpp src/io/atomic_file.cpp)
 target_include_directories(lightopt_cli PRIVATE src)
 set_target_properties(lightopt_cli PROPERTIES OUTPUT_NAME lightopt)
 target_link_libraries(lightopt_cli PRIVATE lightopt CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(lightopt_cli PRIVATE -Wall -Wextra)
 
-
-# Benchmarks: programs that print their figures and write them to docs/RESULTS.md.
-if(LIGHTOPT_BUILD_BENCHMARKS)
-  add_executable(bench_indirect bench/bench_indirect.cpp ${PROJECT_SOURCE_DIR}/tests/native/mesh_builder.cpp)
-  target_include_directories(bench_indirect PRIVATE ${PROJECT_SOURCE_DIR}/tests/native)
-  target_link_libraries(bench_indirect PRIVATE lightopt_core)
-  target_compile_options(bench_indirect PRIVATE -Wall -Wextra)
-endif()

@@ -39,7 +39,7 @@ class OptimizeCommand : public Command {
 public:
     void define(CLI::App &app) override {
         subcommand = app.add_subcommand("optimize", "optimise the lights of a scene for its target");
-        subcommand->add_option("scene", scene_path_, "glTF scene (.gltf or .glb) with a COLOR_0 target")->required();
+        subcommand->add_option("scene", scene_path_, "scene (.gltf or .glb with a COLOR_0 target, or .bsp)")->required();
         subcommand->add_option("--out", out_path_, "the scene with the optimised lights (.gltf or .glb)")->required();
         subcommand->add_option("--report", report_path_, "the run's report as JSON");
         subcommand->add_option("--log", log_path_, "every evaluation as CSV");
@@ -52,6 +52,7 @@ public:
 
     int run(const Library &library) override {
         const SceneHandle scene = loadScene(library, scene_path_);
+        flags_.setSceneDefaults(scene_path_);
         const Options options = flags_.build(library);
         const std::vector<lo_light> start = initialLights(library, scene.get(), options.get());
         lo_run *raw = nullptr;
@@ -77,10 +78,9 @@ private:
         std::vector<lo_light> lights;
         if (!grid_text_.empty()) {
             const Grid grid = parseGrid(grid_text_);
-            size_t count = 0;
-            library.check(lo_scene_grid_lights(scene, options, grid.nx, grid.ny, grid_power_, 0, nullptr, &count));
-            lights.resize(count);
-            library.check(lo_scene_grid_lights(scene, options, grid.nx, grid.ny, grid_power_, count, lights.data(), &count));
+            lights = fetchAll<lo_light>(library, [&](size_t capacity, lo_light *out, size_t *count) {
+                return lo_scene_grid_lights(scene, options, grid.nx, grid.ny, grid_power_, capacity, out, count);
+            });
         } else if (!dark_) {
             lights = fileLights(library, scene);
         }
@@ -89,11 +89,9 @@ private:
     }
 
     static std::vector<lo_light> resultLights(const Library &library, const lo_run *run) {
-        size_t count = 0;
-        library.check(lo_run_lights(run, 0, nullptr, &count));
-        std::vector<lo_light> lights(count);
-        library.check(lo_run_lights(run, lights.size(), lights.data(), &count));
-        return lights;
+        return fetchAll<lo_light>(library, [run](size_t capacity, lo_light *out, size_t *count) {
+            return lo_run_lights(run, capacity, out, count);
+        });
     }
 
     void printSummary(const lo_run_summary &s, const std::vector<lo_light> &lights) const {
