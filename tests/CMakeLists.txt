@@ -11,6 +11,7 @@ add_executable(native_tests
   native/test_dynamic.cpp
   native/test_optimizers.cpp
   native/test_cleanup.cpp
+  native/test_hard_cases.cpp
 )
 target_link_libraries(native_tests PRIVATE lightopt_core GTest::gtest_main)
 gtest_discover_tests(native_tests DISCOVERY_TIMEOUT 60)

@@ -9,6 +9,8 @@ namespace lightopt {
 namespace {
 const char *const kAxis[3] = {"x", "y", "z"};
 const char *const kChannel[3] = {"r", "g", "b"};
+// A bit nobody defined is a caller's mistake (or a newer header), not a no-op.
+constexpr uint32_t kKnownFlags = LO_LIGHT_FREE_ALL | LO_LIGHT_KEEP;
 }  // namespace
 
 void validateLights(const LightSet &lights) {
@@ -26,6 +28,9 @@ void validateLights(const LightSet &lights) {
         if (!std::isfinite(light.power) || light.power < 0.0)
             fail(LO_ERROR_INVALID_ARGUMENT, "lights[", i, "].power = ", light.power,
                  " W is not a finite, non-negative number");
+        if (light.flags & ~kKnownFlags)
+            fail(LO_ERROR_INVALID_ARGUMENT, "lights[", i, "].flags = ", light.flags,
+                 " has bits that are not LO_LIGHT_* flags (", kKnownFlags, " are)");
     }
 }
 

@@ -23,12 +23,14 @@ struct Settings {
     uint64_t seed = 1;
     Axis up = Axis::Y;  // glTF's convention; the add-on passes z
 
-    // ADAM (thesis 2.2.2; beta and epsilon as in Kingma and Ba)
+    // ADAM (thesis 2.2.2; beta as in Kingma and Ba)
     double adam_step = 0.15;
     int adam_iterations = 80;  // phase 2 of each effective iteration
     double adam_beta1 = 0.9;
     double adam_beta2 = 0.999;
-    double adam_epsilon = 1e-8;
+    // On the gradient times adam_step, so that it is scale-free: Kingma and
+    // Ba's 1e-8 on the gradient at the default step of 0.15.
+    double adam_epsilon = 1.5e-9;
     bool adam_keep_moments = false;  // the "warm restart" of thesis 4.2.2
     // Constant, as in the thesis, or annealed along half a cosine to
     // adam_final_step * adam_step over each ADAM phase (Loshchilov and Hutter's

@@ -4,6 +4,7 @@
 #include "dynamic/merge.h"
 #include "dynamic/phases.h"
 #include "dynamic/removal.h"
+#include "error.h"
 
 namespace lightopt {
 
@@ -15,6 +16,9 @@ LightOptimization::LightOptimization(const Scene &scene, const Settings &setting
       random_(settings.seed),
       lights_(std::move(initial)) {
     validateLights(lights_);
+    if (settings.method == Method::Dynamic && lights_.size() > size_t(settings.max_lights))
+        fail(LO_ERROR_INVALID_ARGUMENT, "the run starts with ", lights_.size(),
+             " lights, more than max_lights = ", settings.max_lights);
     for (Light &light : lights_) light.id = next_id_++;
 }
 
@@ -38,7 +42,8 @@ RunResult LightOptimization::run(ProgressFunction progress) {
 void LightOptimization::runDynamic(RunResult &result, Evaluation current) {
     Adam adam(adamParams(settings_));
     result.candidates = findCandidates(scene_, current.radiance, settings_, random_);
-    if (result.candidates.empty()) {  // nothing to insert: plain ADAM (Algorithm 4.1, l. 19-21)
+    // Nothing to insert, or no room for it: plain ADAM (Algorithm 4.1, l. 19-21).
+    if (result.candidates.empty() || int(lights_.size()) >= settings_.max_lights) {
         context_.setEffectiveIteration(1);
         optimizeAllLights(context_, lights_, settings_, result.plan, adam, settings_.adam_iterations);
         result.effective_iterations = 1;

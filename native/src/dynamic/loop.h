@@ -46,6 +46,8 @@ public:
     // Runs to the end; call once. progress may be empty.
     RunResult run(ProgressFunction progress);
     void cancel() { cancel_.store(true); }
+    // See EvaluationFilter (run_context.h); set before run().
+    void setEvaluationFilter(EvaluationFilter filter) { context_.setEvaluationFilter(std::move(filter)); }
     LightSet currentLights() const { return context_.currentLights(); }
     const std::vector<LogRow> &log() const { return context_.log(); }
     const Settings &settings() const { return settings_; }

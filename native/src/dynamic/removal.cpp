@@ -29,9 +29,29 @@ bool stuck(const Light &light, const LightGradient &g, double phi_scale, double 
            const Settings &settings) {
     const double power_scale = std::max(light.power, settings.insert_power) / phi_scale;
     const double position_scale = length / phi_scale;
-    if (std::abs(g.power) * power_scale >= settings.stuck_gradient) return false;
+    // Written as "not below" so that a derivative that is not a number keeps
+    // the light: only derivatives known to vanish condemn it.
+    auto vanishes = [&](double derivative, double scale) {
+        return std::abs(derivative) * scale < settings.stuck_gradient;
+    };
+    if (!vanishes(g.power, power_scale)) return false;
     for (int k = 0; k < 3; ++k)
-        if (std::abs(g.position[k]) * position_scale >= settings.stuck_gradient) return false;
+        if (!vanishes(g.position[k], position_scale)) return false;
+    return true;
+}
+
+// Inside the scene's bounding box, with a margin of 1e-3 of the scene. Along
+// an axis where the scene is flat (a ground plane, a single triangle) there is
+// no box to leave: there a light may be as far off the plane as a candidate
+// is placed (at most one lengthScale, candidates.h).
+bool insideLightBox(const Scene &scene, const glm::dvec3 &p) {
+    const Bounds &box = scene.bounds();
+    const double margin = 1e-3 * scene.lengthScale();
+    for (int k = 0; k < 3; ++k) {
+        const bool flat = box.max[k] - box.min[k] <= margin;
+        const double reach = flat ? scene.lengthScale() : margin;
+        if (p[k] < box.min[k] - reach || p[k] > box.max[k] + reach) return false;
+    }
     return true;
 }
 
@@ -39,8 +59,7 @@ Verdict judge(const Light &light, const LightGradient &g, const Scene &scene, do
               const Settings &settings) {
     if (light.has(LO_LIGHT_KEEP)) return Verdict::Keep;
     if (settings.remove_dim && light.power <= settings.insert_power) return Verdict::Dim;
-    if (settings.remove_out_of_bounds &&
-        !scene.bounds().contains(light.position, 1e-3 * scene.lengthScale()))
+    if (settings.remove_out_of_bounds && !insideLightBox(scene, light.position))
         return Verdict::OutOfBounds;
     if (settings.remove_stuck && stuck(light, g, phi_scale, scene.lengthScale(), settings))
         return Verdict::Stuck;

@@ -6,7 +6,8 @@
 //    made dimensionless first (power derivative times the power, position
 //    derivative times the scene's size, both over phi_0), so the threshold,
 //    1e-7 by default, means the same for a cupboard and a stadium; or
-//  - it has left the scene's bounding box.
+//  - it has left the scene's bounding box (for a flat scene, the slab
+//    within one scene size of its plane).
 #pragma once
 
 #include "light.h"

@@ -37,6 +37,7 @@ Evaluation RunContext::evaluate(const LightSet &lights, lo_phase phase, bool all
         current_ = lights;
     }
     Evaluation result = objective_.evaluate(lights, true, all_vertices);
+    if (filter_) filter_(result, phase);
     LogRow row;
     row.evaluation = log_.size();
     row.effective_iteration = effective_iteration_;

@@ -45,11 +45,18 @@ struct Snapshot {
 // Called after every evaluation; returns true to cancel.
 using ProgressFunction = std::function<bool(const lo_progress &)>;
 
+// A seam for fault injection: sees (and may change) every evaluation of a run
+// before it is logged and handed to the optimiser, so a test can feed a real
+// run the failures its numerics must survive (a non-finite gradient, a value
+// that makes a line search fail). Production code leaves it empty.
+using EvaluationFilter = std::function<void(Evaluation &, lo_phase)>;
+
 class RunContext {
 public:
     RunContext(Objective &objective, const std::atomic<bool> &cancel, int max_effective_iterations);
 
     void setProgress(ProgressFunction progress) { progress_ = std::move(progress); }
+    void setEvaluationFilter(EvaluationFilter filter) { filter_ = std::move(filter); }
 
     // Evaluates, logs, reports progress, and throws RunCancelled when asked to stop.
     Evaluation evaluate(const LightSet &lights, lo_phase phase, bool all_vertices = false);
@@ -72,6 +79,7 @@ public:
 private:
     Objective &objective_;
     ProgressFunction progress_;
+    EvaluationFilter filter_;
     const std::atomic<bool> &cancel_;
     int max_effective_iterations_;
     int effective_iteration_ = 0;

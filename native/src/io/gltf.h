@@ -10,6 +10,7 @@
 // Writing: the scene with its point lights replaced by the given ones.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -36,6 +37,9 @@ struct SceneFile {
 };
 
 SceneFile readGltf(const std::string &path);
+// The same from bytes in memory (.glb by its magic, else .gltf JSON); name
+// stands for the file in messages. External buffers are not read.
+SceneFile readGltfBytes(const uint8_t *data, size_t size, const std::string &name);
 
 // source: the document the scene was read from, or null to write the scene's
 // own arrays (turned from settings.up to glTF's y-up).

@@ -350,23 +350,61 @@ MeshArrays SceneFile::arrays() const {
     return mesh;
 }
 
-SceneFile readGltf(const std::string &path) {
+namespace {
+
+bool noFile(const std::string &, void *) { return false; }
+
+bool refuseRead(std::vector<unsigned char> *, std::string *error, const std::string &path, void *) {
+    if (error) *error += "external file '" + path + "' is not read from bytes in memory";
+    return false;
+}
+
+// Parses with `load` (one of tinygltf's loaders) and reads the model; name is
+// what error messages call the input.
+template <typename Load>
+SceneFile readGltfWith(const std::string &name, Load &&load) {
     auto document = std::make_shared<GltfDocument>();
     tinygltf::TinyGLTF loader;
     loader.SetImageLoader(skipImage, nullptr);
     std::string error, warning;
-    const bool binary = path.size() >= 4 && path.compare(path.size() - 4, 4, ".glb") == 0;
-    const bool ok = binary ? loader.LoadBinaryFromFile(&document->model, &error, &warning, path)
-                           : loader.LoadASCIIFromFile(&document->model, &error, &warning, path);
-    if (!ok) {
+    if (!load(loader, document->model, error, warning)) {
         std::string first_line = error.substr(0, error.find('\n'));
         if (first_line.empty()) first_line = "not a readable glTF file";
-        fail(LO_ERROR_IO, path, ": ", first_line);
+        fail(LO_ERROR_IO, name, ": ", first_line);
     }
     SceneFile scene;
-    GltfReader(path, document->model, scene).read();
+    GltfReader(name, document->model, scene).read();
     scene.document = std::move(document);
     return scene;
+}
+
+}  // namespace
+
+SceneFile readGltf(const std::string &path) {
+    const bool binary = path.size() >= 4 && path.compare(path.size() - 4, 4, ".glb") == 0;
+    return readGltfWith(path, [&](tinygltf::TinyGLTF &loader, tinygltf::Model &model, std::string &error,
+                                  std::string &warning) {
+        return binary ? loader.LoadBinaryFromFile(&model, &error, &warning, path)
+                      : loader.LoadASCIIFromFile(&model, &error, &warning, path);
+    });
+}
+
+SceneFile readGltfBytes(const uint8_t *data, size_t size, const std::string &name) {
+    if (!data && size > 0) fail(LO_ERROR_INVALID_ARGUMENT, name, ": the bytes are NULL");
+    static const uint8_t kEmpty = 0;
+    if (!data) data = &kEmpty;
+    // A .glb starts with the magic "glTF"; anything else is JSON text.
+    const bool binary = size >= 4 && std::memcmp(data, "glTF", 4) == 0;
+    if (size > UINT32_MAX) fail(LO_ERROR_IO, name, ": ", size, " bytes is more than glTF allows");
+    return readGltfWith(name, [&](tinygltf::TinyGLTF &loader, tinygltf::Model &model, std::string &error,
+                                  std::string &warning) {
+        // Bytes stand alone: a buffer that names an external file is an
+        // error, not a read of whatever file the name finds.
+        loader.SetFsCallbacks({&noFile, &tinygltf::ExpandFilePath, &refuseRead, &tinygltf::WriteWholeFile, nullptr});
+        return binary ? loader.LoadBinaryFromMemory(&model, &error, &warning, data, unsigned(size), "")
+                      : loader.LoadASCIIFromString(&model, &error, &warning,
+                                                   reinterpret_cast<const char *>(data), unsigned(size), "");
+    });
 }
 
 }  // namespace lightopt

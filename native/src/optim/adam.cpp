@@ -20,6 +20,11 @@ MinimizeResult Adam::minimize(const ObjectiveFunction &function, const Parameter
                               Eigen::VectorXd x, int iterations) {
     GuardedFunction guarded(function);
     Eigen::VectorXd gradient(x.size());
+    // epsilon guards the gradient measured in units of the step (g * step),
+    // which the step makes dimensionless: a model scaled by s with its step
+    // scaled by s then takes the same steps, where an epsilon on g itself
+    // would damp them in a large model (small gradients) and not in a small one.
+    const double epsilon = params_.epsilon / params_.step;
     for (int iteration = 0; iteration < iterations; ++iteration) {
         guarded(x, gradient);
         const double step = stepAt(params_, iteration, iterations);
@@ -31,7 +36,7 @@ MinimizeResult Adam::minimize(const ObjectiveFunction &function, const Parameter
             state.v = params_.beta2 * state.v + (1.0 - params_.beta2) * g * g;
             const double m_hat = state.m / (1.0 - std::pow(params_.beta1, state.steps));
             const double v_hat = state.v / (1.0 - std::pow(params_.beta2, state.steps));
-            x[i] -= step * m_hat / (std::sqrt(v_hat) + params_.epsilon);
+            x[i] -= step * m_hat / (std::sqrt(v_hat) + epsilon);
             x[i] = std::clamp(x[i], space.lower()[i], space.upper()[i]);
         }
         guarded.result().iterations = iteration + 1;

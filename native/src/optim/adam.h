@@ -19,7 +19,7 @@ struct AdamParams {
     double step = 0.15;
     double beta1 = 0.9;
     double beta2 = 0.999;
-    double epsilon = 1e-8;
+    double epsilon = 1.5e-9;  // on the gradient times the step (see adam.cpp)
     // 1 for a constant step; below 1, the step is annealed along half a cosine
     // from `step` to final_step * step over the iterations of one call.
     double final_step = 1.0;
