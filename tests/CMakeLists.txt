@@ -22,6 +22,7 @@ add_executable(capi_tests
   native/mesh_builder.cpp
   native/test_capi_validation.cpp
   native/test_capi_run.cpp
+  native/test_capi_bad_input.cpp
 )
 target_link_libraries(capi_tests PRIVATE lightopt lightopt_core GTest::gtest_main)
 gtest_discover_tests(capi_tests DISCOVERY_TIMEOUT 60)

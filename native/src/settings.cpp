@@ -23,11 +23,12 @@ struct Option {
     fail(LO_ERROR_INVALID_ARGUMENT, "option ", name, ": '", value, "' is not ", expected);
 }
 
+// The shortest text that reads back as the same double ("0.15", not
+// "0.14999999999999999").
 std::string formatDouble(double value) {
-    std::ostringstream text;
-    text.precision(17);
-    text << value;
-    return text.str();
+    char text[32];
+    const auto result = std::to_chars(text, text + sizeof text, value);
+    return std::string(text, result.ptr);
 }
 
 template <typename Number>

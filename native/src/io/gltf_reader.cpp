@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <functional>
 #include <set>
 #include <sstream>
@@ -381,6 +382,10 @@ SceneFile readGltfWith(const std::string &name, Load &&load) {
 }  // namespace
 
 SceneFile readGltf(const std::string &path) {
+    // tinygltf would take a directory's size for a file's and fail to allocate it.
+    std::error_code error;
+    if (!std::filesystem::is_regular_file(path, error))
+        fail(LO_ERROR_IO, path, ": ", std::filesystem::exists(path, error) ? "not a regular file" : "no such file");
     const bool binary = path.size() >= 4 && path.compare(path.size() - 4, 4, ".glb") == 0;
     return readGltfWith(path, [&](tinygltf::TinyGLTF &loader, tinygltf::Model &model, std::string &error,
                                   std::string &warning) {
