@@ -196,3 +196,97 @@ def test_a_failed_write_leaves_no_partial_file(lightopt, tmp_path):
     assert result.returncode != 0
     assert "cannot write" in result.stderr
     assert list(tmp_path.iterdir()) == [tmp_path / "room.gltf"]
+
+
+# ---- more bad input (issue 7): each gets one line naming what is wrong and a
+# non-zero exit code, within the subprocess timeout (no hang).
+
+def put_the_light_beyond_the_largest_double(doc):
+    # 1e308 in the light's node and 1e308 in a new parent: finite numbers whose
+    # world transform is not.
+    light = next(i for i, n in enumerate(doc["nodes"]) if "KHR_lights_punctual" in n.get("extensions", {}))
+    doc["nodes"][light]["translation"] = [1e308, 0, 0]
+    doc["nodes"].append({"translation": [1e308, 0, 0], "children": [light]})
+    roots = doc["scenes"][0]["nodes"]
+    roots[roots.index(light)] = len(doc["nodes"]) - 1
+
+
+BAD_FILE_LIGHTS = {
+    "negative intensity": (lambda d: d["extensions"]["KHR_lights_punctual"]["lights"][0].update(intensity=-5.0),
+                           "lights[0].intensity = -5 is not a finite, non-negative number"),
+    "colour above one": (lambda d: d["extensions"]["KHR_lights_punctual"]["lights"][0].update(color=[1, 2, 1]),
+                         "lights[0].color[1] = 2 is outside [0, 1]"),
+    "light index out of range": (lambda d: d["nodes"][-1]["extensions"]["KHR_lights_punctual"].update(light=9),
+                                 "refers to light 9, out of range (1 lights)"),
+    "non-finite light transform": (put_the_light_beyond_the_largest_double, "is not finite"),
+    "indices accessor out of range": (lambda d: d["meshes"][0]["primitives"][6].update(indices=99),
+                                      "indices accessor out of bounds"),
+    "external buffer missing": (lambda d: d["buffers"][0].update(uri="missing.bin"), "missing.bin"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD_FILE_LIGHTS))
+def test_a_bad_file_light_or_reference_gets_an_error_naming_it(lightopt, tmp_path, case):
+    change, message = BAD_FILE_LIGHTS[case]
+    for command in (["evaluate"], ["optimize", "--out", tmp_path / "out.gltf"]):
+        result = lightopt(command[0], mutate(tmp_path, change), *command[1:])
+        assert result.returncode != 0, result.stdout
+        assert message in result.stderr, result.stderr
+        assert len(result.stderr.strip().splitlines()) == 1, result.stderr
+    assert not (tmp_path / "out.gltf").exists()
+
+
+@pytest.mark.parametrize("name, make, message", [
+    ("folder.gltf", lambda p: p.mkdir(), "folder.gltf: not a regular file"),
+    ("empty.gltf", lambda p: p.write_bytes(b""), "empty.gltf"),
+    ("empty.glb", lambda p: p.write_bytes(b""), "empty.glb"),
+    ("nul.gltf", lambda p: p.write_bytes(b"\0" * 64), "nul.gltf"),
+    ("not-glb.glb", lambda p: p.write_text('{"asset": {"version": "2.0"}}'), "not-glb.glb"),
+    ("no-scene.gltf", lambda p: p.write_text('{"asset": {"version": "2.0"}}'), "no-scene.gltf: the file has no scene"),
+])
+def test_a_file_that_is_no_scene_gets_an_error_naming_it(lightopt, tmp_path, name, make, message):
+    path = tmp_path / name
+    make(path)
+    result = lightopt("evaluate", path)
+    assert result.returncode != 0
+    assert message in result.stderr, result.stderr
+    assert result.stderr.startswith("lightopt: error:")
+
+
+def test_a_truncated_copy_of_a_good_gltf_is_refused_at_every_length(lightopt, tmp_path):
+    good = gltf_fixture.room(tmp_path / "good.gltf").read_bytes()
+    for length in (1, 100, len(good) // 3, len(good) - 2):
+        path = tmp_path / f"cut{length}.gltf"
+        path.write_bytes(good[:length])
+        result = lightopt("evaluate", path)
+        assert result.returncode != 0, length
+        assert f"cut{length}.gltf" in result.stderr
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--grid", "0x3"], "--grid '0x3' is not of the form NxM"),
+    (["--grid", "2x-1"], "--grid '2x-1' is not of the form NxM"),
+    (["--grid", "2x2", "--grid-power", "-1"], "grid power -1 W is not a finite, non-negative number"),
+    (["--grid", "2x2", "--grid-power", "nan"], "grid power nan W is not a finite, non-negative number"),
+    (["--adam-step", "nan"], "option adam.step: 'nan' is not a number in [1e-12, inf]"),
+    (["--adam-step", "inf"], "option adam.step: 'inf' is not a number"),
+    (["--max-lights", "0"], "option max_lights: '0' is not an integer in [1, 1073741824]"),
+    (["--seed", "-1"], "option seed: '-1' is not an integer"),
+    (["--adam-iterations", "1e3"], "option adam.iterations: '1e3' is not an integer"),
+    (["--adam-beta1", "1"], "option adam.beta1: '1' is not a number in [0, 0.999999]"),
+    (["--up", "w"], "option up: 'w' is not one of x y z"),
+    (["--merge-enabled", "maybe"], "option merge.enabled: 'maybe' is not true or false"),
+    (["--grid", "3x3", "--max-lights", "4"], "the run starts with 9 lights, more than max_lights = 4"),
+])
+def test_more_bad_option_values_get_an_error_naming_them(lightopt, tmp_path, args, message):
+    scene = gltf_fixture.room(tmp_path / "room.gltf")
+    result = lightopt("optimize", scene, "--out", tmp_path / "out.gltf", *args)
+    assert result.returncode != 0
+    assert message in result.stderr, result.stderr
+    assert not (tmp_path / "out.gltf").exists()
+
+
+def test_an_unknown_subcommand_or_a_missing_argument_is_refused(lightopt, tmp_path):
+    assert lightopt("simulate").returncode != 0
+    assert lightopt("optimize", gltf_fixture.room(tmp_path / "room.gltf")).returncode != 0  # no --out
+    assert lightopt("evaluate").returncode != 0

@@ -313,10 +313,16 @@ private:
         if (source.type != "point")
             failAt("lights[", index, "] ('", source.name, "') is a ", source.type,
                    " light; lightopt models point lights only");
+        if (!std::isfinite(source.intensity) || source.intensity < 0.0)
+            failAt("lights[", index, "].intensity = ", source.intensity, " is not a finite, non-negative number");
         Light light;
         light.position = glm::dvec3(world[3]);
+        checkFinite(&light.position.x, 3, "nodes[", node_index, "]: the light's position (its world transform)");
         light.power = source.intensity * 4.0 * M_PI / kLumensPerWatt;
         if (source.color.size() >= 3) light.color = glm::dvec3(source.color[0], source.color[1], source.color[2]);
+        for (int k = 0; k < 3; ++k)
+            if (!(light.color[k] >= 0.0 && light.color[k] <= 1.0))
+                failAt("lights[", index, "].color[", k, "] = ", light.color[k], " is outside [0, 1]");
         out_.lights.push_back(light);
     }
 
