@@ -1,4 +1,6 @@
 // Merging (thesis eq. 3.9-3.11) and removal (3.4.2).
+#include <limits>
+
 #include <gtest/gtest.h>
 
 #include "dynamic/merge.h"
@@ -81,6 +83,29 @@ TEST_F(Removal, NeverTouchesKeptLights) {
     for (Light &light : lights) light.flags |= LO_LIGHT_KEEP;
     EXPECT_EQ(remove(lights).total(), 0u);
     EXPECT_EQ(lights.size(), 2u);
+}
+
+TEST_F(Removal, ADerivativeThatIsNotANumberDoesNotMakeALightStuck) {
+    LightSet lights = {Light{{3.0, 2.0, 2.5}, 40.0, {1, 1, 1}}};
+    Objective objective(*scene, settings);
+    Evaluation at = objective.evaluate(lights, true);
+    at.gradient[0].power = std::numeric_limits<double>::quiet_NaN();
+    at.gradient[0].position = glm::dvec3(std::numeric_limits<double>::quiet_NaN());
+    EXPECT_EQ(removeLights(lights, at, *scene, settings).total(), 0u);
+    EXPECT_EQ(lights.size(), 1u);
+}
+
+TEST_F(Removal, AFlatSceneKeepsTheLightsOverIt) {
+    test::Mesh floor;
+    floor.addGrid({0, 0, 0}, {4, 0, 0}, {0, 3, 0}, 4, 4, glm::vec3(0.5f), glm::vec3(0.1f), 1.0f);
+    scene = std::make_unique<Scene>(floor.arrays());
+    LightSet lights = {Light{{2.0, 1.5, 2.0}, 30.0, {1, 1, 1}},   // over it
+                       Light{{2.0, 1.5, 9.0}, 30.0, {1, 1, 1}},   // beyond one scene size
+                       Light{{5.0, 1.5, 1.0}, 30.0, {1, 1, 1}}};  // off its side
+    const RemovalCounts counts = remove(lights);
+    EXPECT_EQ(counts.out_of_bounds, 2u);
+    ASSERT_EQ(lights.size(), 1u);
+    EXPECT_EQ(lights[0].position.z, 2.0);
 }
 
 TEST_F(Removal, StuckMeansTheSameAtEveryScale) {
