@@ -39,7 +39,7 @@ class OptimizeCommand : public Command {
 public:
     void define(CLI::App &app) override {
         subcommand = app.add_subcommand("optimize", "optimise the lights of a scene for its target");
-        subcommand->add_option("scene", scene_path_, "glTF scene (.gltf or .glb) with a COLOR_0 target")->required();
+        subcommand->add_option("scene", scene_path_, "scene (.gltf or .glb with a COLOR_0 target, or .bsp)")->required();
         subcommand->add_option("--out", out_path_, "the scene with the optimised lights (.gltf or .glb)")->required();
         subcommand->add_option("--report", report_path_, "the run's report as JSON");
         subcommand->add_option("--log", log_path_, "every evaluation as CSV");
@@ -52,6 +52,7 @@ public:
 
     int run(const Library &library) override {
         const SceneHandle scene = loadScene(library, scene_path_);
+        flags_.setSceneDefaults(scene_path_);
         const Options options = flags_.build(library);
         const std::vector<lo_light> start = initialLights(library, scene.get(), options.get());
         lo_run *raw = nullptr;
