@@ -25,6 +25,12 @@ glm::dvec3 faceNormal(const std::vector<glm::vec3> &p, const glm::uvec3 &t) {
 
 double Bounds::diagonal() const { return glm::length(max - min); }
 
+bool Bounds::contains(const glm::dvec3 &p, double margin) const {
+    for (int k = 0; k < 3; ++k)
+        if (p[k] < min[k] - margin || p[k] > max[k] + margin) return false;
+    return true;
+}
+
 Scene::Scene(const MeshArrays &mesh) {
     validateMeshArrays(mesh);
     const size_t n = mesh.vertex_count;

@@ -36,6 +36,7 @@ struct Bounds {
     glm::dvec3 min{0.0};
     glm::dvec3 max{0.0};
     double diagonal() const;
+    bool contains(const glm::dvec3 &p, double margin) const;
 };
 
 class Scene {

@@ -1,9 +1,10 @@
 // Writes the fuzzers' seed corpora from small valid scenes, at build time, so
 // that no binary seed is committed: a lit quad and a box with a target as
-// .gltf and .glb (for fuzz_gltf), and the same quad encoded as
-// fuzz_scene_create reads its input.
+// .gltf and .glb (for fuzz_gltf), the same encoded as fuzz_scene_create reads
+// its input, and small Quake 3 maps with a polygon, a mesh and a patch (for
+// fuzz_bsp).
 //
-//   make_fuzz_seeds <directory>   writes <directory>/gltf/* and <directory>/scene_create/*
+//   make_fuzz_seeds <directory>   writes <directory>/{gltf,scene_create,bsp}/*
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -11,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "bsp_builder.h"
 #include "error.h"
 #include "io/gltf.h"
 #include "scene.h"
@@ -75,6 +77,27 @@ std::vector<uint8_t> encode(const Arrays &a) {
     return out;
 }
 
+// A 64-unit room of six polygons, a two-triangle mesh on its floor and a
+// 3 x 3 patch under its ceiling: each kind of face the reader turns into
+// triangles.
+std::vector<uint8_t> bspRoom() {
+    test::BspBuilder map;
+    const float s = 64.0f;
+    const glm::vec3 c[8] = {{0, 0, 0}, {s, 0, 0}, {0, s, 0}, {s, s, 0}, {0, 0, s}, {s, 0, s}, {0, s, s}, {s, s, s}};
+    map.addPolygon({c[0], c[1], c[3], c[2]}, {0, 0, 1});
+    map.addPolygon({c[4], c[6], c[7], c[5]}, {0, 0, -1});
+    map.addPolygon({c[0], c[4], c[5], c[1]}, {0, 1, 0});
+    map.addPolygon({c[2], c[3], c[7], c[6]}, {0, -1, 0});
+    map.addPolygon({c[0], c[2], c[6], c[4]}, {1, 0, 0});
+    map.addPolygon({c[1], c[5], c[7], c[3]}, {-1, 0, 0});
+    map.addMesh({{8, 8, 1}, {24, 8, 1}, {8, 24, 1}, {24, 24, 1}}, {0, 1, 2, 1, 3, 2}, {0, 0, 1});
+    std::vector<glm::vec3> controls;
+    for (int j = 0; j < 3; ++j)
+        for (int i = 0; i < 3; ++i) controls.push_back({16.0f + 8.0f * i, 16.0f + 8.0f * j, 60.0f - 2.0f * (i == 1)});
+    map.addPatch(3, 3, controls, {0, 0, -1});
+    return map.bytes();
+}
+
 void writeBytes(const std::filesystem::path &path, const std::vector<uint8_t> &bytes) {
     std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char *>(bytes.data()), std::streamsize(bytes.size()));
 }
@@ -90,6 +113,8 @@ int main(int argc, char **argv) {
     try {
         std::filesystem::create_directories(root / "gltf");
         std::filesystem::create_directories(root / "scene_create");
+        std::filesystem::create_directories(root / "bsp");
+        writeBytes(root / "bsp" / "room.bsp", bspRoom());
         Settings settings;
         settings.up = Axis::Z;
         const LightSet lights = {Light{{0.5, 0.5, 0.8}, 10.0, {1.0, 0.9, 0.8}}};
