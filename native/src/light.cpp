@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "error.h"
+#include "ray_tracer.h"
 
 namespace lightopt {
 
@@ -20,6 +21,10 @@ void validateLights(const LightSet &lights) {
             if (!std::isfinite(light.position[k]))
                 fail(LO_ERROR_INVALID_ARGUMENT, "lights[", i, "].position.", kAxis[k], " = ",
                      light.position[k], " is not finite");
+            if (std::abs(light.position[k]) > kMaxTraceableCoordinate)
+                fail(LO_ERROR_INVALID_ARGUMENT, "lights[", i, "].position.", kAxis[k], " = ",
+                     light.position[k], " m is farther than ", kMaxTraceableCoordinate,
+                     " m from the origin, beyond what rays can be traced in");
             const double c = light.color[k];
             if (!std::isfinite(c) || c < 0.0 || c > 1.0)
                 fail(LO_ERROR_INVALID_ARGUMENT, "lights[", i, "].color.", kChannel[k], " = ", c,

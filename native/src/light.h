@@ -33,8 +33,9 @@ struct LightGradient {
 };
 
 // Throws Error naming the light, the field and the value when a light is not
-// physical (non-finite numbers, negative power, colour outside [0, 1]) or
-// has flags other than LO_LIGHT_*.
+// physical (non-finite numbers, negative power, colour outside [0, 1]), lies
+// beyond kMaxTraceableCoordinate (ray_tracer.h) or has flags other than
+// LO_LIGHT_*.
 void validateLights(const LightSet &lights);
 
 }  // namespace lightopt

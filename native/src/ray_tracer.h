@@ -11,6 +11,12 @@
 
 namespace lightopt {
 
+// Embree traces rays whose origin and direction components stay below
+// 1.8e18 (and asserts or misses beyond). Scenes and lights are kept within
+// this distance of the origin along each axis, which leaves room for the
+// directions between them.
+inline constexpr double kMaxTraceableCoordinate = 1e15;
+
 struct Hit {
     bool found = false;
     float distance = 0.0f;  // in units of the direction's length

@@ -25,6 +25,16 @@ void requireFinite(const char *array, const float *values, size_t count,
         }
 }
 
+void requireTraceable(const float *positions, size_t count) {
+    for (size_t i = 0; i < count; ++i)
+        for (int k = 0; k < 3; ++k) {
+            const float v = positions[3 * i + k];
+            if (std::abs(double(v)) > kMaxTraceableCoordinate)
+                fail(LO_ERROR_INVALID_SCENE, "positions[", i, "].", kXyz[k], " = ", v, " m is farther than ",
+                     kMaxTraceableCoordinate, " m from the origin, beyond what rays can be traced in");
+        }
+}
+
 void requireInRange(const char *array, const float *values, size_t count, float upper) {
     for (size_t i = 0; i < count; ++i)
         for (int k = 0; k < 3; ++k) {
@@ -78,6 +88,7 @@ void validateMeshArrays(const MeshArrays &mesh) {
         if (array.data == nullptr) fail(LO_ERROR_INVALID_ARGUMENT, array.name, " is NULL");
 
     requireFinite("positions", mesh.positions, mesh.vertex_count, kXyz);
+    requireTraceable(mesh.positions, mesh.vertex_count);
     if (mesh.normals) requireFinite("normals", mesh.normals, mesh.vertex_count, kXyz);
     requireInRange("albedo", mesh.albedo, mesh.vertex_count, 1.0f);
     requireInRange("target", mesh.target, mesh.vertex_count, INFINITY);

@@ -23,7 +23,7 @@ public:
     void fill(std::vector<T> &out, size_t count) {
         out.assign(count, T{});
         const size_t bytes = std::min(count * sizeof(T), size_ - at_);
-        std::memcpy(out.data(), data_ + at_, bytes);
+        if (bytes > 0) std::memcpy(out.data(), data_ + at_, bytes);  // data() may be NULL when empty
         at_ += bytes;
     }
 

@@ -189,6 +189,21 @@ TEST_F(CapiBadInput, CountsThatDoNotMatchTheirArrays) {
     EXPECT_EQ(empty, nullptr);
 }
 
+// Found by fuzz_scene_create: finite coordinates of 1e30 made Embree assert
+// (it traces rays only within 1.8e18) and abort the process.
+TEST_F(CapiBadInput, CoordinatesBeyondWhatRaysCanBeTracedIn) {
+    const float positions[] = {0, 0, 0, 1, 0, 0, 0, 1e30f, 0};
+    const std::vector<float> albedo(9, 0.5f), target(9, 0.1f), weight(3, 1.0f);
+    const uint32_t triangle[] = {0, 1, 2};
+    lo_scene *far = nullptr;
+    EXPECT_EQ(lo_scene_create(ctx, 3, positions, nullptr, albedo.data(), target.data(), weight.data(), 1,
+                              triangle, &far),
+              LO_ERROR_INVALID_SCENE);
+    EXPECT_EQ(error(), "positions[2].y = 1e+30 m is farther than 1e+15 m from the origin, beyond what rays can be "
+                       "traced in");
+    EXPECT_EQ(far, nullptr);
+}
+
 TEST_F(CapiBadInput, IndicesOutOfRange) {
     EXPECT_EQ(lo_option_describe(lo_option_count(), nullptr, nullptr, nullptr), LO_ERROR_INVALID_ARGUMENT);
     EXPECT_STREQ(lo_phase_name(-1), "unknown");
@@ -240,6 +255,8 @@ TEST_F(CapiBadInput, LightsThatAreNotPhysicalOrCarryUnknownFlags) {
         {{{0.5, 0.5, 1.0}, NAN, {1, 1, 1}, 0}, "lights[0].power = nan W is not a finite, non-negative number"},
         {{{0.5, 0.5, 1.0}, 5.0, {1, NAN, 1}, 0}, "lights[0].color.g = nan is outside [0, 1]"},
         {{{0.5, 0.5, 1.0}, 5.0, {1, 1, -0.1}, 0}, "lights[0].color.b = -0.1 is outside [0, 1]"},
+        {{{-2e15, 0.5, 1.0}, 5.0, {1, 1, 1}, 0},
+         "lights[0].position.x = -2e+15 m is farther than 1e+15 m from the origin, beyond what rays can be traced in"},
         {{{0.5, 0.5, 1.0}, 5.0, {1, 1, 1}, 0x100},
          "lights[0].flags = 256 has bits that are not LO_LIGHT_* flags (15 are)"},
     };

@@ -203,6 +203,21 @@ TEST(HardCases, ALightExactlyOnAShadowEdge) {
     expectHealthyUnderEveryMethod(scene, {whiteLight({1.5, 0.5, 0.75}, 20.0)});
 }
 
+// A line search's trial point can be as far as its longest step (LBFGS++
+// allows 1e20 of it); the lights of the C ABI are checked, an optimiser's
+// trial points are not. Such a light lights nothing, and Embree never sees it.
+TEST(HardCases, ALightBeyondTheTraceableRangeLightsNothing) {
+    const Scene scene = smallRoom().scene();
+    Objective objective(scene, quickSettings());
+    const LightSet far = {whiteLight({3e20, 1.5, 2.0}, 20.0), whiteLight({2.0, 1.5, 2.0}, 20.0)};
+    const Evaluation both = objective.evaluate(far, true, true);
+    const Evaluation near = objective.evaluate({far[1]}, true, true);
+    EXPECT_EQ(both.phi, near.phi);
+    for (const glm::dvec3 &g : {both.gradient[0].position, both.gradient[0].color})
+        EXPECT_EQ(g, glm::dvec3(0.0));
+    EXPECT_EQ(both.gradient[0].power, 0.0);
+}
+
 // ---- powers and targets -------------------------------------------------
 
 void expectHealthyFromPower(double power) {
@@ -277,18 +292,21 @@ TEST(HardCases, ASingleLitVertex) {
 
 // ---- scale ----------------------------------------------------------------
 
-// The same room in millimetres-of-metres (s = 1e-3), metres and tens of
-// kilometres (s = 1e4). Radiance L ~ P / r^2 is unchanged when every length
-// goes with s and every power with s^2, so the problem is similar when the
-// settings follow: lengths (adam.step and lbfgs.step, whose position parts
-// are metres and whose power parts are sqrt(W), since P ~ u^2; merge.range;
-// penalty.falloff) with s, powers (insert.power, merge.threshold, the grid's
-// and the start lights' power) with s^2. Radiance thresholds
-// (insert.threshold), factors (candidates.distance_factor, penalty.height)
-// and the normalised tolerances (lbfgs.epsilon and lbfgs.delta act on the
-// normalised objective in units of the step; remove.stuck_gradient is
-// dimensionless) stay; penalty.power would go with 1/s^2 (unused here). Every
-// internal tolerance is relative to the scene (lengthScale) or to the step.
+// The same room scaled by s = 1e-3 (4 mm across), 1 and 1e4 (40 km).
+// Radiance L ~ P / r^2 is unchanged when every length goes with s and every
+// power with s^2, so the problem is similar when the settings follow:
+//  - with s: adam.step and lbfgs.step (their position parts are metres; their
+//    power parts are sqrt(W), as P ~ u^2, see optim/parameter_space.h),
+//    merge.range, penalty.falloff;
+//  - with s^2: insert.power, merge.threshold, the grid's and the start
+//    lights' power;
+//  - unchanged: insert.threshold (a radiance), candidates.distance_factor,
+//    penalty.height, and the tolerances, which act on the normalised
+//    objective in units of the step (lbfgs.epsilon, lbfgs.delta,
+//    adam.epsilon) or are dimensionless (remove.stuck_gradient);
+//  - penalty.power would go with 1/s^2 (not used here).
+// Inside the library every tolerance is relative to the scene (lengthScale)
+// or to the step; this test is what found that ADAM's epsilon was not.
 TEST(HardCases, ScaledRoomsGiveTheSameNormalisedResult) {
     struct Scaled {
         double s;

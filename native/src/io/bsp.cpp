@@ -496,14 +496,16 @@ private:
     // Grid point (column, row) of a patch: on the sub-patch that holds it (the
     // last one holds the far edge), rows of control points first, then across.
     Attributes patchPoint(const Face &face, int column, int row) const {
-        const auto [sub_u, s] = subPatch(column, (face.patch_width - 1) / 2);
-        const auto [sub_v, t] = subPatch(row, (face.patch_height - 1) / 2);
+        // Pairs, not structured bindings: clang 14 (the fuzz and sanitizer
+        // build) cannot capture bindings in a lambda.
+        const std::pair<int, double> u = subPatch(column, (face.patch_width - 1) / 2);
+        const std::pair<int, double> v = subPatch(row, (face.patch_height - 1) / 2);
         auto control = [&](int i, int j) {
-            const int index = face.first_vertex + (2 * sub_v + j) * face.patch_width + 2 * sub_u + i;
+            const int index = face.first_vertex + (2 * v.first + j) * face.patch_width + 2 * u.first + i;
             return Attributes(vertices_[size_t(index)]);
         };
-        auto alongRow = [&](int j) { return bezier(control(0, j), control(1, j), control(2, j), s); };
-        return bezier(alongRow(0), alongRow(1), alongRow(2), t);
+        auto alongRow = [&](int j) { return bezier(control(0, j), control(1, j), control(2, j), u.second); };
+        return bezier(alongRow(0), alongRow(1), alongRow(2), v.second);
     }
 
     // Which of `count` sub-patches grid index `g` lies on, and where on it.

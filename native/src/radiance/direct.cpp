@@ -72,6 +72,11 @@ uint64_t DirectLighting::traceWord(size_t word, const Light &light, bool weighte
     const auto &w = scene_.weight();
     const size_t count = scene_.vertexCount();
     const double offset = scene_.rayOffset();
+    // Only an optimiser's trial point (a line search's long step) can be this
+    // far away; what such a light would add is far below anything a target
+    // resolves, so it lights nothing rather than handing Embree invalid rays.
+    for (int k = 0; k < 3; ++k)
+        if (std::abs(light.position[k]) > kMaxTraceableCoordinate) return 0;
     uint64_t bits = 0;
     uint64_t traced = 0;
     for (size_t packet = 0; packet < kWord / kPacket; ++packet) {
