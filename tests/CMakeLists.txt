@@ -16,6 +16,7 @@ add_executable(native_tests
   native/test_dynamic.cpp
   native/test_optimizers.cpp
   native/test_cleanup.cpp
+  native/test_hard_cases.cpp
   native/bsp_builder.cpp
   native/test_bsp_reader.cpp
   native/test_cli_convert.cpp
@@ -34,6 +35,7 @@ add_executable(capi_tests
   native/test_capi_validation.cpp
   native/test_capi_run.cpp
   native/test_capi_plan.cpp
+  native/test_capi_bad_input.cpp
 )
 target_link_libraries(capi_tests PRIVATE lightopt lightopt_test_scenes GTest::gtest_main)
 gtest_discover_tests(capi_tests DISCOVERY_TIMEOUT 60)
