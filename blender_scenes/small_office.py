@@ -103,14 +103,21 @@ class MeshBuilder:
         return np.concatenate(self.tags) == tag
 
 
-def material(name: str, albedo: float):
+def material(name: str, albedo):
+    """A Lambertian material of the given albedo (a grey level or linear RGB):
+    a Diffuse BSDF of roughness 0, which is what Cycles renders exactly as the
+    solver models it (a Principled BSDF's diffuse lobe is Disney's, not
+    Lambert's; see gather.material_albedo)."""
+    rgba = (*np.broadcast_to(np.asarray(albedo, np.float64), (3,)).tolist(), 1.0)
     mat = bpy.data.materials.new(name)
     mat.use_nodes = True
-    bsdf = mat.node_tree.nodes["Principled BSDF"]
-    bsdf.inputs["Base Color"].default_value = (albedo, albedo, albedo, 1.0)
-    bsdf.inputs["Roughness"].default_value = 1.0
-    bsdf.inputs["Specular"].default_value = 0.0  # the solver models diffuse light only
-    mat.diffuse_color = (albedo, albedo, albedo, 1.0)
+    nodes = mat.node_tree.nodes
+    nodes.remove(nodes["Principled BSDF"])
+    bsdf = nodes.new("ShaderNodeBsdfDiffuse")
+    bsdf.inputs["Color"].default_value = rgba
+    bsdf.inputs["Roughness"].default_value = 0.0  # Oren-Nayar above 0
+    mat.node_tree.links.new(bsdf.outputs["BSDF"], nodes["Material Output"].inputs["Surface"])
+    mat.diffuse_color = rgba
     return mat
 
 

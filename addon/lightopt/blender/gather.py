@@ -3,7 +3,7 @@ evaluated depsgraph (modifiers applied, instances expanded), in world space.
 
 Per vertex, with foreach_get into flat numpy buffers:
 - positions and normals (normals through the inverse transpose, renormalised);
-- albedo: the base colour of each triangle's material (see material_albedo),
+- albedo: the diffuse colour of each triangle's material (see material_albedo),
   averaged over the triangles around the vertex weighted by their area, so a
   vertex on the border of two materials takes both in proportion;
 - target: the colour attribute `lightopt_target` (POINT domain; a CORNER one
@@ -54,29 +54,42 @@ class Gathered:
         return any(s.has_target or s.has_weight for s in self.sources)
 
 
-def _principled_node(tree):
-    principled = [n for n in tree.nodes if n.type == "BSDF_PRINCIPLED"]
+# The BSDFs whose colour input is the diffuse reflectance, by node type.
+DIFFUSE_COLOUR_INPUT = {"BSDF_PRINCIPLED": "Base Color", "BSDF_DIFFUSE": "Color"}
+
+
+def _surface_node(tree):
+    """The Principled or Diffuse BSDF that feeds the active output, else the
+    first one in the tree."""
+    bsdfs = [n for n in tree.nodes if n.type in DIFFUSE_COLOUR_INPUT]
     outputs = [n for n in tree.nodes if n.type == "OUTPUT_MATERIAL" and n.is_active_output]
-    for output in outputs:  # the Principled BSDF that feeds the active output
+    for output in outputs:
         for link in output.inputs["Surface"].links:
-            if link.from_node.type == "BSDF_PRINCIPLED":
+            if link.from_node.type in DIFFUSE_COLOUR_INPUT:
                 return link.from_node
-    return principled[0] if principled else None
+    return bsdfs[0] if bsdfs else None
 
 
 def material_albedo(material) -> tuple[float, float, float]:
     """The diffuse reflectance of a material, in [0, 1].
 
-    The Principled BSDF's Base Color (the one feeding the active output, else
-    the first); its unlinked value only, since textures are not sampled. A
-    material without nodes or without a Principled BSDF gives its viewport
-    colour (diffuse_color); no material gives Blender's default 0.8 grey."""
+    The colour of the Principled BSDF (Base Color) or Diffuse BSDF (Color)
+    that feeds the active output, else of the first one; its unlinked value
+    only, since textures are not sampled. A material without nodes or without
+    such a BSDF gives its viewport colour (diffuse_color); no material gives
+    Blender's default 0.8 grey.
+
+    lightopt models Lambertian reflection. In Cycles 3.x exactly that is a
+    Diffuse BSDF of roughness 0; a Principled BSDF's diffuse lobe is Disney's
+    (measured with a point lamp over a plane: 0.93 to 1.0 times Lambert at
+    roughness 0, 1.0 to 1.11 times at roughness 1), so scenes meant to be
+    rendered as the solver sees them use the Diffuse BSDF."""
     if material is None:
         return DEFAULT_ALBEDO
     if material.use_nodes and material.node_tree is not None:
-        node = _principled_node(material.node_tree)
+        node = _surface_node(material.node_tree)
         if node is not None:
-            colour = node.inputs["Base Color"].default_value
+            colour = node.inputs[DIFFUSE_COLOUR_INPUT[node.type]].default_value
             return tuple(float(min(max(c, 0.0), 1.0)) for c in colour[:3])
     return tuple(float(min(max(c, 0.0), 1.0)) for c in material.diffuse_color[:3])
 

@@ -8,8 +8,9 @@ import bpy
 import pytest
 
 REPO = Path(__file__).resolve().parents[3]
-if str(REPO / "addon") not in sys.path:
-    sys.path.insert(0, str(REPO / "addon"))
+for folder in ("addon", "blender_scenes"):  # the add-on and the scenes built from it
+    if str(REPO / folder) not in sys.path:
+        sys.path.insert(0, str(REPO / folder))
 
 
 def enable_addon():

@@ -3,6 +3,7 @@ import bpy
 import numpy as np
 
 from lightopt.blender import gather, operators
+from small_office import material as diffuse_bsdf  # noqa: F401 (a Lambertian material)
 
 
 def grid_object(name="Grid", size=2.0, cells=8, location=(0, 0, 0)):

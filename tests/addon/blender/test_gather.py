@@ -5,7 +5,8 @@ import bpy
 import mathutils
 import numpy as np
 import pytest
-from helpers import gathered, grid_object, paint_target, point_lamp, principled
+from helpers import (diffuse_bsdf, gathered, grid_object, paint_target, point_lamp,
+                     principled)
 
 from lightopt.blender import gather
 from lightopt.core import units
@@ -112,6 +113,8 @@ def test_albedo_fallbacks():
     no_nodes.data.materials.append(material)
     bright = grid_object("Bright", cells=1, location=(0, 0, 2))
     bright.data.materials.append(principled("Bright", (2.0, 0.5, 0.5)))  # clipped to 1
+    lambert = grid_object("Lambert", cells=1, location=(0, 0, 3))
+    lambert.data.materials.append(diffuse_bsdf("Lambert", (0.3, 0.6, 0.9)))
     result = gathered()
     parts = {s.name: slice(s.start, s.start + s.count) for s in result.sources}
     albedo = result.arrays.albedo
@@ -119,6 +122,8 @@ def test_albedo_fallbacks():
     np.testing.assert_allclose(albedo[parts["NoNodes"]], np.tile([0.1, 0.2, 0.3], (4, 1)),
                                rtol=1e-6)
     np.testing.assert_allclose(albedo[parts["Bright"]], np.tile([1.0, 0.5, 0.5], (4, 1)))
+    np.testing.assert_allclose(albedo[parts["Lambert"]], np.tile([0.3, 0.6, 0.9], (4, 1)),
+                               rtol=1e-6)
 
 
 def test_corner_targets_average_per_vertex():

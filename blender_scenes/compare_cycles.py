@@ -1,0 +1,382 @@
+"""lightopt's radiance against Cycles' (issue 6): the same meshes and point
+lamps, baked per vertex by Cycles in headless Blender and evaluated by
+liblightopt through the add-on's bridge.
+
+What Cycles 3.4 writes (checked on a plane 1 m under a 4 pi^2 W lamp, see
+tests/addon/blender/test_cycles.py): a DIFFUSE bake with pass_filter
+{DIRECT, COLOR} to a FLOAT_COLOR attribute on the POINT domain holds the
+outgoing radiance of the diffuse reflection of direct light, in W/(m^2 sr),
+scene-linear, no view transform (the same under Filmic): albedo * E / pi.
+{DIRECT} alone is that divided by the albedo; {DIRECT, INDIRECT, COLOR} adds
+the light that arrives after bounces. Each vertex is shaded at the vertex
+itself (the first triangle around it gives the barycentrics and the normal).
+
+Both renderers see the same normals because every flat face of these scenes
+is its own grid with its own vertices (small_office.MeshBuilder): the
+vertices are split at every hard edge, so a vertex normal (what lightopt
+reads) equals the face normal (what Cycles shades flat faces with).
+
+Materials are Diffuse BSDFs of roughness 0 (Lambert), the reflection lightopt
+models; world black; lamps of radius 0 (hard shadows, as lightopt's point
+lights).
+
+The error of a scene is the area-weighted mean relative error
+    sum_v A_v sum_k |L_vk - C_vk| / sum_v A_v sum_k C_vk
+with L lightopt's radiance, C Cycles', A_v the vertex area (a third of the
+triangles around v) and k the RGB channels: vertices in shadow count by what
+they miss, not by dividing by nearly zero. Cycles' noise is measured the same
+way between two bakes with different seeds.
+
+    blender -b --factory-startup --python-exit-code 1 \\
+        --python blender_scenes/compare_cycles.py -- [--samples N] [--results docs/RESULTS.md]
+
+writes the figures to the file between the markers <!-- cycles:begin -->
+and <!-- cycles:end -->.
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import bpy
+import numpy as np
+
+REPO = Path(__file__).resolve().parent.parent
+for folder in ("addon", "blender_scenes"):
+    if str(REPO / folder) not in sys.path:
+        sys.path.insert(0, str(REPO / folder))
+
+import addon_utils  # noqa: E402
+import small_office  # noqa: E402
+from small_office import MeshBuilder, material  # noqa: E402
+
+from lightopt.blender import gather, lamps, session  # noqa: E402
+
+BAKE_ATTRIBUTE = "cycles_bake"
+DIRECT = frozenset({"DIRECT", "COLOR"})
+ALL_LIGHT = frozenset({"DIRECT", "INDIRECT", "COLOR"})
+MARK_BEGIN, MARK_END = "<!-- cycles:begin -->", "<!-- cycles:end -->"
+
+
+# ---- scenes ----------------------------------------------------------------------
+
+def add_mesh(scene, name: str, builder: MeshBuilder, materials) -> None:
+    obj = bpy.data.objects.new(name, builder.mesh(name))
+    for mat in materials:
+        obj.data.materials.append(mat)
+    scene.collection.objects.link(obj)
+
+
+def add_lamp(scene, name: str, location, watts: float, colour=(1.0, 1.0, 1.0)) -> None:
+    data = bpy.data.lights.new(name, "POINT")
+    data.energy = watts
+    data.color = colour
+    data.shadow_soft_size = 0.0  # a point: hard shadows, as lightopt models it
+    obj = bpy.data.objects.new(name, data)
+    obj.location = location
+    scene.collection.objects.link(obj)
+
+
+def inward_room(builder: MeshBuilder, size, cell: float, floor: int, ceiling: int,
+                walls) -> None:
+    """The six faces of a box of the given size (floor centred on the
+    origin), facing in; walls: the material of the faces at -y, +y, -x, +x."""
+    x, y, z = size
+    builder.add((-x / 2, -y / 2, 0), (x, 0, 0), (0, y, 0), cell, floor)
+    builder.add((-x / 2, -y / 2, z), (0, y, 0), (x, 0, 0), cell, ceiling)
+    builder.add((-x / 2, -y / 2, 0), (0, 0, z), (x, 0, 0), cell, walls[0])
+    builder.add((-x / 2, y / 2, 0), (x, 0, 0), (0, 0, z), cell, walls[1])
+    builder.add((-x / 2, -y / 2, 0), (0, y, 0), (0, 0, z), cell, walls[2])
+    builder.add((x / 2, -y / 2, 0), (0, 0, z), (0, y, 0), cell, walls[3])
+
+
+def outward_box(builder: MeshBuilder, lo, hi, cell: float, material_index: int) -> None:
+    """A box facing out, every face a grid of about cell."""
+    (x0, y0, z0), (x1, y1, z1) = lo, hi
+    dx, dy, dz = (x1 - x0, 0, 0), (0, y1 - y0, 0), (0, 0, z1 - z0)
+    for origin, u, v in (((x0, y0, z1), dx, dy), ((x0, y0, z0), dy, dx),
+                         ((x0, y0, z0), dx, dz), ((x0, y1, z0), dz, dx),
+                         ((x0, y0, z0), dz, dy), ((x1, y0, z0), dy, dz)):
+        builder.add(origin, u, v, cell, material_index)
+
+
+def build_box(scene) -> None:
+    """A closed 4 x 4 x 3 m box with a red and a green wall and a block inside
+    (its footprint off the floor's grid lines, so no floor vertex lies on a
+    shadow's edge), three lamps of different colours."""
+    room = MeshBuilder()
+    inward_room(room, (4.0, 4.0, 3.0), 0.25, floor=0, ceiling=1, walls=(2, 2, 3, 4))
+    add_mesh(scene, "Box", room, [material("Floor", 0.5), material("Ceiling", 0.8),
+                                  material("White", 0.75), material("Red", (0.8, 0.15, 0.1)),
+                                  material("Green", (0.15, 0.7, 0.2))])
+    block = MeshBuilder()
+    outward_box(block, (-0.43, -0.61, 0.0), (0.57, 0.19, 1.2), 0.1, 0)
+    add_mesh(scene, "Block", block, [material("Block", (0.7, 0.6, 0.3))])
+    add_lamp(scene, "Lamp.White", (-1.0, -0.8, 2.4), 150.0)
+    add_lamp(scene, "Lamp.Warm", (1.2, 0.9, 2.2), 100.0, (1.0, 0.8, 0.6))
+    add_lamp(scene, "Lamp.Blue", (0.3, -1.4, 1.3), 60.0, (0.6, 0.7, 1.0))
+
+
+def build_office(scene) -> None:
+    """The small office of blender_scenes/small_office.py, a lamp over each
+    table and one by the window wall."""
+    small_office.build(scene)
+    for name, (x, y) in small_office.TABLES.items():
+        add_lamp(scene, f"Lamp.{name}", (x, y, 2.4), 120.0)
+    add_lamp(scene, "Lamp.Wall", (0.2, 1.6, 2.0), 60.0, (1.0, 0.9, 0.8))
+
+
+def build_partition(scene) -> None:
+    """A 6 x 4 x 2.6 m room split by a full-height partition with an opening
+    at one end: the lamps on one side leave most of the other in shadow."""
+    room = MeshBuilder()
+    inward_room(room, (6.0, 4.0, 2.6), 0.25, floor=0, ceiling=1, walls=(2, 2, 2, 2))
+    add_mesh(scene, "Room", room, [material("Floor", 0.4), material("Ceiling", 0.8),
+                                   material("Wall", 0.7)])
+    partition = MeshBuilder()
+    outward_box(partition, (0.44, -2.0, 0.0), (0.56, 0.8, 2.6), 0.2, 0)
+    add_mesh(scene, "Partition", partition, [material("Partition", (0.6, 0.65, 0.7))])
+    add_lamp(scene, "Lamp.Left", (-1.5, -0.5, 2.3), 200.0)
+    add_lamp(scene, "Lamp.Corner", (-2.4, 1.4, 1.6), 100.0, (1.0, 0.85, 0.7))
+    add_lamp(scene, "Lamp.Right", (2.2, 1.5, 2.2), 50.0, (0.7, 0.8, 1.0))
+
+
+SCENES = {"box": build_box, "small_office": build_office, "partition": build_partition}
+
+
+def black_world(scene) -> None:
+    world = bpy.data.worlds.new("Black")
+    world.use_nodes = True
+    world.node_tree.nodes["Background"].inputs["Strength"].default_value = 0.0
+    world.color = (0.0, 0.0, 0.0)
+    scene.world = world
+
+
+def load_scene(name: str):
+    """An empty file with the add-on enabled, filled with the named scene."""
+    bpy.ops.wm.read_homefile(use_empty=True)
+    if not addon_utils.check("lightopt")[1]:
+        addon_utils.enable("lightopt", default_set=True, handle_error=None)
+    scene = bpy.context.scene
+    SCENES[name](scene)
+    black_world(scene)  # the office sets its own; the others get this one
+    bpy.context.view_layer.update()
+    return scene
+
+
+# ---- Cycles ----------------------------------------------------------------------
+
+@dataclass
+class Bake:
+    radiance: np.ndarray  # (n, 3) in the order of gather_scene's vertices
+    seconds: float
+
+
+def configure_cycles(scene, samples: int, seed: int, bounces: int) -> None:
+    """Path tracing with nothing that biases it: no light threshold, no
+    clamping, no adaptive sampling, no caustic filter; bounces: diffuse
+    bounces (0: direct light only)."""
+    scene.render.engine = "CYCLES"
+    cycles = scene.cycles
+    cycles.device = "CPU"
+    cycles.samples = samples
+    cycles.seed = seed
+    cycles.use_animated_seed = False
+    cycles.use_adaptive_sampling = False
+    cycles.use_denoising = False
+    cycles.light_sampling_threshold = 0.0
+    cycles.sample_clamp_direct = 0.0
+    cycles.sample_clamp_indirect = 0.0
+    cycles.blur_glossy = 0.0
+    cycles.max_bounces = bounces
+    cycles.diffuse_bounces = bounces
+    cycles.glossy_bounces = cycles.transmission_bounces = cycles.volume_bounces = 0
+    cycles.transparent_max_bounces = 0
+
+
+def bake_meshes(scene, sources, passes, samples: int, seed: int, bounces: int) -> Bake:
+    """Cycles' DIFFUSE bake of every mesh of sources (gather.MeshSource) to a
+    FLOAT_COLOR attribute on its vertices, read back in the same order."""
+    configure_cycles(scene, samples, seed, bounces)
+    scene.render.bake.target = "VERTEX_COLORS"
+    objects = [bpy.data.objects[s.name] for s in sources]
+    bpy.ops.object.select_all(action="DESELECT")
+    for obj in objects:
+        mesh = obj.data
+        attribute = mesh.color_attributes.get(BAKE_ATTRIBUTE) or mesh.color_attributes.new(
+            BAKE_ATTRIBUTE, "FLOAT_COLOR", "POINT")
+        mesh.attributes.active_color = attribute
+        obj.select_set(True)
+    bpy.context.view_layer.objects.active = objects[0]
+    start = time.perf_counter()
+    result = bpy.ops.object.bake(type="DIFFUSE", pass_filter=set(passes), target="VERTEX_COLORS")
+    seconds = time.perf_counter() - start
+    if result != {"FINISHED"}:
+        raise RuntimeError(f"Cycles bake failed: {result}")
+    parts = []
+    for obj in objects:
+        data = obj.data.color_attributes[BAKE_ATTRIBUTE].data
+        rgba = np.empty(len(data) * 4, np.float32)
+        data.foreach_get("color", rgba)
+        parts.append(rgba.reshape(-1, 4)[:, :3])
+    return Bake(np.concatenate(parts), seconds)
+
+
+# ---- lightopt --------------------------------------------------------------------
+
+def solver_lights(scene):
+    """The scene's point lamps as solver lights (the add-on's conversion)."""
+    return lamps.lights_of(lamps.user_point_lamps(scene), 0)
+
+
+def lightopt_radiance(arrays, lights, values: dict[str, str]) -> np.ndarray:
+    """lo_scene_create + lo_scene_evaluate through the add-on's bridge, with
+    the given options over the defaults."""
+    context = session.library().context()
+    with context.scene(arrays) as native_scene, context.options(values) as options:
+        return native_scene.evaluate(lights, options, radiance=True).radiance
+
+
+def direct_only_options() -> dict[str, str]:
+    """Options that leave only direct light (none while the library models
+    only direct light)."""
+    names = {name for name, _, _ in session.library().options_registry()}
+    return {"indirect": "off"} if "indirect" in names else {}
+
+
+def has_indirect_light() -> bool:
+    return bool(direct_only_options())
+
+
+# ---- measures --------------------------------------------------------------------
+
+def vertex_areas(positions: np.ndarray, triangles: np.ndarray) -> np.ndarray:
+    """A third of the area of the triangles around each vertex."""
+    corners = positions[triangles].astype(np.float64)
+    area = 0.5 * np.linalg.norm(np.cross(corners[:, 1] - corners[:, 0],
+                                         corners[:, 2] - corners[:, 0]), axis=1)
+    return np.bincount(triangles.ravel(), weights=np.repeat(area / 3.0, 3),
+                       minlength=len(positions))
+
+
+def relative_error(value: np.ndarray, reference: np.ndarray, area: np.ndarray) -> float:
+    """sum_v A_v sum_k |value - reference| / sum_v A_v sum_k reference."""
+    difference = np.abs(value.astype(np.float64) - reference).sum(axis=1)
+    return float(area @ difference / (area @ reference.astype(np.float64).sum(axis=1)))
+
+
+def noise(first: np.ndarray, second: np.ndarray, area: np.ndarray) -> float:
+    """The relative error of one bake, estimated from two with different
+    seeds: E|X1 - X2| = sqrt(2) E|X - mean| for independent, normal errors."""
+    return relative_error(first, 0.5 * (first + second), area) * math.sqrt(2.0)
+
+
+@dataclass
+class Comparison:
+    scene: str
+    vertices: int
+    samples: int
+    bake_seconds: float  # of one bake
+    error: float  # lightopt against the mean of the two bakes
+    noise: float  # of one bake
+
+
+def compare(name: str, passes, samples: int, bounces: int, options: dict[str, str],
+            seeds=(1, 2), power_scale: float = 1.0) -> Comparison:
+    """Builds the scene, bakes it with two seeds, evaluates lightopt (lamp
+    powers times power_scale) and measures both against the bakes' mean."""
+    scene = load_scene(name)
+    gathered = gather.gather_scene(bpy.context.evaluated_depsgraph_get(), 1.0, "RADIANCE")
+    arrays = gathered.arrays
+    bakes = [bake_meshes(scene, gathered.sources, passes, samples, seed, bounces)
+             for seed in seeds]
+    reference = 0.5 * (bakes[0].radiance + bakes[1].radiance)
+    lights = solver_lights(scene)
+    lights["power"] *= power_scale
+    radiance = lightopt_radiance(arrays, lights, options)
+    area = vertex_areas(arrays.positions, arrays.triangles)
+    return Comparison(name, arrays.vertex_count, samples,
+                      sum(b.seconds for b in bakes) / len(bakes),
+                      relative_error(radiance, reference, area),
+                      noise(bakes[0].radiance, bakes[1].radiance, area))
+
+
+# ---- results file ----------------------------------------------------------------
+
+def results_section(rows, samples_direct: int, samples_all: int | None, bounces: int) -> str:
+    lines = [MARK_BEGIN, "## lightopt against Cycles (issue 6)", "",
+             "Written by `blender_scenes/compare_cycles.py` (Blender "
+             f"{bpy.app.version_string}, Cycles on the CPU). Per vertex, Cycles' DIFFUSE bake "
+             "(scene-linear radiance, W/(m^2 sr)) against lightopt's radiance at its default "
+             "settings for the same meshes and point lamps; error = area-weighted mean "
+             "relative error sum_v A_v |L - C|_1 / sum_v A_v |C|_1 against the mean of two "
+             "bakes (seeds 1 and 2); noise = the same measure for one bake, from the two.",
+             "",
+             f"Direct light: pass_filter DIRECT+COLOR, {samples_direct} samples, no bounces.",
+             ]
+    if samples_all is not None:
+        lines.append(f"All light: pass_filter DIRECT+INDIRECT+COLOR, {samples_all} samples, "
+                     f"{bounces} diffuse bounces.")
+    else:
+        lines.append("All light: not compared (this build of lightopt models direct light "
+                     "only).")
+    lines += ["", "| scene | vertices | samples | bake s | direct error | direct noise "
+                  "| all-light samples | bake s | all-light error | all-light noise |",
+              "|---|---|---|---|---|---|---|---|---|---|"]
+    for direct, everything in rows:
+        tail = ("| - | - | - | - |" if everything is None else
+                f"| {everything.samples} | {everything.bake_seconds:.1f} "
+                f"| {100 * everything.error:.2f}% | {100 * everything.noise:.2f}% |")
+        lines.append(f"| {direct.scene} | {direct.vertices} | {direct.samples} "
+                     f"| {direct.bake_seconds:.1f} | {100 * direct.error:.2f}% "
+                     f"| {100 * direct.noise:.2f}% {tail}")
+    lines.append(MARK_END)
+    return "\n".join(lines) + "\n"
+
+
+def replace_section(text: str, section: str) -> str:
+    """text with the cycles section replaced (or appended), the rest kept."""
+    if MARK_BEGIN in text and MARK_END in text:
+        head, rest = text.split(MARK_BEGIN, 1)
+        return head + section + rest.split(MARK_END, 1)[1].lstrip("\n")
+    return text + ("\n" if text and not text.endswith("\n\n") else "") + section
+
+
+def main(argv: list[str]) -> None:
+    parser = argparse.ArgumentParser(prog="compare_cycles.py",
+                                     description=__doc__.split("\n")[0])
+    parser.add_argument("--samples", type=int, default=1024,
+                        help="Cycles samples per vertex for direct light")
+    parser.add_argument("--samples-all", type=int, default=1024,
+                        help="Cycles samples per vertex with indirect light")
+    parser.add_argument("--bounces", type=int, default=8,
+                        help="Cycles' diffuse bounces with indirect light")
+    parser.add_argument("--scenes", nargs="+", default=list(SCENES), choices=list(SCENES))
+    parser.add_argument("--results", type=Path, help="write the figures into this file")
+    args = parser.parse_args(argv)
+    indirect = has_indirect_light()
+    rows = []
+    for name in args.scenes:
+        direct = compare(name, DIRECT, args.samples, 0, direct_only_options())
+        everything = (compare(name, ALL_LIGHT, args.samples_all, args.bounces, {})
+                      if indirect else None)
+        rows.append((direct, everything))
+        for row in (direct, everything):
+            if row is not None:
+                print(f"compare_cycles: {row.scene}: {row.vertices} vertices, {row.samples} "
+                      f"samples, bake {row.bake_seconds:.2f} s, error {100 * row.error:.2f}%, "
+                      f"noise {100 * row.noise:.2f}%")
+    if args.results:
+        old = args.results.read_text() if args.results.exists() else ""
+        args.results.parent.mkdir(parents=True, exist_ok=True)
+        args.results.write_text(replace_section(old, results_section(
+            rows, args.samples, args.samples_all if indirect else None, args.bounces)))
+        print(f"compare_cycles: wrote {args.results}")
+
+
+if __name__ == "__main__":
+    main(sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else [])
