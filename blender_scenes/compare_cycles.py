@@ -269,10 +269,31 @@ def relative_error(value: np.ndarray, reference: np.ndarray, area: np.ndarray) -
     return float(area @ difference / (area @ reference.astype(np.float64).sum(axis=1)))
 
 
-def noise(first: np.ndarray, second: np.ndarray, area: np.ndarray) -> float:
-    """The relative error of one bake, estimated from two with different
-    seeds: E|X1 - X2| = sqrt(2) E|X - mean| for independent, normal errors."""
-    return relative_error(first, 0.5 * (first + second), area) * math.sqrt(2.0)
+def noise(first: np.ndarray, second: np.ndarray, measure, *args) -> float:
+    """The error of one bake under measure, estimated from two with
+    different seeds: E|X1 - X2| = sqrt(2) E|X - mean| for independent,
+    normal errors."""
+    return measure(first, 0.5 * (first + second), *args) * math.sqrt(2.0)
+
+
+def planar_faces(arrays, sources) -> np.ndarray:
+    """A label per vertex: which planar face of which object it lies on (same
+    object, normal and plane)."""
+    owner = np.repeat(np.arange(len(sources)), [s.count for s in sources])
+    plane = (arrays.normals * arrays.positions).sum(axis=1)
+    key = np.round(np.column_stack([owner, arrays.normals, plane]), 3)
+    return np.unique(key, axis=0, return_inverse=True)[1].ravel()
+
+
+def face_error(value: np.ndarray, reference: np.ndarray, area: np.ndarray,
+               faces: np.ndarray) -> float:
+    """The relative error of the light each planar face reflects in all:
+    sum_f |sum_(v in f) A_v (value - reference)|_1 / sum_v A_v |reference|_1.
+    Per-vertex noise averages out over a face's vertices; a bias (a factor,
+    missing bounces, light leaking) does not."""
+    weighted = area[:, None] * (value.astype(np.float64) - reference)
+    per_face = np.stack([np.bincount(faces, weights=weighted[:, k]) for k in range(3)], axis=1)
+    return float(np.abs(per_face).sum() / (area @ reference.astype(np.float64).sum(axis=1)))
 
 
 @dataclass
@@ -281,59 +302,72 @@ class Comparison:
     vertices: int
     samples: int
     bake_seconds: float  # of one bake
-    error: float  # lightopt against the mean of the two bakes
-    noise: float  # of one bake
+    radiance: np.ndarray  # lightopt's
+    reference: np.ndarray  # the mean of the two bakes
+    area: np.ndarray
+    faces: np.ndarray
+    noise: float  # per-vertex error of one bake
+    face_noise: float  # face error of one bake
+
+    def error(self, scale: float = 1.0) -> float:
+        """lightopt's per-vertex error (its radiance times scale)."""
+        return relative_error(scale * self.radiance, self.reference, self.area)
+
+    def face_error(self, scale: float = 1.0) -> float:
+        return face_error(scale * self.radiance, self.reference, self.area, self.faces)
 
 
 def compare(name: str, passes, samples: int, bounces: int, options: dict[str, str],
-            seeds=(1, 2), power_scale: float = 1.0) -> Comparison:
-    """Builds the scene, bakes it with two seeds, evaluates lightopt (lamp
-    powers times power_scale) and measures both against the bakes' mean."""
+            seeds=(1, 2)) -> Comparison:
+    """Builds the scene, bakes it with two seeds and evaluates lightopt with
+    the given options."""
     scene = load_scene(name)
     gathered = gather.gather_scene(bpy.context.evaluated_depsgraph_get(), 1.0, "RADIANCE")
     arrays = gathered.arrays
-    bakes = [bake_meshes(scene, gathered.sources, passes, samples, seed, bounces)
-             for seed in seeds]
-    reference = 0.5 * (bakes[0].radiance + bakes[1].radiance)
-    lights = solver_lights(scene)
-    lights["power"] *= power_scale
-    radiance = lightopt_radiance(arrays, lights, options)
+    first, second = (bake_meshes(scene, gathered.sources, passes, samples, seed, bounces)
+                     for seed in seeds)
     area = vertex_areas(arrays.positions, arrays.triangles)
-    return Comparison(name, arrays.vertex_count, samples,
-                      sum(b.seconds for b in bakes) / len(bakes),
-                      relative_error(radiance, reference, area),
-                      noise(bakes[0].radiance, bakes[1].radiance, area))
+    faces = planar_faces(arrays, gathered.sources)
+    return Comparison(
+        name, arrays.vertex_count, samples, 0.5 * (first.seconds + second.seconds),
+        lightopt_radiance(arrays, solver_lights(scene), options),
+        0.5 * (first.radiance + second.radiance), area, faces,
+        noise(first.radiance, second.radiance, relative_error, area),
+        noise(first.radiance, second.radiance, face_error, area, faces))
 
 
 # ---- results file ----------------------------------------------------------------
 
-def results_section(rows, samples_direct: int, samples_all: int | None, bounces: int) -> str:
-    lines = [MARK_BEGIN, "## lightopt against Cycles (issue 6)", "",
-             "Written by `blender_scenes/compare_cycles.py` (Blender "
-             f"{bpy.app.version_string}, Cycles on the CPU). Per vertex, Cycles' DIFFUSE bake "
-             "(scene-linear radiance, W/(m^2 sr)) against lightopt's radiance at its default "
-             "settings for the same meshes and point lamps; error = area-weighted mean "
-             "relative error sum_v A_v |L - C|_1 / sum_v A_v |C|_1 against the mean of two "
-             "bakes (seeds 1 and 2); noise = the same measure for one bake, from the two.",
-             "",
-             f"Direct light: pass_filter DIRECT+COLOR, {samples_direct} samples, no bounces.",
-             ]
-    if samples_all is not None:
-        lines.append(f"All light: pass_filter DIRECT+INDIRECT+COLOR, {samples_all} samples, "
-                     f"{bounces} diffuse bounces.")
-    else:
-        lines.append("All light: not compared (this build of lightopt models direct light "
-                     "only).")
-    lines += ["", "| scene | vertices | samples | bake s | direct error | direct noise "
-                  "| all-light samples | bake s | all-light error | all-light noise |",
-              "|---|---|---|---|---|---|---|---|---|---|"]
+def _cells(row: Comparison | None) -> str:
+    if row is None:
+        return "| - | - | - | - | - |"
+    return (f"| {row.samples} | {row.bake_seconds:.1f} | {100 * row.error():.2f}% "
+            f"| {100 * row.noise:.2f}% | {100 * row.face_error():.2f}% |")
+
+
+def results_section(rows, bounces: int) -> str:
+    lines = [
+        MARK_BEGIN, "## lightopt against Cycles (issue 6)", "",
+        f"Written by `blender_scenes/compare_cycles.py` (Blender {bpy.app.version_string}, "
+        "Cycles on the CPU, fixed seeds 1 and 2). Per vertex, Cycles' DIFFUSE bake to a "
+        "FLOAT_COLOR attribute (scene-linear radiance, W/(m^2 sr)) against lightopt's "
+        "radiance for the same meshes and point lamps (radius 0), lightopt at its default "
+        "settings (direct: `indirect off`). Direct: pass_filter DIRECT+COLOR, no bounces; "
+        f"all light: DIRECT+INDIRECT+COLOR, {bounces} diffuse bounces.", "",
+        "- error: area-weighted mean relative error sum_v A_v |L_v - C_v|_1 / "
+        "sum_v A_v |C_v|_1 of lightopt (L) against the mean of the two bakes (C);",
+        "- noise: the same error of one bake, estimated from the two "
+        "(sqrt(2) times the error of one against their mean); the mean of two is "
+        "noise / sqrt(2) off, which bounds what the error can show;",
+        "- face error: the same with the sums taken per planar face first "
+        "(sum_f |sum_(v in f) A_v (L_v - C_v)|_1 / sum_v A_v |C_v|_1): noise averages "
+        "out, a bias does not.", "",
+        "| scene | vertices | direct samples | bake s | error | noise | face error "
+        "| all-light samples | bake s | error | noise | face error |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for direct, everything in rows:
-        tail = ("| - | - | - | - |" if everything is None else
-                f"| {everything.samples} | {everything.bake_seconds:.1f} "
-                f"| {100 * everything.error:.2f}% | {100 * everything.noise:.2f}% |")
-        lines.append(f"| {direct.scene} | {direct.vertices} | {direct.samples} "
-                     f"| {direct.bake_seconds:.1f} | {100 * direct.error:.2f}% "
-                     f"| {100 * direct.noise:.2f}% {tail}")
+        lines.append(f"| {direct.scene} | {direct.vertices} {_cells(direct)}"
+                     f"{_cells(everything)[1:]}")
     lines.append(MARK_END)
     return "\n".join(lines) + "\n"
 
@@ -346,6 +380,12 @@ def replace_section(text: str, section: str) -> str:
     return text + ("\n" if text and not text.endswith("\n\n") else "") + section
 
 
+def describe(row: Comparison) -> str:
+    return (f"{row.scene}: {row.vertices} vertices, {row.samples} samples, bake "
+            f"{row.bake_seconds:.1f} s, error {100 * row.error():.2f}%, noise "
+            f"{100 * row.noise:.2f}%, face error {100 * row.face_error():.2f}%")
+
+
 def main(argv: list[str]) -> None:
     parser = argparse.ArgumentParser(prog="compare_cycles.py",
                                      description=__doc__.split("\n")[0])
@@ -353,28 +393,24 @@ def main(argv: list[str]) -> None:
                         help="Cycles samples per vertex for direct light")
     parser.add_argument("--samples-all", type=int, default=1024,
                         help="Cycles samples per vertex with indirect light")
-    parser.add_argument("--bounces", type=int, default=8,
-                        help="Cycles' diffuse bounces with indirect light")
+    parser.add_argument("--bounces", type=int, default=64,
+                        help="Cycles' diffuse bounces with indirect light (lightopt's most)")
     parser.add_argument("--scenes", nargs="+", default=list(SCENES), choices=list(SCENES))
     parser.add_argument("--results", type=Path, help="write the figures into this file")
     args = parser.parse_args(argv)
-    indirect = has_indirect_light()
     rows = []
     for name in args.scenes:
         direct = compare(name, DIRECT, args.samples, 0, direct_only_options())
-        everything = (compare(name, ALL_LIGHT, args.samples_all, args.bounces, {})
-                      if indirect else None)
+        print(f"compare_cycles: direct light: {describe(direct)}", flush=True)
+        everything = None
+        if has_indirect_light():
+            everything = compare(name, ALL_LIGHT, args.samples_all, args.bounces, {})
+            print(f"compare_cycles: all light: {describe(everything)}", flush=True)
         rows.append((direct, everything))
-        for row in (direct, everything):
-            if row is not None:
-                print(f"compare_cycles: {row.scene}: {row.vertices} vertices, {row.samples} "
-                      f"samples, bake {row.bake_seconds:.2f} s, error {100 * row.error:.2f}%, "
-                      f"noise {100 * row.noise:.2f}%")
     if args.results:
         old = args.results.read_text() if args.results.exists() else ""
         args.results.parent.mkdir(parents=True, exist_ok=True)
-        args.results.write_text(replace_section(old, results_section(
-            rows, args.samples, args.samples_all if indirect else None, args.bounces)))
+        args.results.write_text(replace_section(old, results_section(rows, args.bounces)))
         print(f"compare_cycles: wrote {args.results}")
 
 
