@@ -117,6 +117,9 @@ typedef struct lo_progress {
     uint32_t light_count;
     double objective;
     double normalized_objective;
+    /* The lowest of any evaluation so far: what a cancel now would return
+     * at best. A finished run returns its best checkpoint (lights after a
+     * clean-up), which can be higher. */
     double best_normalized_objective;
     double elapsed_seconds;
 } lo_progress;
@@ -168,7 +171,8 @@ LO_API lo_status lo_scene_create(lo_context *ctx, size_t vertex_count, const flo
                                  const float *normals, const float *albedo, const float *target,
                                  const float *weight, size_t triangle_count,
                                  const uint32_t *triangles, lo_scene **out);
-/* Reads .gltf or .glb (see README for the conventions). */
+/* Reads .gltf or .glb (see README for the conventions), or a Quake 3 map
+ * (.bsp: metres, z up, baked vertex light as target; see io/bsp.h). */
 LO_API lo_status lo_scene_load(lo_context *ctx, const char *path, lo_scene **out);
 LO_API void lo_scene_destroy(lo_scene *scene);
 LO_API lo_status lo_scene_counts(const lo_scene *scene, size_t *vertex_count,
