@@ -37,6 +37,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import sys
 import time
 from dataclasses import dataclass
@@ -349,7 +350,9 @@ def results_section(rows, bounces: int) -> str:
     lines = [
         MARK_BEGIN, "## lightopt against Cycles (issue 6)", "",
         f"Written by `blender_scenes/compare_cycles.py` (Blender {bpy.app.version_string}, "
-        "Cycles on the CPU, fixed seeds 1 and 2). Per vertex, Cycles' DIFFUSE bake to a "
+        f"Cycles on the CPU of a shared {os.cpu_count()}-core machine, load average "
+        f"{os.getloadavg()[0]:.1f} at the end: bake times are upper bounds; fixed seeds 1 "
+        "and 2). Per vertex, Cycles' DIFFUSE bake to a "
         "FLOAT_COLOR attribute (scene-linear radiance, W/(m^2 sr)) against lightopt's "
         "radiance for the same meshes and point lamps (radius 0), lightopt at its default "
         "settings (direct: `indirect off`). Direct: pass_filter DIRECT+COLOR, no bounces; "

@@ -1,6 +1,8 @@
 // The direct radiance model against closed-form values (thesis eq. 3.2).
+#include <algorithm>
 #include <cmath>
 
+#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
 #include "mesh_builder.h"
@@ -123,6 +125,32 @@ TEST(DirectRadiance, TouchingLightStaysFinite) {
         for (const glm::dvec3 &l : radiance)
             ASSERT_TRUE(std::isfinite(l.x) && l.x >= 0.0) << "height " << h;
     }
+}
+
+// Found against Cycles (issue 6): in a room whose faces do not share
+// vertices, a vertex on the edge of floor and wall lies on the other face
+// too, and a shadow ray starting there must not count that face as an
+// occluder. Inside a convex room nothing casts a shadow, so every vertex
+// facing the light, edges and corners included, gets the unshadowed value.
+TEST(DirectRadiance, ConcaveEdgesOfARoomAreNotSelfShadowed) {
+    test::Mesh mesh;
+    mesh.addBox({-2, -2, 0}, {2, 2, 3}, 8, true);
+    const Scene scene = mesh.scene();
+    const glm::dvec3 light(0.3, -0.4, 2.2);
+    const double power = 80.0;
+    const auto radiance = radianceOf(scene, {Light{light, power, {1, 1, 1}}});
+    int edge_vertices = 0;
+    for (size_t v = 0; v < mesh.vertexCount(); ++v) {
+        const glm::dvec3 x(scene.positions()[v]), n(scene.normals()[v]);
+        const glm::dvec3 d = light - x;
+        const double r = glm::length(d);
+        const double expected = 0.8 / kPi * power / (4 * kPi) * std::max(0.0, glm::dot(n, d)) / (r * r * r);
+        const int on_faces = int(std::abs(x.x) == 2.0) + int(std::abs(x.y) == 2.0) +
+                             int(x.z == 0.0 || x.z == 3.0);
+        edge_vertices += on_faces > 1 && expected > 0.0;
+        ASSERT_NEAR(radiance[v].x, expected, 1e-6 * expected) << "vertex at " << x.x << ", " << x.y << ", " << x.z;
+    }
+    EXPECT_GT(edge_vertices, 100);
 }
 
 }  // namespace
