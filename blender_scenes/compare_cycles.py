@@ -61,6 +61,8 @@ BAKE_ATTRIBUTE = "cycles_bake"
 DIRECT = frozenset({"DIRECT", "COLOR"})
 ALL_LIGHT = frozenset({"DIRECT", "INDIRECT", "COLOR"})
 MARK_BEGIN, MARK_END = "<!-- cycles:begin -->", "<!-- cycles:end -->"
+# Grid cells of the box and the partition room, and of what stands in them (m).
+ROOM_CELL, OBJECT_CELL = 0.25, 0.1
 
 
 # ---- scenes ----------------------------------------------------------------------
@@ -110,12 +112,12 @@ def build_box(scene) -> None:
     (its footprint off the floor's grid lines, so no floor vertex lies on a
     shadow's edge), three lamps of different colours."""
     room = MeshBuilder()
-    inward_room(room, (4.0, 4.0, 3.0), 0.25, floor=0, ceiling=1, walls=(2, 2, 3, 4))
+    inward_room(room, (4.0, 4.0, 3.0), ROOM_CELL, floor=0, ceiling=1, walls=(2, 2, 3, 4))
     add_mesh(scene, "Box", room, [material("Floor", 0.5), material("Ceiling", 0.8),
                                   material("White", 0.75), material("Red", (0.8, 0.15, 0.1)),
                                   material("Green", (0.15, 0.7, 0.2))])
     block = MeshBuilder()
-    outward_box(block, (-0.43, -0.61, 0.0), (0.57, 0.19, 1.2), 0.1, 0)
+    outward_box(block, (-0.43, -0.61, 0.0), (0.57, 0.19, 1.2), OBJECT_CELL, 0)
     add_mesh(scene, "Block", block, [material("Block", (0.7, 0.6, 0.3))])
     add_lamp(scene, "Lamp.White", (-1.0, -0.8, 2.4), 150.0)
     add_lamp(scene, "Lamp.Warm", (1.2, 0.9, 2.2), 100.0, (1.0, 0.8, 0.6))
@@ -135,11 +137,11 @@ def build_partition(scene) -> None:
     """A 6 x 4 x 2.6 m room split by a full-height partition with an opening
     at one end: the lamps on one side leave most of the other in shadow."""
     room = MeshBuilder()
-    inward_room(room, (6.0, 4.0, 2.6), 0.25, floor=0, ceiling=1, walls=(2, 2, 2, 2))
+    inward_room(room, (6.0, 4.0, 2.6), ROOM_CELL, floor=0, ceiling=1, walls=(2, 2, 2, 2))
     add_mesh(scene, "Room", room, [material("Floor", 0.4), material("Ceiling", 0.8),
                                    material("Wall", 0.7)])
     partition = MeshBuilder()
-    outward_box(partition, (0.44, -2.0, 0.0), (0.56, 0.8, 2.6), 0.2, 0)
+    outward_box(partition, (0.44, -2.0, 0.0), (0.56, 0.8, 2.6), OBJECT_CELL, 0)
     add_mesh(scene, "Partition", partition, [material("Partition", (0.6, 0.65, 0.7))])
     add_lamp(scene, "Lamp.Left", (-1.5, -0.5, 2.3), 200.0)
     add_lamp(scene, "Lamp.Corner", (-2.4, 1.4, 1.6), 100.0, (1.0, 0.85, 0.7))
@@ -347,6 +349,7 @@ def _cells(row: Comparison | None) -> str:
 
 
 def results_section(rows, bounces: int) -> str:
+    """rows: (label, vertices, direct Comparison or None, all-light one or None)."""
     lines = [
         MARK_BEGIN, "## lightopt against Cycles (issue 6)", "",
         f"Written by `blender_scenes/compare_cycles.py` (Blender {bpy.app.version_string}, "
@@ -356,7 +359,11 @@ def results_section(rows, bounces: int) -> str:
         "FLOAT_COLOR attribute (scene-linear radiance, W/(m^2 sr)) against lightopt's "
         "radiance for the same meshes and point lamps (radius 0), lightopt at its default "
         "settings (direct: `indirect off`). Direct: pass_filter DIRECT+COLOR, no bounces; "
-        f"all light: DIRECT+INDIRECT+COLOR, {bounces} diffuse bounces.", "",
+        f"all light: DIRECT+INDIRECT+COLOR, {bounces} diffuse bounces. Box and partition "
+        f"room: {ROOM_CELL} m cells, {OBJECT_CELL} m on the block and partition; a scene "
+        "marked 'cells / 2' is the same with room cells halved (all light only: lightopt's "
+        "indirect light is carried between vertices, so its error shrinks with the mesh).",
+        "",
         "- error: area-weighted mean relative error sum_v A_v |L_v - C_v|_1 / "
         "sum_v A_v |C_v|_1 of lightopt (L) against the mean of the two bakes (C);",
         "- noise: the same error of one bake, estimated from the two "
@@ -368,9 +375,8 @@ def results_section(rows, bounces: int) -> str:
         "| scene | vertices | direct samples | bake s | error | noise | face error "
         "| all-light samples | bake s | error | noise | face error |",
         "|---|---|---|---|---|---|---|---|---|---|---|---|"]
-    for direct, everything in rows:
-        lines.append(f"| {direct.scene} | {direct.vertices} {_cells(direct)}"
-                     f"{_cells(everything)[1:]}")
+    for label, vertices, direct, everything in rows:
+        lines.append(f"| {label} | {vertices} {_cells(direct)}{_cells(everything)[1:]}")
     lines.append(MARK_END)
     return "\n".join(lines) + "\n"
 
@@ -399,6 +405,12 @@ def main(argv: list[str]) -> None:
     parser.add_argument("--bounces", type=int, default=64,
                         help="Cycles' diffuse bounces with indirect light (lightopt's most)")
     parser.add_argument("--scenes", nargs="+", default=list(SCENES), choices=list(SCENES))
+    parser.add_argument("--refined", nargs="*", default=["partition"],
+                        choices=["box", "partition"],
+                        help="scenes compared again (all light) with room cells halved")
+    parser.add_argument("--samples-refined", type=int, default=256,
+                        help="Cycles samples per vertex for the refined scenes (their face "
+                             "error converges sooner than the per-vertex one)")
     parser.add_argument("--results", type=Path, help="write the figures into this file")
     args = parser.parse_args(argv)
     rows = []
@@ -409,7 +421,14 @@ def main(argv: list[str]) -> None:
         if has_indirect_light():
             everything = compare(name, ALL_LIGHT, args.samples_all, args.bounces, {})
             print(f"compare_cycles: all light: {describe(everything)}", flush=True)
-        rows.append((direct, everything))
+        rows.append((name, direct.vertices, direct, everything))
+    global ROOM_CELL
+    ROOM_CELL /= 2.0
+    for name in args.refined if has_indirect_light() else []:
+        everything = compare(name, ALL_LIGHT, args.samples_refined, args.bounces, {})
+        print(f"compare_cycles: all light, cells / 2: {describe(everything)}", flush=True)
+        rows.append((f"{name}, cells / 2", everything.vertices, None, everything))
+    ROOM_CELL *= 2.0
     if args.results:
         old = args.results.read_text() if args.results.exists() else ""
         args.results.parent.mkdir(parents=True, exist_ok=True)
