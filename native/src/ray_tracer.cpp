@@ -4,6 +4,8 @@
 #include <limits>
 #include <string>
 
+#include <glm/geometric.hpp>
+
 #include "error.h"
 
 namespace lightopt {
@@ -18,10 +20,29 @@ void checkDevice(RTCDevice device, const char *what) {
     fail(LO_ERROR_INTERNAL, "Embree failed while ", what, " (error ", int(code), ")");
 }
 
+std::vector<glm::vec3> orientedFaceNormals(const std::vector<glm::vec3> &positions,
+                                           const std::vector<glm::uvec3> &triangles,
+                                           const std::vector<glm::vec3> &normals) {
+    std::vector<glm::vec3> out(triangles.size(), glm::vec3(0.0f));
+    for (size_t t = 0; t < triangles.size(); ++t) {
+        const glm::uvec3 &tri = triangles[t];
+        const glm::dvec3 a = positions[tri.x];
+        glm::dvec3 face = glm::cross(glm::dvec3(positions[tri.y]) - a, glm::dvec3(positions[tri.z]) - a);
+        const double length = glm::length(face);
+        if (!(length > 0.0)) continue;
+        if (glm::dot(face, glm::dvec3(normals[tri.x] + normals[tri.y] + normals[tri.z])) < 0.0) face = -face;
+        out[t] = glm::vec3(face / length);
+    }
+    return out;
+}
+
 }  // namespace
 
 RayTracer::RayTracer(const std::vector<glm::vec3> &positions,
-                     const std::vector<glm::uvec3> &triangles) {
+                     const std::vector<glm::uvec3> &triangles, const std::vector<glm::vec3> &normals,
+                     double near_distance)
+    : face_normals_(orientedFaceNormals(positions, triangles, normals)),
+      near_distance_(float(near_distance)) {
     device_ = rtcNewDevice(nullptr);
     if (!device_) fail(LO_ERROR_INTERNAL, "Embree could not create a device");
     try {
@@ -41,6 +62,9 @@ RayTracer::RayTracer(const std::vector<glm::vec3> &positions,
         checkDevice(device_, "allocating the geometry");
         std::memcpy(vertices, positions.data(), positions.size() * 3 * sizeof(float));
         std::memcpy(indices, triangles.data(), triangles.size() * 3 * sizeof(uint32_t));
+        rtcSetGeometryUserData(geometry, this);
+        rtcSetGeometryIntersectFilterFunction(geometry, &RayTracer::ignoreSurfaceLeftBehind);
+        rtcSetGeometryOccludedFilterFunction(geometry, &RayTracer::ignoreSurfaceLeftBehind);
         rtcCommitGeometry(geometry);
         rtcAttachGeometry(scene_, geometry);
         rtcReleaseGeometry(geometry);
@@ -56,6 +80,19 @@ RayTracer::RayTracer(const std::vector<glm::vec3> &positions,
 RayTracer::~RayTracer() {
     rtcReleaseScene(scene_);
     rtcReleaseDevice(device_);
+}
+
+// Embree calls this for every hit it finds, with the ray's tfar at the hit.
+void RayTracer::ignoreSurfaceLeftBehind(const RTCFilterFunctionNArguments *args) {
+    const auto *self = static_cast<const RayTracer *>(args->geometryUserPtr);
+    for (unsigned i = 0; i < args->N; ++i) {
+        if (args->valid[i] != -1) continue;
+        const glm::vec3 d(RTCRayN_dir_x(args->ray, args->N, i), RTCRayN_dir_y(args->ray, args->N, i),
+                          RTCRayN_dir_z(args->ray, args->N, i));
+        if (RTCRayN_tfar(args->ray, args->N, i) * glm::length(d) >= self->near_distance_) continue;
+        const glm::vec3 &front = self->face_normals_[RTCHitN_primID(args->hit, args->N, i)];
+        if (glm::dot(front, d) > 0.0f) args->valid[i] = 0;  // arrives at its back: leaving it
+    }
 }
 
 void RayTracer::occluded16(const int valid[16], RTCRay16 &rays) const {
@@ -92,3 +129,4 @@ Hit RayTracer::intersect(const glm::vec3 &origin, const glm::vec3 &direction, fl
 }
 
 }  // namespace lightopt
+

@@ -68,7 +68,7 @@ struct Settings {
     int indirect_bounces = 64;   // the most; exactly this many when forced on
     int indirect_samples = 128;       // directions per vertex of the last gather
     int indirect_bounce_samples = 16;  // of the bounces before it (radiance/indirect.h)
-    double effects_tolerance = 1e-3;
+    double effects_tolerance = 1e-2;
 
     // Clean-up (thesis 3.4)
     bool merge = true;

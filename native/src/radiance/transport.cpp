@@ -95,53 +95,26 @@ public:
         const glm::dvec2 shift(unitInterval(hash), unitInterval(splitmix64(hash)));
         const glm::vec3 origin(glm::dvec3(scene_.positions()[v]) + scene_.rayOffset() * n);
         const size_t first = block.entries.size();
-        const double share = 1.0 / samples_;
+        const float share = float(1.0 / samples_);
         for (int i = 0; i < samples_; ++i) {
-            const glm::dvec3 d = cosineDirection(i, samples_, shift, n, s, t);
-            const Hit hit = closestLitHit(origin, d);
-            if (!hit.found) continue;
+            const glm::vec3 d(cosineDirection(i, samples_, shift, n, s, t));
+            const Hit hit = scene_.rays().intersect(origin, d, 0.0f, std::numeric_limits<float>::infinity());
+            // A ray that reaches the back of a surface brings nothing (the
+            // ray tracer already looks past the surface it starts on, see
+            // ray_tracer.h).
+            if (!hit.found || glm::dot(scene_.rays().faceNormal(hit.triangle), d) >= 0.0f) continue;
             const glm::uvec3 &tri = scene_.triangles()[hit.triangle];
             const double u = std::clamp(double(hit.u), 0.0, 1.0);
             const double w = std::clamp(double(hit.v), 0.0, 1.0 - u);
-            block.entries.push_back({int32_t(tri.x), float(share * (1.0 - u - w))});
-            block.entries.push_back({int32_t(tri.y), float(share * u)});
-            block.entries.push_back({int32_t(tri.z), float(share * w)});
+            const double pick = unitInterval(splitmix64(hash ^ uint64_t(i + 1)));
+            const uint32_t vertex = pick < u ? tri.y : pick < u + w ? tri.z : tri.x;
+            block.entries.push_back({int32_t(vertex), share});
         }
         block.rays += uint64_t(samples_);
         return mergeColumns(block.entries, first);
     }
 
 private:
-    // The closest hit of the ray, or none when it escapes or reaches the
-    // back of a surface. A back face within two ray offsets of the origin is
-    // the surface the ray starts on, not a blocker: at a concave edge of a
-    // mesh whose faces do not share vertices, the offset origin of a floor
-    // vertex still lies on the wall, and rays into the room start through
-    // the wall's back. Those rays go on past it.
-    Hit closestLitHit(const glm::vec3 &origin, const glm::dvec3 &d) const {
-        constexpr float far = std::numeric_limits<float>::infinity();
-        const float start = float(2.0 * scene_.rayOffset());
-        Hit hit = scene_.rays().intersect(origin, glm::vec3(d), 0.0f, far);
-        if (hit.found && !litSide(hit.triangle, d) && hit.distance < start)
-            hit = scene_.rays().intersect(origin, glm::vec3(d), start, far);
-        if (hit.found && !litSide(hit.triangle, d)) hit.found = false;
-        return hit;
-    }
-
-    // True when a ray of direction d arrives on the side of the triangle its
-    // vertex normals point to. The face's own normal decides (it is exact at
-    // any hit point); the vertex normals only orient it, so a mesh whose
-    // winding disagrees with its normals is still read the way it is lit.
-    bool litSide(uint32_t triangle, const glm::dvec3 &d) const {
-        const glm::uvec3 &tri = scene_.triangles()[triangle];
-        const auto &p = scene_.positions();
-        const auto &n = scene_.normals();
-        glm::dvec3 face = glm::cross(glm::dvec3(p[tri.y]) - glm::dvec3(p[tri.x]),
-                                     glm::dvec3(p[tri.z]) - glm::dvec3(p[tri.x]));
-        if (glm::dot(face, glm::dvec3(n[tri.x] + n[tri.y] + n[tri.z])) < 0.0) face = -face;
-        return glm::dot(face, d) < 0.0;
-    }
-
     // Sorts the entries from first on by column, sums duplicates and drops
     // zeros; returns how many remain.
     static int32_t mergeColumns(std::vector<Entry> &entries, size_t first) {

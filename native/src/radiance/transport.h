@@ -6,10 +6,17 @@
 // hit; a hit's radiance is the barycentric blend of its triangle's vertex
 // radiances. With cosine-weighted sampling the Lambertian estimator is
 //
-//   L_ind_v = rho_v * (1/N) sum_i L(hit_i),   so   T_vw = (1/N) sum_i beta_i,w,
+//   L_ind_v = rho_v * (1/N) sum_i L(hit_i),   L(hit) = sum_w beta_w L_w,
 //
-// beta_i,w the barycentric weight of vertex w at hit i. Every row sums to the
-// fraction of v's rays that reach a lit side of a surface, at most 1.
+// beta_w the barycentric weight of vertex w at the hit. Each sample gives
+// its 1/N to ONE vertex of the hit triangle, vertex w picked with
+// probability beta_w (a hash of the vertex and the sample decides): the same
+// operator on average with a third of the entries. Measured on a furnished
+// room against 4096 samples, 256 such samples per vertex err less (0.62%)
+// than 128 spread over all three vertices (0.85%) while storing fewer
+// entries (197 against 288 per vertex): entries, not rays, cost memory and
+// time per evaluation. Every row sums to the fraction of v's rays that reach
+// a lit side of a surface, at most 1.
 //
 // Two estimates are kept (radiance/indirect.h says how they are used): the
 // gather, with many directions, for the last bounce into each vertex, and

@@ -1,0 +1,80 @@
+// The effects plan through the C ABI: JSON text in a caller's buffer, the
+// size query, and errors for a missing pointer or a short buffer.
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "lightopt.h"
+#include "scenes.h"
+
+namespace {
+
+class CapiPlan : public ::testing::Test {
+protected:
+    void SetUp() override {
+        ASSERT_EQ(lo_context_create(&ctx), LO_OK);
+        const lightopt::test::Mesh mesh = lightopt::test::roomWithOneTable();
+        ASSERT_EQ(lo_scene_create(ctx, mesh.vertexCount(), mesh.positions.data(), mesh.normals.data(),
+                                  mesh.albedo.data(), mesh.target.data(), mesh.weight.data(),
+                                  mesh.triangles.size() / 3, mesh.triangles.data(), &scene),
+                  LO_OK)
+            << lo_last_error(ctx);
+        ASSERT_EQ(lo_options_create(ctx, &options), LO_OK);
+    }
+    void TearDown() override {
+        lo_options_destroy(options);
+        lo_scene_destroy(scene);
+        lo_context_destroy(ctx);
+    }
+
+    nlohmann::json plan() {
+        size_t needed = 0;
+        EXPECT_EQ(lo_scene_plan(scene, options, nullptr, 0, &needed), LO_OK) << lo_last_error(ctx);
+        std::vector<char> text(needed);
+        EXPECT_EQ(lo_scene_plan(scene, options, text.data(), text.size(), &needed), LO_OK);
+        EXPECT_EQ(text.back(), '\0');
+        return nlohmann::json::parse(text.data());
+    }
+
+    lo_context *ctx = nullptr;
+    lo_scene *scene = nullptr;
+    lo_options *options = nullptr;
+};
+
+TEST_F(CapiPlan, DescribesEveryEffectWithItsReason) {
+    const nlohmann::json json = plan();
+    for (const char *effect : {"color", "shadows", "indirect"}) {
+        EXPECT_TRUE(json[effect]["on"].is_boolean()) << effect;
+        EXPECT_FALSE(json[effect]["reason"].get<std::string>().empty()) << effect;
+    }
+    EXPECT_TRUE(json["shadows"]["on"]);   // the table casts shadows
+    EXPECT_TRUE(json["indirect"]["on"]);  // grey walls
+    EXPECT_GT(json["indirect"]["bounces"], 0);
+    EXPECT_EQ(json["lines"].size(), 3u);
+}
+
+TEST_F(CapiPlan, FollowsTheOptions) {
+    ASSERT_EQ(lo_options_set(options, "indirect", "off"), LO_OK);
+    ASSERT_EQ(lo_options_set(options, "shadows", "off"), LO_OK);
+    const nlohmann::json json = plan();
+    EXPECT_FALSE(json["indirect"]["on"]);
+    EXPECT_FALSE(json["shadows"]["on"]);
+    EXPECT_EQ(json["indirect"]["reason"], "forced off");
+}
+
+TEST_F(CapiPlan, ASmallBufferOrNoSizePointerIsAnError) {
+    size_t needed = 0;
+    ASSERT_EQ(lo_scene_plan(scene, nullptr, nullptr, 0, &needed), LO_OK);
+    std::vector<char> text(needed - 1);
+    EXPECT_EQ(lo_scene_plan(scene, nullptr, text.data(), text.size(), &needed), LO_ERROR_INVALID_ARGUMENT);
+    EXPECT_EQ(std::string(lo_last_error(ctx)), "buffer of " + std::to_string(text.size()) +
+                                                   " bytes is too small for the plan (" +
+                                                   std::to_string(needed) + " needed)");
+    EXPECT_EQ(lo_scene_plan(scene, nullptr, nullptr, 0, nullptr), LO_ERROR_INVALID_ARGUMENT);
+    EXPECT_EQ(std::string(lo_last_error(ctx)), "needed is NULL");
+    EXPECT_EQ(lo_scene_plan(nullptr, nullptr, nullptr, 0, &needed), LO_ERROR_INVALID_ARGUMENT);
+}
+
+}  // namespace
