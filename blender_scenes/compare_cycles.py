@@ -30,8 +30,9 @@ way between two bakes with different seeds.
 What the comparison found: no constant factor (units, pi, 4 pi, colour
 management and vertex areas agree: 1.000 under the 4 pi^2 W lamp); vertices
 on a room's concave edges that lightopt left dark (a shadow ray starting on
-the adjacent face hit it at t = 0; fixed by skipping the first ray offset,
-tests/native/test_direct_radiance.cpp pins it); a Principled BSDF is not
+the adjacent face hit it at t = 0; fixed on branch indirect, where the ray
+tracer ignores a back-face hit next to the origin, and pinned by
+tests/native/test_direct_radiance.cpp); a Principled BSDF is not
 Lambertian in Cycles (so these scenes and the small office use Diffuse
 BSDFs); lightopt's indirect light is a little low on coarse meshes (vertex
 to vertex transport), less so with finer cells.
