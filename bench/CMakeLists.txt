@@ -6,3 +6,6 @@ target_include_directories(lightopt_bench_results PUBLIC .)
 
 add_executable(bench_direct bench_direct.cpp)
 target_link_libraries(bench_direct PRIVATE lightopt_bench_results lightopt_test_scenes)
+
+add_executable(bench_indirect bench_indirect.cpp)
+target_link_libraries(bench_indirect PRIVATE lightopt_bench_results lightopt_test_scenes)

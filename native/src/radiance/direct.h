@@ -64,8 +64,13 @@ public:
 
 private:
     static constexpr size_t kWord = 64;  // vertices per visibility word
-    uint64_t traceWord(size_t word, const Light &light, bool weighted_only, bool can_be_shadowed,
-                       double negligible, double kernel[kWord]) const;
+    // What one light's pass needs to know besides the light.
+    struct Pass {
+        bool weighted_only;
+        bool can_be_shadowed;
+        double negligible;
+    };
+    uint64_t traceWord(size_t word, const Light &light, const Pass &pass, double kernel[kWord]) const;
 
     const Scene &scene_;
     ShadowRays shadow_rays_;
