@@ -29,7 +29,7 @@ double weightedSquaredError(const Scene &scene, const std::vector<glm::dvec3> &r
 }  // namespace
 
 Objective::Objective(const Scene &scene, const Settings &settings)
-    : scene_(scene), settings_(settings), direct_(scene) {
+    : scene_(scene), settings_(settings), direct_(scene, settings.accumulate) {
     phi0_ = weightedSquaredError(scene_, std::vector<glm::dvec3>(scene_.vertexCount()), nullptr);
 }
 

@@ -5,7 +5,8 @@
 // A_v the vertex area, plus the soft-constraint penalty. phi_0 is phi with no
 // light at all, the thesis's "100% = dark scene"; the normalised objective is
 // phi / phi_0. Gradients are exact for the model (see radiance/direct.h for
-// what visibility means for them); all sums are accumulated in double.
+// what visibility means for them); phi and radiance are summed in double, the
+// gradient's sums over vertices in the type the `accumulate` setting names.
 #pragma once
 
 #include <vector>

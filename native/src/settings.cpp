@@ -145,6 +145,8 @@ const std::vector<Option> &registry() {
         number("max_lights", &Settings::max_lights, 1, big, "most lights a run may hold"),
         choice("color", &Settings::color, {"auto", "on", "off"},
                "optimise the lights' colour in phase 2; auto: only when the target has colour"),
+        choice("accumulate", &Settings::accumulate, {"double", "float"},
+               "type of the gradient's sums over vertices (float: faster, less exact)"),
         flag("merge.enabled", &Settings::merge, "merge dim lights into bright ones"),
         number("merge.threshold", &Settings::merge_threshold, 0.0, inf,
                "lights below this power (W) are dim"),

@@ -17,6 +17,9 @@ enum class Axis { X = 0, Y = 1, Z = 2 };
 // An effect the solver may simulate: decided by the effects plan (Auto) or
 // forced by the user.
 enum class Toggle { Auto, On, Off };
+// The type of the gradient's sums over vertices (radiance/direct.h): float
+// trades accuracy for speed.
+enum class Precision { Double, Float };
 
 struct Settings {
     Method method = Method::Dynamic;
@@ -61,6 +64,9 @@ struct Settings {
     int candidates_shown = 100;
     int max_lights = 256;
     Toggle color = Toggle::Auto;  // optimise colour in phase 2 (effects.h)
+
+    // Accuracy against speed
+    Precision accumulate = Precision::Double;
 
     // Clean-up (thesis 3.4)
     bool merge = true;

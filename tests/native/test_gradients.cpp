@@ -3,6 +3,7 @@
 #include <cmath>
 #include <functional>
 
+#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
 #include "mesh_builder.h"
@@ -100,6 +101,33 @@ TEST(Gradients, IncludeTheSoftConstraints) {
     expectGradientMatchesFiniteDifferences(scene, settings, lights, 1e-5);
     settings.penalty_falloff = 1.5;
     expectGradientMatchesFiniteDifferences(scene, settings, lights, 1e-5);
+}
+
+// Float sums (setting "accumulate") trade digits for speed: on a floor of
+// 160k vertices they must still give the gradient to float's precision, and
+// not the bits of the double sums (else the setting would do nothing).
+TEST(Gradients, FloatAccumulationStaysCloseToDouble) {
+    test::Mesh mesh;
+    mesh.addGrid({-4, -4, 0}, {8, 0, 0}, {0, 8, 0}, 400, 400, {0.7f, 0.5f, 0.3f}, {0.05f, 0.04f, 0.02f});
+    const Scene scene = mesh.scene();
+    const LightSet lights = {Light{{0.3, -0.4, 1.2}, 15.0, {1.0, 0.8, 0.6}},
+                             Light{{-1.0, 1.0, 0.8}, 7.0, {0.5, 0.9, 1.0}}};
+    Settings as_float;
+    as_float.accumulate = Precision::Float;
+    const Evaluation exact = Objective(scene, Settings{}).evaluate(lights, true);
+    const Evaluation rough = Objective(scene, as_float).evaluate(lights, true);
+    EXPECT_EQ(exact.phi, rough.phi);  // phi and radiance stay in double
+    bool any_bit_differs = false;
+    for (size_t l = 0; l < lights.size(); ++l) {
+        const LightGradient &a = exact.gradient[l], &b = rough.gradient[l];
+        for (int k = 0; k < 3; ++k) {
+            EXPECT_NEAR(b.position[k], a.position[k], 1e-4 * glm::length(a.position));
+            EXPECT_NEAR(b.color[k], a.color[k], 1e-4 * glm::length(a.color));
+            any_bit_differs |= a.position[k] != b.position[k] || a.color[k] != b.color[k];
+        }
+        EXPECT_NEAR(b.power, a.power, 1e-4 * std::abs(a.power));
+    }
+    EXPECT_TRUE(any_bit_differs);
 }
 
 }  // namespace

@@ -42,14 +42,17 @@ inline glm::dvec3 kernelGradient(const Pair &pair, const glm::vec3 &n) {
     return glm::dvec3(n) * inv_s32 - pair.d * (3.0 * pair.cosine_term * inv_s32 * pair.inv_s);
 }
 
+template <typename Real>
 struct LightSums {
-    glm::dvec3 channel{0.0};   // sum_v K h_v, h_v = dphi/dL_v * rho_v / (4 pi^2)
-    glm::dvec3 position{0.0};  // sum_v (h_v . c) dK/dp
+    glm::vec<3, Real> channel{0};   // sum_v K h_v, h_v = dphi/dL_v * rho_v / (4 pi^2)
+    glm::vec<3, Real> position{0};  // sum_v (h_v . c) dK/dp
 };
 
-using SumVector = std::vector<LightSums>;
+template <typename Real>
+using SumVector = std::vector<LightSums<Real>>;
 
-SumVector addSums(SumVector a, const SumVector &b) {
+template <typename Real>
+SumVector<Real> addSums(SumVector<Real> a, const SumVector<Real> &b) {
     for (size_t l = 0; l < a.size(); ++l) {
         a[l].channel += b[l].channel;
         a[l].position += b[l].position;
@@ -59,8 +62,9 @@ SumVector addSums(SumVector a, const SumVector &b) {
 
 }  // namespace
 
-DirectLighting::DirectLighting(const Scene &scene)
+DirectLighting::DirectLighting(const Scene &scene, Precision accumulate)
     : scene_(scene),
+      accumulate_(accumulate),
       epsilon2_(std::pow(1e-5 * scene.lengthScale(), 2)),
       words_((scene.vertexCount() + kWord - 1) / kWord) {}
 
@@ -147,14 +151,22 @@ void DirectLighting::radiance(const LightSet &lights, bool weighted_only,
 
 void DirectLighting::gradient(const LightSet &lights, const std::vector<glm::dvec3> &dphi_dL,
                               std::vector<LightGradient> &out) const {
+    if (accumulate_ == Precision::Float) accumulateGradient<float>(lights, dphi_dL, out);
+    else accumulateGradient<double>(lights, dphi_dL, out);
+}
+
+template <typename Real>
+void DirectLighting::accumulateGradient(const LightSet &lights, const std::vector<glm::dvec3> &dphi_dL,
+                                        std::vector<LightGradient> &out) const {
+    using Vec = glm::vec<3, Real>;
     const auto &x = scene_.positions();
     const auto &n = scene_.normals();
     const auto &rho = scene_.albedo();
     // A deterministic reduction: the same split and join order for any
     // number of threads, so the same inputs give the same bits.
-    const SumVector sums = tbb::parallel_deterministic_reduce(
-        tbb::blocked_range<size_t>(0, words_, kGrainWords), SumVector(lights.size()),
-        [&](const tbb::blocked_range<size_t> &range, SumVector partial) {
+    const SumVector<Real> sums = tbb::parallel_deterministic_reduce(
+        tbb::blocked_range<size_t>(0, words_, kGrainWords), SumVector<Real>(lights.size()),
+        [&](const tbb::blocked_range<size_t> &range, SumVector<Real> partial) {
             for (size_t word = range.begin(); word != range.end(); ++word)
                 for (size_t l = 0; l < lights.size(); ++l) {
                     uint64_t bits = visible_[l * words_ + word];
@@ -164,20 +176,21 @@ void DirectLighting::gradient(const LightSet &lights, const std::vector<glm::dve
                         const glm::dvec3 h = dphi_dL[v] * glm::dvec3(rho[v]) * kDirectFactor;
                         if (h == glm::dvec3(0.0)) continue;
                         const Pair pair = makePair(x[v], n[v], lights[l].position, epsilon2_);
-                        partial[l].channel += h * pair.kernel;
+                        partial[l].channel += Vec(h * pair.kernel);
                         partial[l].position +=
-                            glm::dot(h, lights[l].color) * kernelGradient(pair, n[v]);
+                            Vec(glm::dot(h, lights[l].color) * kernelGradient(pair, n[v]));
                     }
                 }
             return partial;
         },
-        addSums);
+        addSums<Real>);
     out.assign(lights.size(), LightGradient{});
     for (size_t l = 0; l < lights.size(); ++l) {
         const Light &light = lights[l];
-        out[l].power = glm::dot(light.color, sums[l].channel);
-        out[l].color = light.power * sums[l].channel;
-        out[l].position = light.power * sums[l].position;
+        const glm::dvec3 channel(sums[l].channel), position(sums[l].position);
+        out[l].power = glm::dot(light.color, channel);
+        out[l].color = light.power * channel;
+        out[l].position = light.power * position;
     }
 }
 

@@ -22,6 +22,7 @@
 
 #include "light.h"
 #include "scene.h"
+#include "settings.h"
 
 namespace lightopt {
 
@@ -31,7 +32,11 @@ inline constexpr double kDirectFactor = 1.0 / (4.0 * 3.14159265358979323846 * 3.
 
 class DirectLighting {
 public:
-    explicit DirectLighting(const Scene &scene);
+    // accumulate: the type of the gradient's sums over all vertices (the
+    // long sums, where float loses digits). The kernel is always evaluated in
+    // double, and a vertex's radiance, a sum over a few lights, always
+    // summed in double.
+    explicit DirectLighting(const Scene &scene, Precision accumulate = Precision::Double);
 
     // The direct radiance of every vertex, or only of those with a non-zero
     // weight when weighted_only is set (all the objective needs without
@@ -48,8 +53,12 @@ public:
 
 private:
     uint64_t traceWord(size_t word, const Light &light, bool weighted_only) const;
+    template <typename Real>
+    void accumulateGradient(const LightSet &lights, const std::vector<glm::dvec3> &dphi_dL,
+                            std::vector<LightGradient> &out) const;
 
     const Scene &scene_;
+    Precision accumulate_;
     double epsilon2_;  // regularises 1/r^2 for a light touching a surface
     size_t words_;     // 64 vertices per visibility word
     std::vector<uint64_t> visible_;  // light-major bit matrix

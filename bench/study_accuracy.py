@@ -1,0 +1,219 @@
+"""Accuracy against time: every setting that trades one for the other.
+
+Per scene, one light set (the ADAM Dynamic result of the scene's standard
+run) is evaluated under each setting and under a high-accuracy reference:
+  - evaluation error: relative RMS error of the radiance of the weighted
+    vertices, and relative error of the gradient, against the reference;
+  - time per evaluation (with gradient), median of repeats, through the C ABI;
+  - full runs: the ADAM Dynamic run under the setting, its wall time, and the
+    normalised objective of its lights measured under the reference settings
+    (what the setting costs in the final result).
+Target resolution is a property of the mesh: runs on the multi-floor office
+built with coarser and finer cells, their lights measured on the finest mesh.
+Peak memory per vertex and per light: straight-line fits of the peak RSS of
+runs over meshes of several sizes and over grids of several light counts.
+"""
+import statistics
+import subprocess
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+import lightopt_native
+import study_runs
+
+
+@dataclass
+class Setting:
+    name: str      # shown in the table and the legend
+    option: str    # the native option it sets
+    values: list
+    default: object
+    why: str       # why the default is what it is
+
+
+def available_options(cli):
+    listing = subprocess.run([str(cli), "options"], capture_output=True, text=True, check=True).stdout
+    return {line.split()[0]: line.split()[1] for line in listing.splitlines() if line.strip()}
+
+
+def settings_to_measure(options, quick):
+    out = [Setting("accumulate", "accumulate", ["double", "float"], "double",
+                   "float sums buy no measurable time (shadow rays dominate) and cost digits")]
+    if "effects.tolerance" in options:
+        out.append(Setting("shadow-ray culling (effects.tolerance)", "effects.tolerance",
+                           [0.0, 1e-3, 1e-2, 3e-2, 1e-1] if not quick else [0.0, 1e-2, 1e-1],
+                           float(options["effects.tolerance"]), "branch indirect's choice"))
+    if "indirect.bounces" in options:
+        out.append(Setting("indirect bounces", "indirect.bounces", [0, 1, 2, 4], options["indirect.bounces"],
+                           "branch indirect's choice"))
+    if "indirect.samples" in options:
+        out.append(Setting("indirect samples", "indirect.samples", [16, 32, 64, 128] if not quick else [16, 128],
+                           options["indirect.samples"], "branch indirect's choice"))
+    return out
+
+
+def reference_options(options):
+    """The most accurate the solver can be: double sums, every shadow ray,
+    and (where the build has indirect light) many bounces and samples."""
+    ref = {"accumulate": "double"}
+    if "effects.tolerance" in options:
+        ref["effects.tolerance"] = 0.0
+    if "indirect.bounces" in options:
+        ref.update({"indirect": "on", "indirect.bounces": 8, "indirect.samples": 512})
+    return ref
+
+
+def timed_evaluations(native, scene, options, lights, count, repeats):
+    gradient = np.zeros(7 * max(count, 1))
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        native.evaluate(scene, options, lights, count, gradient=gradient)
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)
+
+
+def evaluation_error(native, scene, options, lights, count, reference):
+    radiance = np.zeros((native.arrays(scene)["weight"].shape[0], 3), np.float32)
+    gradient = np.zeros(7 * max(count, 1))
+    native.evaluate(scene, options, lights, count, radiance=radiance, gradient=gradient)
+    ref_radiance, ref_gradient, weight = reference
+    w = weight[:, None]
+    radiance_error = float(np.sqrt(np.sum(w * (radiance - ref_radiance) ** 2) / np.sum(w * ref_radiance ** 2)))
+    gradient_error = float(np.linalg.norm(gradient - ref_gradient) / np.linalg.norm(ref_gradient))
+    return radiance_error, gradient_error
+
+
+def dynamic_run(scene):
+    """The scene's standard ADAM Dynamic run (as in study_runs)."""
+    if scene.name == "quake":
+        return study_runs.flags(method="dynamic", dynamic_iterations=20, adam_step=1, lbfgs_step=1,
+                                insert_threshold=0.05, color="on", merge_enabled=False) + ["--dark"]
+    iterations = 20 if scene.name == "multi_floor" else 6
+    return study_runs.flags(method="dynamic", dynamic_iterations=iterations, adam_step=0.15, lbfgs_step=0.15,
+                            insert_threshold=study_runs.office_threshold(scene), merge_enabled=False) + ["--dark"]
+
+
+def quality(native, scene_path, result_glb, reference_options):
+    """Normalised objective of a result's lights under the reference settings."""
+    scene = native.load(scene_path)
+    result = native.load(result_glb)
+    lights, count = native.file_lights(result)
+    value = native.evaluate(scene, native.options(reference_options), lights, count).normalized_objective
+    native.lib.lo_scene_destroy(result)
+    native.lib.lo_scene_destroy(scene)
+    return value
+
+
+def as_flag(option, value):
+    return ["--" + option.replace(".", "-").replace("_", "-"), str(value)]
+
+
+def measure_scene(native, scene, settings, ref, runner, quick):
+    base = dynamic_run(scene)
+    standard = runner.run(study_runs.Run(scene, "accuracy-standard", 1, [base]))
+    handle = native.load(scene.path)
+    result = native.load(runner_result(runner, scene, base))
+    lights, count = native.file_lights(result)
+    ref_handle = native.options(ref)
+    ref_radiance = np.zeros((scene.vertices, 3), np.float32)
+    ref_gradient = np.zeros(7 * max(count, 1))
+    native.evaluate(handle, ref_handle, lights, count, radiance=ref_radiance, gradient=ref_gradient)
+    reference = (ref_radiance, ref_gradient, native.arrays(handle)["weight"])
+    repeats = 3 if quick else 7
+    rows = []
+    full_runs = scene.name != "quake"  # a Quake run per setting would not fit the study's time
+    for setting in settings:
+        for value in setting.values:
+            options = dict(ref, **{setting.option: value})
+            handle_options = native.options(options)
+            radiance_error, gradient_error = evaluation_error(native, handle, handle_options, lights, count, reference)
+            row = {"setting": setting.name, "value": value, "default": str(value) == str(setting.default),
+                   "radiance_error": radiance_error, "gradient_error": gradient_error,
+                   "seconds_per_evaluation": timed_evaluations(native, handle, handle_options, lights, count, repeats)}
+            if full_runs:
+                flags = base + sum((as_flag(k, v) for k, v in options.items()), [])
+                run = runner.run(study_runs.Run(scene, f"acc-{setting.option}-{value}", 1, [flags]))
+                row.update(run_seconds=run["wall"], run_lights=run["lights"],
+                           run_quality=quality(native, scene.path, runner_result(runner, scene, flags, f"acc-{setting.option}-{value}"), ref))
+            rows.append(row)
+    native.lib.lo_scene_destroy(result)
+    native.lib.lo_scene_destroy(handle)
+    return {"lights": count, "standard_seconds": standard["wall"], "rows": rows}
+
+
+def runner_result(runner, scene, flags, label="accuracy-standard", seed=1):
+    """The result glTF of a run the runner has made (its last stage)."""
+    run = study_runs.Run(scene, label, seed, [flags])
+    return runner.folder / runner.folder_name(run) / "stage0" / "result.glb"
+
+
+def measure_resolution(native, scene, ref, runner):
+    """Target resolution: runs on meshes of several cell sizes, their lights
+    measured on the finest mesh."""
+    finest = min(scene.variants)
+    rows = []
+    for cell, path in sorted(scene.variants.items(), reverse=True):
+        variant = study_runs_scene(scene, path, cell)
+        flags = dynamic_run(scene)
+        run = runner.run(study_runs.Run(variant, "resolution", 1, [flags]))
+        glb = runner_result(runner, variant, flags, "resolution")
+        rows.append({"cell": cell, "vertices": run["vertices"], "run_seconds": run["wall"],
+                     "seconds_per_evaluation": run["wall"] / max(run["evaluations"], 1),
+                     "peak_rss_kb": run["peak_rss_kb"], "run_lights": run["lights"],
+                     "run_quality": quality(native, scene.variants[finest], glb, ref),
+                     "default": cell == 0.25})
+    return rows
+
+
+def study_runs_scene(scene, path, cell):
+    import copy
+    variant = copy.copy(scene)
+    variant.path = path
+    variant.name = f"{scene.name}_cell{cell}"
+    return variant
+
+
+def measure_memory(scene, runner, resolution_rows):
+    """Bytes per vertex from the resolution runs; bytes per light from
+    two-iteration ADAM runs on grids of 1, 64 and 256 lights."""
+    per_vertex = None
+    if len(resolution_rows) >= 2:
+        v = np.array([r["vertices"] for r in resolution_rows], float)
+        rss = np.array([r["peak_rss_kb"] for r in resolution_rows], float) * 1024
+        per_vertex = float(np.polyfit(v, rss, 1)[0])
+    points = []
+    for n in (1, 8, 16):
+        flags = study_runs.flags(method="adam", iterations=2, max_lights=1024) + ["--grid", f"{n}x{n}"]
+        run = runner.run(study_runs.Run(scene, f"memory-{n}x{n}", 1, [flags]))
+        points.append((n * n, run["peak_rss_kb"] * 1024, run["vertices"]))
+    lights = np.array([p[0] for p in points], float)
+    per_light = float(np.polyfit(lights, np.array([p[1] for p in points], float), 1)[0])
+    return {"bytes_per_vertex": per_vertex, "bytes_per_light": per_light, "vertices": points[0][2],
+            "light_points": points}
+
+
+def measure(cli, scenes, folder, runner, quick):
+    native = lightopt_native.Native()
+    options = available_options(cli)
+    settings = settings_to_measure(options, quick)
+    ref = reference_options(options)
+    out = {"reference": ref, "settings": settings, "scenes": {}, "missing": []}
+    if "effects.tolerance" not in options:
+        out["missing"].append("shadow-ray culling tolerance (effects.tolerance, branch indirect) is not in this build")
+    if "indirect.bounces" not in options:
+        out["missing"].append("indirect bounces and samples (branch indirect) are not in this build")
+    for name in ("small_office", "multi_floor", "quake"):
+        scene = scenes[name]
+        if not scene.path:
+            continue
+        print(f"study: accuracy / {name}", flush=True)
+        out["scenes"][name] = measure_scene(native, scene, settings, ref, runner, quick)
+    multi = scenes["multi_floor"]
+    if multi.path:
+        print("study: accuracy / target resolution, memory", flush=True)
+        out["resolution"] = measure_resolution(native, multi, ref, runner)
+        out["memory"] = measure_memory(multi, runner, out["resolution"])
+    return out

@@ -1,0 +1,324 @@
+"""Figures (docs/study/*.png) and the study section of docs/RESULTS.md, from
+the runs' reports and logs only."""
+import os
+import platform
+import re
+import statistics
+import subprocess
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+BEGIN, END = "<!-- study:begin -->", "<!-- study:end -->"
+ROOT = Path(__file__).resolve().parent.parent
+
+# What the thesis reports (chapter 5), set beside ours.
+THESIS = {
+    ("office_nomerge", "ADAM Dynamic"): "about 3% with 4 lights (Fig. 5.9); 1-4 lights",
+    ("office_merge", "ADAM"): "3.1% from 25 lights, every run (Fig. 5.3)",
+    ("office_merge", "ADAM Dynamic"): "lowest; 25 -> 6 (sometimes 11) lights",
+    ("quake", "ADAM Dynamic"): "about 30% after 20 effective iterations (Fig. 5.10), ~20 lights; "
+                               "64 min for 26 effective iterations (Fig. 5.6)",
+    ("quake", "ADAM"): "> 30 min per run",
+    ("quake", "L-BFGS"): "< 2 min per run, slightly above ADAM Dynamic",
+}
+
+
+def pct(x):
+    return f"{100 * x:.2f}%"
+
+
+def median(values):
+    return statistics.median(values) if values else float("nan")
+
+
+def by_label(runs):
+    out = {}
+    for r in runs:
+        out.setdefault(r["label"], []).append(r)
+    return out
+
+
+def box(ax, runs, title, key="normalized", scale=100.0, ylabel="best normalised objective (%)"):
+    groups = by_label(runs)
+    labels = list(groups)
+    data = [[scale * r[key] for r in groups[l]] for l in labels]
+    ax.boxplot(data, labels=[l.replace(" -> ", "\n-> ") for l in labels], showmeans=False)
+    for i, values in enumerate(data, start=1):
+        ax.scatter(np.full(len(values), i) + np.linspace(-0.08, 0.08, len(values)), values, s=10, c="k", zorder=3)
+    ax.set_title(title, fontsize=9)
+    ax.set_ylabel(ylabel)
+    ax.tick_params(axis="x", labelsize=7)
+    ax.grid(axis="y", alpha=0.3)
+
+
+def save(fig, folder, name):
+    path = folder / name
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def convergence(ax, run, title):
+    """Normalised objective of every evaluation, coloured by effective
+    iteration (thesis Figs. 5.9, 5.10)."""
+    log = run["log"]
+    its = np.array([r["effective_iteration"] for r in log])
+    x = np.array([r["evaluation"] for r in log])
+    y = 100 * np.array([r["normalized"] for r in log])
+    cmap = plt.get_cmap("tab20")
+    for k in np.unique(its):
+        m = its == k
+        ax.plot(x[m], y[m], ".", ms=2.5, color=cmap(int(k) % 20), label=f"{k}" if k <= 20 else None)
+    ax.set_yscale("log")
+    ax.set_xlabel("evaluation")
+    ax.set_ylabel("normalised objective (%)")
+    ax.set_title(title, fontsize=9)
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(title="eff. it.", fontsize=6, ncol=2, markerscale=3, loc="upper right")
+
+
+def figures(results, accuracy, folder, quick):
+    folder.mkdir(parents=True, exist_ok=True)
+    for old in folder.glob("*.png"):
+        old.unlink()
+    made = []
+    tag = " [--quick]" if quick else ""
+    get = lambda g, n: results.get((g, n), (None, []))[1]
+    # Figs. 5.2-5.4, 5.7a/5.8: best normalised objective per method.
+    panels = [(g, n) for g, n in (("office_nomerge", "methods"), ("office_merge", "methods"), ("quake", "methods"))
+              if get(g, n)]
+    if panels:
+        fig, axes = plt.subplots(1, len(panels) + 1, figsize=(4 * (len(panels) + 1), 3.6), squeeze=False)
+        for ax, key in zip(axes[0], panels):
+            box(ax, get(*key), results[key][0].title + tag)
+        if get("office_nomerge", "methods") and get("office_merge", "methods"):
+            both = [dict(r, label="no merging, dark") for r in get("office_nomerge", "methods") if r["label"] == "ADAM Dynamic"]
+            both += [dict(r, label="merging, 5x5") for r in get("office_merge", "methods") if r["label"] == "ADAM Dynamic"]
+            box(axes[0][-1], both, "Small office: ADAM Dynamic, merging or not (Fig. 5.4)")
+        else:
+            axes[0][-1].axis("off")
+        made.append(save(fig, folder, "best_objective.png"))
+        # Fig. 5.7b: run time; and the final light counts.
+        fig, axes = plt.subplots(2, len(panels), figsize=(4 * len(panels), 6.4), squeeze=False)
+        for i, key in enumerate(panels):
+            box(axes[0][i], get(*key), "run time: " + results[key][0].title, key="wall", scale=1.0, ylabel="wall (s)")
+            box(axes[1][i], get(*key), "final light count", key="lights", scale=1.0, ylabel="lights")
+        made.append(save(fig, folder, "time_and_lights.png"))
+    # Figs. 5.9, 5.10: convergence of one ADAM Dynamic run.
+    for g, name, title in (("office_nomerge", "convergence_office.png", "Small office (Fig. 5.9)"),
+                           ("quake", "convergence_quake.png", "Quake (Fig. 5.10)")):
+        runs = [r for r in get(g, "methods") if r["label"] == "ADAM Dynamic"]
+        if runs:
+            fig, ax = plt.subplots(figsize=(7, 3.8))
+            convergence(ax, runs[0], f"{title}: ADAM Dynamic, seed {runs[0]['seed']}{tag}")
+            made.append(save(fig, folder, name))
+    ext = get("office_ext", "extensions")
+    if ext:
+        fig, axes = plt.subplots(1, 2, figsize=(11, 3.8))
+        box(axes[0], ext, results[("office_ext", "extensions")][0].title + tag)
+        box(axes[1], ext, "wall time", key="wall", scale=1.0, ylabel="wall (s)")
+        made.append(save(fig, folder, "extensions.png"))
+    multi = get("multi_floor", "height")
+    if multi:
+        fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
+        box(axes[0], multi, results[("multi_floor", "height")][0].title + tag)
+        groups = by_label(multi)
+        for i, (label, runs) in enumerate(groups.items(), start=1):
+            heights = [h for r in runs for h in r["heights"]]
+            axes[1].scatter(np.full(len(heights), i) + np.random.default_rng(0).uniform(-0.15, 0.15, len(heights)),
+                            heights, s=8)
+        axes[1].set_xticks(range(1, len(groups) + 1), list(groups), fontsize=7)
+        for floor in range(3):
+            axes[1].axhspan(3.5 * floor, 3.5 * floor + 3.0, color="0.9", zorder=0)
+        axes[1].set_ylabel("light height y (m); grey: the floors' rooms")
+        axes[1].set_title("where the lights end up", fontsize=9)
+        made.append(save(fig, folder, "multi_floor_height.png"))
+    made += accuracy_figures(accuracy, folder, tag)
+    return made
+
+
+def accuracy_figures(accuracy, folder, tag):
+    made = []
+    for scene, data in accuracy.get("scenes", {}).items():
+        rows = data["rows"]
+        has_runs = any("run_seconds" in r for r in rows)
+        fig, axes = plt.subplots(1, 3 if has_runs else 2, figsize=(14 if has_runs else 9.5, 3.8))
+        for ax, key, label in ((axes[0], "radiance_error", "radiance error (rel. RMS)"),
+                               (axes[1], "gradient_error", "gradient error (relative)")):
+            for setting in dict.fromkeys(r["setting"] for r in rows):
+                pts = [r for r in rows if r["setting"] == setting]
+                ax.plot([1e3 * r["seconds_per_evaluation"] for r in pts], [max(r[key], 1e-12) for r in pts],
+                        "o-", label=setting)
+                for r in pts:
+                    ax.annotate(str(r["value"]) + ("*" if r["default"] else ""),
+                                (1e3 * r["seconds_per_evaluation"], max(r[key], 1e-12)), fontsize=6)
+            ax.set_yscale("log")
+            ax.set_xlabel("ms per evaluation (with gradient)")
+            ax.set_ylabel(label)
+            ax.grid(alpha=0.3, which="both")
+            ax.legend(fontsize=6)
+        if has_runs:
+            ax = axes[2]
+            for setting in dict.fromkeys(r["setting"] for r in rows):
+                pts = [r for r in rows if r["setting"] == setting and "run_seconds" in r]
+                ax.plot([r["run_seconds"] for r in pts], [100 * r["run_quality"] for r in pts], "o-", label=setting)
+            res = accuracy.get("resolution") if scene == "multi_floor" else None
+            if res:
+                ax.plot([r["run_seconds"] for r in res], [100 * r["run_quality"] for r in res], "s--",
+                        label="target resolution (cell m)")
+                for r in res:
+                    ax.annotate(f"{r['cell']}" + ("*" if r["default"] else ""),
+                                (r["run_seconds"], 100 * r["run_quality"]), fontsize=6)
+            ax.set_xlabel("full ADAM Dynamic run (s)")
+            ax.set_ylabel("normalised objective at reference accuracy (%)")
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=6)
+        fig.suptitle(f"Accuracy against time: {scene}{tag} (* = default)", fontsize=10)
+        made.append(save(fig, folder, f"accuracy_{scene}.png"))
+    return made
+
+
+def machine():
+    cpu = next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")), "?")
+    return f"{cpu}, {os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f} at the end"
+
+
+def git_revision():
+    done = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"], capture_output=True, text=True)
+    dirty = subprocess.run(["git", "-C", str(ROOT), "status", "--porcelain", "--untracked-files=no"],
+                           capture_output=True, text=True).stdout.strip()
+    return done.stdout.strip() + (" (with uncommitted changes)" if dirty else "")
+
+
+def method_table(results):
+    lines = ["| experiment | method | runs | best normalised objective, median (min-max) | final lights, median (range) "
+             "| start lights | wall s, median | evaluations, median | peak RSS MB | thesis |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    for (group, name), (experiment, runs) in results.items():
+        for label, rs in by_label(runs).items():
+            n = [r["normalized"] for r in rs]
+            lights = [r["lights"] for r in rs]
+            lines.append(
+                f"| {experiment.title} | {label} | {len(rs)} | {pct(median(n))} ({pct(min(n))}-{pct(max(n))}) "
+                f"| {median(lights):g} ({min(lights)}-{max(lights)}) | {rs[0]['start_lights']} "
+                f"| {median([r['wall'] for r in rs]):.3f} | {median([r['evaluations'] for r in rs]):g} "
+                f"| {max(r['peak_rss_kb'] for r in rs) / 1024:.0f} | {THESIS.get((group, label), '')} |")
+    return lines
+
+
+def accuracy_tables(accuracy):
+    lines = []
+    ref = ", ".join(f"{k}={v}" for k, v in accuracy.get("reference", {}).items())
+    lines.append(f"Reference: {ref}. Error = relative RMS error of the weighted vertices' radiance and relative "
+                 "error of the gradient, both against the reference; quality = normalised objective of the run's "
+                 "lights under the reference settings. `*` marks the default.")
+    lines.append("")
+    lines.append("| scene | setting | value | radiance error | gradient error | ms / evaluation | full run s | "
+                 "run's lights | quality at reference |")
+    lines.append("|---|---|---|---|---|---|---|---|---|")
+    for scene, data in accuracy.get("scenes", {}).items():
+        for r in data["rows"]:
+            run = (f"{r['run_seconds']:.3f} | {r['run_lights']} | {pct(r['run_quality'])}"
+                   if "run_seconds" in r else "- | - | -")
+            lines.append(f"| {scene} | {r['setting']} | {r['value']}{'*' if r['default'] else ''} "
+                         f"| {r['radiance_error']:.2e} | {r['gradient_error']:.2e} "
+                         f"| {1e3 * r['seconds_per_evaluation']:.2f} | {run} |")
+    for r in accuracy.get("resolution", []):
+        lines.append(f"| multi_floor | target resolution (cell, m) | {r['cell']}{'*' if r['default'] else ''} "
+                     f"| - | - | {1e3 * r['seconds_per_evaluation']:.2f} ({r['vertices']} vertices) "
+                     f"| {r['run_seconds']:.3f} | {r['run_lights']} | {pct(r['run_quality'])} (on the finest mesh) |")
+    lines.append("")
+    for s in accuracy.get("settings", []):
+        lines.append(f"- {s.name}: default {s.default} ({s.why}).")
+    lines.append("- target resolution: default 0.25 m cells for the generated office (the finest mesh is the "
+                 "reference; see the quality column for what a coarser target costs).")
+    for m in accuracy.get("missing", []):
+        lines.append(f"- MISSING: {m}.")
+    mem = accuracy.get("memory")
+    if mem:
+        pv = f"{mem['bytes_per_vertex']:.0f} B per vertex" if mem["bytes_per_vertex"] else "per vertex: n/a"
+        lines.append(f"- Peak memory (getrusage via /usr/bin/time -v, straight-line fits): {pv} (over the resolution "
+                     f"runs), {mem['bytes_per_light']:.0f} B per light (grids of "
+                     f"{', '.join(str(p[0]) for p in mem['light_points'])} lights on {mem['vertices']} vertices).")
+    return lines
+
+
+def goals(results, accuracy):
+    """The goals of issue 5, each with the figure that decides it."""
+    out = []
+    get = lambda g: results.get((g, "methods"), (None, []))[1]
+    quake = by_label(get("quake"))
+    if quake.get("ADAM Dynamic"):
+        rs = quake["ADAM Dynamic"]
+        wall, n = median([r["wall"] for r in rs]), median([r["normalized"] for r in rs])
+        eff = median([r["effective_iterations"] for r in rs])
+        out.append(f"- Quake, {eff:g} effective iterations under 10 s wall with normalised objective <= ~30%: "
+                   f"median {wall:.1f} s, {pct(n)} -> {'MET' if wall < 10 and n <= 0.31 else 'MISSED'}.")
+    else:
+        out.append("- Quake goals: NOT MEASURED (no Quake scene in this build; see the scenes list).")
+    office = by_label(get("office_nomerge"))
+    if office.get("ADAM Dynamic"):
+        rs = office["ADAM Dynamic"]
+        wall, n = max(r["wall"] for r in rs), median([r["normalized"] for r in rs])
+        out.append(f"- Small office, each ADAM Dynamic run under 1 s: slowest {wall:.3f} s -> "
+                   f"{'MET' if wall < 1 else 'MISSED'}; median normalised objective <= ~3%: {pct(n)} -> "
+                   f"{'MET' if n <= 0.031 else 'MISSED'}.")
+    for group, name in (("office_nomerge", "small office, no merging"), ("office_merge", "small office, merging"),
+                        ("quake", "Quake")):
+        g = by_label(get(group))
+        if not g.get("ADAM Dynamic"):
+            continue
+        dyn = median([r["normalized"] for r in g["ADAM Dynamic"]])
+        lights = median([r["lights"] for r in g["ADAM Dynamic"]])
+        others = {k: median([r["normalized"] for r in v]) for k, v in g.items() if k != "ADAM Dynamic"}
+        grid = g.get("ADAM", g.get("L-BFGS", [{}]))[0].get("start_lights", 0)
+        ok = all(dyn <= v for v in others.values()) and lights < grid
+        out.append(f"- {name}: ADAM Dynamic median {pct(dyn)} vs " +
+                   ", ".join(f"{k} {pct(v)}" for k, v in others.items()) +
+                   f"; {lights:g} lights vs the grid's {grid} -> {'MET' if ok else 'MISSED'}.")
+    mem = accuracy.get("memory")
+    if mem:
+        out.append(f"- Peak memory reported: {mem['bytes_per_vertex'] or float('nan'):.0f} B/vertex, "
+                   f"{mem['bytes_per_light']:.0f} B/light.")
+    return out
+
+
+def write(results, accuracy, scenes, folder, results_md, elapsed, quick):
+    made = figures(results, accuracy, folder, quick)
+    rel = lambda p: os.path.relpath(p, results_md.parent)
+    lines = [BEGIN, "## Benchmark study (issue 5, thesis chapter 5)", ""]
+    if quick:
+        lines += ["**This is a `--quick` run: fewer seeds and shorter Quake runs; not the study's figures.**", ""]
+    lines += [f"Made by `scripts/study.sh{' --quick' if quick else ''}` in {elapsed / 60:.1f} min on {machine()}, "
+              f"`{platform.platform()}`, revision {git_revision()}. Timings were taken on a machine shared with "
+              "other builds; treat them as upper bounds.", "", "Scenes:", ""]
+    for s in scenes.values():
+        if s.path:
+            lines.append(f"- {s.title}: {s.vertices} vertices ({s.weighted} with a target, largest target "
+                         f"{s.target_max:.4f} W/(m^2 sr)); {s.note}.")
+        else:
+            lines.append(f"- {s.title}: MISSING: {s.missing}.")
+    lines += ["", "Set-up as in thesis 5.1: ADAM Dynamic from the dark scene, the baselines (ADAM, L-BFGS) from "
+              "a grid of 0.5 W lights three quarters up the scene. The small office's insertion threshold is 15% "
+              "of its largest target (the thesis's 0.15 was meant for a target near 1; at 500 lx the target is "
+              "about 0.16, where 0.15 would stop after one light). The solver is deterministic: the baselines "
+              "from a grid give the same result for every seed, ADAM Dynamic differs by seed through the "
+              "roulette selection.", "", "### Methods", ""]
+    lines += method_table(results)
+    lines += ["", "### Goals", ""] + goals(results, accuracy)
+    lines += ["", "### Accuracy against time", ""] + accuracy_tables(accuracy)
+    lines += ["", "### Figures", ""] + [f"![{p.stem}]({rel(p)})" for p in made]
+    lines += ["", END]
+    section = "\n".join(lines) + "\n"
+    text = results_md.read_text() if results_md.exists() else "# lightopt results\n\n"
+    if BEGIN in text and END in text:
+        text = text[:text.index(BEGIN)] + section + text[text.index(END) + len(END):].lstrip("\n")
+    else:
+        text = text.rstrip("\n") + "\n\n" + section
+    results_md.write_text(text)
