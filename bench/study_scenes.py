@@ -90,7 +90,8 @@ def multi_floor(folder, quick):
 
 
 def has_convert(cli):
-    return subprocess.run([str(cli), "convert", "--help"], capture_output=True).returncode == 0
+    listing = subprocess.run([str(cli), "--help"], capture_output=True, text=True).stdout
+    return any(line.split()[:1] == ["convert"] for line in listing.splitlines())
 
 
 def install_quake_maps():
