@@ -118,11 +118,12 @@ def figures(results, accuracy, folder, quick):
             fig, ax = plt.subplots(figsize=(7, 3.8))
             convergence(ax, runs[0], f"{title}: ADAM Dynamic, seed {runs[0]['seed']}{tag}")
             made.append(save(fig, folder, name))
-    ext = get("office_ext", "extensions")
-    if ext:
-        fig, axes = plt.subplots(1, 2, figsize=(11, 3.8))
-        box(axes[0], ext, results[("office_ext", "extensions")][0].title + tag)
-        box(axes[1], ext, "wall time", key="wall", scale=1.0, ylabel="wall (s)")
+    ext_groups = [g for g in ("office_ext", "multi_floor_ext") if get(g, "extensions")]
+    if ext_groups:
+        fig, axes = plt.subplots(len(ext_groups), 2, figsize=(11, 3.8 * len(ext_groups)), squeeze=False)
+        for row, g in zip(axes, ext_groups):
+            box(row[0], get(g, "extensions"), results[(g, "extensions")][0].title + tag)
+            box(row[1], get(g, "extensions"), "wall time", key="wall", scale=1.0, ylabel="wall (s)")
         made.append(save(fig, folder, "extensions.png"))
     multi = get("multi_floor", "height")
     if multi:

@@ -69,7 +69,7 @@ def small_office_experiments(scene, seeds):
     return groups
 
 
-def extension_experiment(scene, seeds, dyn, group, title, grid="2x2", grid_iterations=40, step=0.15):
+def extension_experiment(scene, seeds, dyn, group, title, grid="2x2", grid_iterations=40, step=0.15, chain=True):
     """Thesis 4.2.2 and chapter 6, each against the plain method."""
     variants = {
         "ADAM Dynamic": [],
@@ -82,6 +82,8 @@ def extension_experiment(scene, seeds, dyn, group, title, grid="2x2", grid_itera
     for s in seeds:
         for label, extra in variants.items():
             e.runs.append(Run(scene, label, s, [dyn + extra + ["--dark"]]))
+        if not chain:
+            continue
         # Chapter 6: a grid and a plain optimiser first, ADAM Dynamic (which
         # reads the lights of the first stage's result) once it slows down.
         first = flags(method="adam", iterations=grid_iterations, adam_step=step, merge_enabled=False) + ["--grid", grid]
@@ -98,7 +100,11 @@ def multi_floor_experiments(scene, seeds):
             e.runs.append(Run(scene, f"alpha={alpha:g}", s, [dyn + flags(penalty_height=alpha) + ["--dark"]]))
         e.runs.append(Run(scene, "alpha=3, falloff 4 m", s,
                           [dyn + flags(penalty_height=3.0, penalty_falloff=4.0) + ["--dark"]]))
-    return [e]
+    # The grid start of lo_scene_grid_lights lies on one plane (three quarters
+    # up the building): no baseline and no grid-first chain for this scene.
+    ext = extension_experiment(scene, seeds, dyn + flags(merge_enabled=False), "multi_floor_ext",
+                               "Multi-floor office: extensions of ADAM Dynamic (no merging)", chain=False)
+    return [e, ext]
 
 
 def quake_experiments(scene, seeds, quick):
@@ -123,7 +129,7 @@ def experiments(scenes, quick):
     if scenes["small_office"].path:
         out += small_office_experiments(scenes["small_office"], seeds5)
     if scenes["multi_floor"].path:
-        out += multi_floor_experiments(scenes["multi_floor"], seeds3[:2])
+        out += multi_floor_experiments(scenes["multi_floor"], seeds3)
     if scenes["quake"].path:
         out += quake_experiments(scenes["quake"], seeds3, quick)
     return out
