@@ -8,11 +8,12 @@ the work folder; the figures are drawn from those files only.
   /usr/bin/python3 bench/study.py [--quick] [--build build] [--work build/study]
 
 --quick runs fewer seeds and shorter Quake runs (a smoke test of the whole
-pipeline, a couple of minutes); its figures are labelled as such.
+pipeline, a couple of minutes); its figures and table go to WORK/quick/
+unless --figures/--results say otherwise, so that it never replaces the
+study's own in docs/.
 """
 import argparse
-import json
-import subprocess
+import os
 import sys
 import time
 from pathlib import Path
@@ -31,8 +32,8 @@ def parse_args():
     parser.add_argument("--quick", action="store_true", help="fewer seeds, shorter runs")
     parser.add_argument("--build", type=Path, default=ROOT / "build")
     parser.add_argument("--work", type=Path, help="runs and scenes (default BUILD/study)")
-    parser.add_argument("--figures", type=Path, default=ROOT / "docs" / "study")
-    parser.add_argument("--results", type=Path, default=ROOT / "docs" / "RESULTS.md")
+    parser.add_argument("--figures", type=Path, help="default docs/study (WORK/quick/study with --quick)")
+    parser.add_argument("--results", type=Path, help="default docs/RESULTS.md (WORK/quick/RESULTS.md with --quick)")
     parser.add_argument("--only", nargs="*", help="experiment groups to run (default: all)")
     return parser.parse_args()
 
@@ -41,9 +42,14 @@ def main():
     args = parse_args()
     work = (args.work or args.build / "study").resolve()
     work.mkdir(parents=True, exist_ok=True)
+    docs = work / "quick" if args.quick else ROOT / "docs"
+    args.figures = args.figures or docs / "study"
+    args.results = args.results or docs / "RESULTS.md"
     cli = (args.build / "native" / "lightopt").resolve()
     if not cli.exists():
         sys.exit(f"study: {cli} is missing; build first (scripts/build.sh)")
+    # The ctypes calls use the library of the same build as the CLI.
+    os.environ.setdefault("LIGHTOPT_LIBRARY", str(cli.parent / "liblightopt.so"))
     started = time.monotonic()
     runner = study_runs.Runner(cli, work / "runs")
     scenes = study_scenes.prepare(cli, work / "scenes", quick=args.quick)

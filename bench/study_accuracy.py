@@ -150,21 +150,24 @@ def runner_result(runner, scene, flags, label="accuracy-standard", seed=1):
     return runner.folder / runner.folder_name(run) / "stage0" / "result.glb"
 
 
-def measure_resolution(native, scene, ref, runner):
+def measure_resolution(native, scene, ref, runner, seeds):
     """Target resolution: runs on meshes of several cell sizes, their lights
-    measured on the finest mesh."""
+    measured on the finest mesh; medians over seeds, since which light goes
+    where first depends on the seed more than on the mesh."""
     finest = min(scene.variants)
+    flags = dynamic_run(scene)
     rows = []
     for cell, path in sorted(scene.variants.items(), reverse=True):
         variant = study_runs_scene(scene, path, cell)
-        flags = dynamic_run(scene)
-        run = runner.run(study_runs.Run(variant, "resolution", 1, [flags]))
-        glb = runner_result(runner, variant, flags, "resolution")
-        rows.append({"cell": cell, "vertices": run["vertices"], "run_seconds": run["wall"],
-                     "seconds_per_evaluation": run["wall"] / max(run["evaluations"], 1),
-                     "peak_rss_kb": run["peak_rss_kb"], "run_lights": run["lights"],
-                     "run_quality": quality(native, scene.variants[finest], glb, ref),
-                     "default": cell == 0.25})
+        runs = [runner.run(study_runs.Run(variant, "resolution", seed, [flags])) for seed in seeds]
+        qualities = [quality(native, scene.variants[finest], runner_result(runner, variant, flags, "resolution", seed), ref)
+                     for seed in seeds]
+        rows.append({"cell": cell, "vertices": runs[0]["vertices"], "seeds": len(seeds),
+                     "run_seconds": statistics.median(r["wall"] for r in runs),
+                     "seconds_per_evaluation": statistics.median(r["wall"] / max(r["evaluations"], 1) for r in runs),
+                     "peak_rss_kb": max(r["peak_rss_kb"] for r in runs),
+                     "run_lights": statistics.median(r["lights"] for r in runs),
+                     "run_quality": statistics.median(qualities), "default": cell == 0.25})
     return rows
 
 
@@ -214,6 +217,6 @@ def measure(cli, scenes, folder, runner, quick):
     multi = scenes["multi_floor"]
     if multi.path:
         print("study: accuracy / target resolution, memory", flush=True)
-        out["resolution"] = measure_resolution(native, multi, ref, runner)
+        out["resolution"] = measure_resolution(native, multi, ref, runner, [1] if quick else [1, 2, 3])
         out["memory"] = measure_memory(multi, runner, out["resolution"])
     return out

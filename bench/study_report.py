@@ -75,7 +75,8 @@ def convergence(ax, run, title):
     for k in np.unique(its):
         m = its == k
         ax.plot(x[m], y[m], ".", ms=2.5, color=cmap(int(k) % 20), label=f"{k}" if k <= 20 else None)
-    ax.set_yscale("log")
+    if y.max() / max(y.min(), 1e-12) > 20:  # many decades (the office): log scale
+        ax.set_yscale("log")
     ax.set_xlabel("evaluation")
     ax.set_ylabel("normalised objective (%)")
     ax.set_title(title, fontsize=9)
@@ -233,7 +234,8 @@ def accuracy_tables(accuracy):
     for r in accuracy.get("resolution", []):
         lines.append(f"| multi_floor | target resolution (cell, m) | {r['cell']}{'*' if r['default'] else ''} "
                      f"| - | - | {1e3 * r['seconds_per_evaluation']:.2f} ({r['vertices']} vertices) "
-                     f"| {r['run_seconds']:.3f} | {r['run_lights']} | {pct(r['run_quality'])} (on the finest mesh) |")
+                     f"| {r['run_seconds']:.3f} | {r['run_lights']:g} | {pct(r['run_quality'])} (on the finest mesh; "
+                     f"medians of {r['seeds']} seeds) |")
     lines.append("")
     for s in accuracy.get("settings", []):
         lines.append(f"- {s.name}: default {s.default} ({s.why}).")
