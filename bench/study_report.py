@@ -25,6 +25,7 @@ THESIS = {
                                "64 min for 26 effective iterations (Fig. 5.6)",
     ("quake", "ADAM"): "> 30 min per run",
     ("quake", "L-BFGS"): "< 2 min per run, slightly above ADAM Dynamic",
+    ("quake_long", "ADAM Dynamic"): "64 min for 26 effective iterations; 1.3% gained after the 20th (Fig. 5.6)",
 }
 
 
@@ -43,6 +44,21 @@ def by_label(runs):
     return out
 
 
+# Thesis values drawn beside ours: (group, label) -> (normalised objective, text).
+THESIS_LINES = {
+    "office_nomerge": [(0.03, "thesis: ADAM Dynamic ~3%")],
+    "office_merge": [(0.031, "thesis: ADAM 3.1%")],
+    "quake": [(0.30, "thesis: ADAM Dynamic ~30%")],
+}
+
+
+def thesis_lines(ax, group):
+    for value, text in THESIS_LINES.get(group, []):
+        ax.axhline(100 * value, ls="--", lw=0.8, color="tab:red")
+        ax.annotate(text, (0.02, 100 * value), xycoords=("axes fraction", "data"), fontsize=6, color="tab:red",
+                    va="bottom")
+
+
 def box(ax, runs, title, key="normalized", scale=100.0, ylabel="best normalised objective (%)"):
     groups = by_label(runs)
     labels = list(groups)
@@ -50,6 +66,9 @@ def box(ax, runs, title, key="normalized", scale=100.0, ylabel="best normalised 
     ax.boxplot(data, labels=[l.replace(" -> ", "\n-> ") for l in labels], showmeans=False)
     for i, values in enumerate(data, start=1):
         ax.scatter(np.full(len(values), i) + np.linspace(-0.08, 0.08, len(values)), values, s=10, c="k", zorder=3)
+    flat = [v for values in data for v in values if v > 0]
+    if key == "normalized" and flat and max(flat) / min(flat) > 30:  # spans decades: log scale
+        ax.set_yscale("log")
     ax.set_title(title, fontsize=9)
     ax.set_ylabel(ylabel)
     ax.tick_params(axis="x", labelsize=7)
@@ -84,6 +103,29 @@ def convergence(ax, run, title):
     ax.legend(title="eff. it.", fontsize=6, ncol=2, markerscale=3, loc="upper right")
 
 
+def effective_iteration_times(run, folder, title):
+    """Thesis Fig. 5.6: normalised objective at the end of each effective
+    iteration, and how long each took."""
+    ends = {}
+    for row in run["log"]:
+        ends[row["effective_iteration"]] = row
+    its = sorted(k for k in ends if k > 0)
+    end_time = [ends[k]["elapsed"] for k in its]
+    durations = np.diff([0.0] + end_time)
+    fig, ax = plt.subplots(figsize=(7, 3.8))
+    ax.plot(its, [100 * ends[k]["normalized"] for k in its], "o-", color="tab:blue", label="normalised objective")
+    ax.set_xlabel("effective iteration")
+    ax.set_ylabel("normalised objective (%)", color="tab:blue")
+    ax2 = ax.twinx()
+    ax2.plot(its, durations, "o", color="0.5", label="duration")
+    ax2.set_ylabel("seconds per effective iteration", color="0.4")
+    if len(its) >= 20:
+        ax.axvline(20, ls="--", color="0.3")
+    ax.set_title(f"{title}: {end_time[-1]:.1f} s in all (thesis: 64 min)", fontsize=9)
+    ax.grid(alpha=0.3)
+    return save(fig, folder, "quake_effective_iterations.png")
+
+
 def figures(results, accuracy, folder, quick):
     folder.mkdir(parents=True, exist_ok=True)
     for old in folder.glob("*.png"):
@@ -98,6 +140,7 @@ def figures(results, accuracy, folder, quick):
         fig, axes = plt.subplots(1, len(panels) + 1, figsize=(4 * (len(panels) + 1), 3.6), squeeze=False)
         for ax, key in zip(axes[0], panels):
             box(ax, get(*key), results[key][0].title + tag)
+            thesis_lines(ax, key[0])
         if get("office_nomerge", "methods") and get("office_merge", "methods"):
             both = [dict(r, label="no merging, dark") for r in get("office_nomerge", "methods") if r["label"] == "ADAM Dynamic"]
             both += [dict(r, label="merging, 5x5") for r in get("office_merge", "methods") if r["label"] == "ADAM Dynamic"]
@@ -119,6 +162,9 @@ def figures(results, accuracy, folder, quick):
             fig, ax = plt.subplots(figsize=(7, 3.8))
             convergence(ax, runs[0], f"{title}: ADAM Dynamic, seed {runs[0]['seed']}{tag}")
             made.append(save(fig, folder, name))
+    long = get("quake_long", "long")
+    if long:
+        made.append(effective_iteration_times(long[0], folder, results[("quake_long", "long")][0].title + tag))
     ext_groups = [g for g in ("office_ext", "multi_floor_ext") if get(g, "extensions")]
     if ext_groups:
         fig, axes = plt.subplots(len(ext_groups), 2, figsize=(11, 3.8 * len(ext_groups)), squeeze=False)

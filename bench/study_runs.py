@@ -119,7 +119,12 @@ def quake_experiments(scene, seeds, quick):
         e.runs.append(Run(scene, "ADAM Dynamic", s, [dyn + ["--dark"]]))
         e.runs.append(Run(scene, "ADAM", s, [base("adam")]))
         e.runs.append(Run(scene, "L-BFGS", s, [base("lbfgs")]))
-    return [e]
+    # Fig. 5.6: one longer run, the time each effective iteration takes.
+    long = Experiment("quake_long", "long", "Quake: 26 effective iterations (Fig. 5.6)")
+    long.runs.append(Run(scene, "ADAM Dynamic", 1, [flags(method="dynamic", dynamic_iterations=10 if quick else 26,
+                                                          adam_step=1, lbfgs_step=1, insert_threshold=0.05, color="on",
+                                                          merge_enabled=False) + ["--dark"]]))
+    return [e, long]
 
 
 def experiments(scenes, quick):
