@@ -86,8 +86,12 @@ def extension_experiment(scene, seeds, dyn, group, title, grid="2x2", grid_itera
             continue
         # Chapter 6: a grid and a plain optimiser first, ADAM Dynamic (which
         # reads the lights of the first stage's result) once it slows down.
+        # ADAM for a fixed count; L-BFGS until it stalls by itself (its
+        # line search or lbfgs.delta: "when convergence slows").
         first = flags(method="adam", iterations=grid_iterations, adam_step=step, merge_enabled=False) + ["--grid", grid]
         e.runs.append(Run(scene, f"grid+ADAM {grid_iterations} -> Dynamic", s, [first, dyn]))
+        first = flags(method="lbfgs", iterations=160, lbfgs_step=step, merge_enabled=False) + ["--grid", grid]
+        e.runs.append(Run(scene, "grid+L-BFGS (stalls) -> Dynamic", s, [first, dyn]))
     return e
 
 
