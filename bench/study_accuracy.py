@@ -40,7 +40,8 @@ def available_options(cli):
 
 def settings_to_measure(options, quick):
     out = [Setting("accumulate", "accumulate", ["double", "float"], "double",
-                   "float sums buy no measurable time (shadow rays dominate) and cost digits")]
+                   "the shadow rays, not the sums, take the time, so float saves little; double keeps the "
+                   "gradient exact to the model, which L-BFGS's line search and the tests rely on")]
     if "effects.tolerance" in options:
         out.append(Setting("shadow-ray culling (effects.tolerance)", "effects.tolerance",
                            [0.0, 1e-3, 1e-2, 3e-2, 1e-1] if not quick else [0.0, 1e-2, 1e-1],
@@ -65,14 +66,18 @@ def reference_options(options):
     return ref
 
 
-def timed_evaluations(native, scene, options, lights, count, repeats):
+def interleaved_timings(native, scene, option_sets, lights, count, repeats):
+    """Median seconds per evaluation (with gradient) of each option set. The
+    sets take turns in every round, so that a change in the machine's load
+    (shared by other work) falls on all of them alike."""
     gradient = np.zeros(7 * max(count, 1))
-    times = []
+    times = [[] for _ in option_sets]
     for _ in range(repeats):
-        start = time.perf_counter()
-        native.evaluate(scene, options, lights, count, gradient=gradient)
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
+        for i, options in enumerate(option_sets):
+            start = time.perf_counter()
+            native.evaluate(scene, options, lights, count, gradient=gradient)
+            times[i].append(time.perf_counter() - start)
+    return [statistics.median(t) for t in times]
 
 
 def evaluation_error(native, scene, options, lights, count, reference):
@@ -101,7 +106,9 @@ def quality(native, scene_path, result_glb, reference_options):
     scene = native.load(scene_path)
     result = native.load(result_glb)
     lights, count = native.file_lights(result)
-    value = native.evaluate(scene, native.options(reference_options), lights, count).normalized_objective
+    options = native.options(reference_options)
+    value = native.evaluate(scene, options, lights, count).normalized_objective
+    native.lib.lo_options_destroy(options)
     native.lib.lo_scene_destroy(result)
     native.lib.lo_scene_destroy(scene)
     return value
@@ -122,23 +129,26 @@ def measure_scene(native, scene, settings, ref, runner, quick):
     ref_gradient = np.zeros(7 * max(count, 1))
     native.evaluate(handle, ref_handle, lights, count, radiance=ref_radiance, gradient=ref_gradient)
     reference = (ref_radiance, ref_gradient, native.arrays(handle)["weight"])
-    repeats = 3 if quick else 7
+    repeats = 5 if quick else 15
+    cases = [(setting, value, dict(ref, **{setting.option: value})) for setting in settings for value in setting.values]
+    handles = [native.options(options) for _, _, options in cases]
+    seconds = interleaved_timings(native, handle, handles, lights, count, repeats)
     rows = []
     full_runs = scene.name != "quake"  # a Quake run per setting would not fit the study's time
-    for setting in settings:
-        for value in setting.values:
-            options = dict(ref, **{setting.option: value})
-            handle_options = native.options(options)
-            radiance_error, gradient_error = evaluation_error(native, handle, handle_options, lights, count, reference)
-            row = {"setting": setting.name, "value": value, "default": str(value) == str(setting.default),
-                   "radiance_error": radiance_error, "gradient_error": gradient_error,
-                   "seconds_per_evaluation": timed_evaluations(native, handle, handle_options, lights, count, repeats)}
-            if full_runs:
-                flags = base + sum((as_flag(k, v) for k, v in options.items()), [])
-                run = runner.run(study_runs.Run(scene, f"acc-{setting.option}-{value}", 1, [flags]))
-                row.update(run_seconds=run["wall"], run_lights=run["lights"],
-                           run_quality=quality(native, scene.path, runner_result(runner, scene, flags, f"acc-{setting.option}-{value}"), ref))
-            rows.append(row)
+    for (setting, value, options), handle_options, per_evaluation in zip(cases, handles, seconds):
+        radiance_error, gradient_error = evaluation_error(native, handle, handle_options, lights, count, reference)
+        row = {"setting": setting.name, "value": value, "default": str(value) == str(setting.default),
+               "radiance_error": radiance_error, "gradient_error": gradient_error,
+               "seconds_per_evaluation": per_evaluation}
+        if full_runs:
+            flags = base + sum((as_flag(k, v) for k, v in options.items()), [])
+            label = f"acc-{setting.option}-{value}"
+            run = runner.run(study_runs.Run(scene, label, 1, [flags]))
+            row.update(run_seconds=run["wall"], run_lights=run["lights"],
+                       run_quality=quality(native, scene.path, runner_result(runner, scene, flags, label), ref))
+        rows.append(row)
+    for h in handles + [ref_handle]:
+        native.lib.lo_options_destroy(h)
     native.lib.lo_scene_destroy(result)
     native.lib.lo_scene_destroy(handle)
     return {"lights": count, "standard_seconds": standard["wall"], "rows": rows}

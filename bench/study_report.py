@@ -260,6 +260,20 @@ def method_table(results):
     return lines
 
 
+def measured_trade(accuracy, setting):
+    """What each value of a setting changed against the default, per scene."""
+    parts = []
+    for scene, data in accuracy.get("scenes", {}).items():
+        rows = [r for r in data["rows"] if r["setting"] == setting.name]
+        default = next((r for r in rows if r["default"]), None)
+        if not default:
+            continue
+        changes = [f"{r['value']}: {100 * (r['seconds_per_evaluation'] / default['seconds_per_evaluation'] - 1):+.0f}% "
+                   f"time, gradient error {r['gradient_error']:.1e}" for r in rows if not r["default"]]
+        parts.append(f"{scene} ({'; '.join(changes)})")
+    return ("Against the default, per evaluation: " + ", ".join(parts) + ".") if parts else ""
+
+
 def accuracy_tables(accuracy):
     lines = []
     ref = ", ".join(f"{k}={v}" for k, v in accuracy.get("reference", {}).items())
@@ -284,7 +298,7 @@ def accuracy_tables(accuracy):
                      f"medians of {r['seeds']} seeds) |")
     lines.append("")
     for s in accuracy.get("settings", []):
-        lines.append(f"- {s.name}: default {s.default} ({s.why}).")
+        lines.append(f"- {s.name}: default {s.default}. " + measured_trade(accuracy, s) + f" Why: {s.why}.")
     lines.append("- target resolution: default 0.25 m cells for the generated office (the finest mesh is the "
                  "reference; see the quality column for what a coarser target costs).")
     for m in accuracy.get("missing", []):

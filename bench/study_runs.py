@@ -128,7 +128,11 @@ def quake_experiments(scene, seeds, quick):
     long.runs.append(Run(scene, "ADAM Dynamic", 1, [flags(method="dynamic", dynamic_iterations=10 if quick else 26,
                                                           adam_step=1, lbfgs_step=1, insert_threshold=0.05, color="on",
                                                           merge_enabled=False) + ["--dark"]]))
-    return [e, long]
+    # Is the removal of dim and stuck lights what keeps the objective high?
+    keep = Experiment("quake_ext", "no_removal", "Quake: ADAM Dynamic without removing any light")
+    keep.runs.append(Run(scene, "ADAM Dynamic, no removal", 1,
+                         [dyn + flags(remove_dim=False, remove_stuck=False, remove_out_of_bounds=False) + ["--dark"]]))
+    return [e, long, keep]
 
 
 def experiments(scenes, quick):
