@@ -27,9 +27,8 @@ import study_runs
 @dataclass
 class Setting:
     name: str      # shown in the table and the legend
-    option: str    # the native option it sets
-    values: list
-    default: object
+    values: list   # (label, {option: value}) pairs, each applied over the defaults
+    default: str   # the label of the default
     why: str       # why the default is what it is
 
 
@@ -38,20 +37,27 @@ def available_options(cli):
     return {line.split()[0]: line.split()[1] for line in listing.splitlines() if line.strip()}
 
 
+def one_option(option, values):
+    return [(str(v), {option: v}) for v in values]
+
+
 def settings_to_measure(options, quick):
-    out = [Setting("accumulate", "accumulate", ["double", "float"], "double",
+    """Each setting's values, one at a time over the defaults (so the
+    default's own error shows), against one high-accuracy reference."""
+    out = [Setting("accumulate", one_option("accumulate", ["double", "float"]), "double",
                    "the shadow rays, not the sums, take the time, so float saves little; double keeps the "
                    "gradient exact to the model, which L-BFGS's line search and the tests rely on")]
     if "effects.tolerance" in options:
-        out.append(Setting("shadow-ray culling (effects.tolerance)", "effects.tolerance",
-                           [0.0, 1e-3, 1e-2, 3e-2, 1e-1] if not quick else [0.0, 1e-2, 1e-1],
-                           float(options["effects.tolerance"]), "branch indirect's choice"))
+        values = [0.0, 1e-3, 1e-2, 3e-2, 1e-1] if not quick else [0.0, 1e-3, 1e-1]
+        out.append(Setting("shadow-ray culling (effects.tolerance)", one_option("effects.tolerance", values),
+                           str(float(options["effects.tolerance"])), "set by branch indirect"))
     if "indirect.bounces" in options:
-        out.append(Setting("indirect bounces", "indirect.bounces", [0, 1, 2, 4], options["indirect.bounces"],
-                           "branch indirect's choice"))
+        bounces = [(f"on, {n}", {"indirect": "on", "indirect.bounces": n}) for n in (0, 1, 2, 4)]
+        out.append(Setting("indirect bounces", [("auto", {})] + bounces, "auto", "set by branch indirect"))
     if "indirect.samples" in options:
-        out.append(Setting("indirect samples", "indirect.samples", [16, 32, 64, 128] if not quick else [16, 128],
-                           options["indirect.samples"], "branch indirect's choice"))
+        samples = [16, 32, 64, 128, 256] if not quick else [16, 128]
+        out.append(Setting("indirect samples", one_option("indirect.samples", samples),
+                           options["indirect.samples"], "set by branch indirect"))
     return out
 
 
@@ -61,8 +67,12 @@ def reference_options(options):
     ref = {"accumulate": "double"}
     if "effects.tolerance" in options:
         ref["effects.tolerance"] = 0.0
+    if "shadows" in options:
+        ref["shadows"] = "on"
     if "indirect.bounces" in options:
         ref.update({"indirect": "on", "indirect.bounces": 8, "indirect.samples": 512})
+    if "indirect.bounce_samples" in options:
+        ref["indirect.bounce_samples"] = 128
     return ref
 
 
@@ -129,20 +139,20 @@ def measure_scene(native, scene, settings, ref, runner, quick):
     ref_gradient = np.zeros(7 * max(count, 1))
     native.evaluate(handle, ref_handle, lights, count, radiance=ref_radiance, gradient=ref_gradient)
     reference = (ref_radiance, ref_gradient, native.arrays(handle)["weight"])
-    repeats = 5 if quick else 15
-    cases = [(setting, value, dict(ref, **{setting.option: value})) for setting in settings for value in setting.values]
+    repeats = 7 if quick else 21
+    cases = [(setting, label, options) for setting in settings for label, options in setting.values]
     handles = [native.options(options) for _, _, options in cases]
     seconds = interleaved_timings(native, handle, handles, lights, count, repeats)
     rows = []
     full_runs = scene.name != "quake"  # a Quake run per setting would not fit the study's time
     for (setting, value, options), handle_options, per_evaluation in zip(cases, handles, seconds):
         radiance_error, gradient_error = evaluation_error(native, handle, handle_options, lights, count, reference)
-        row = {"setting": setting.name, "value": value, "default": str(value) == str(setting.default),
+        row = {"setting": setting.name, "value": value, "default": value == setting.default,
                "radiance_error": radiance_error, "gradient_error": gradient_error,
                "seconds_per_evaluation": per_evaluation}
         if full_runs:
             flags = base + sum((as_flag(k, v) for k, v in options.items()), [])
-            label = f"acc-{setting.option}-{value}"
+            label = "acc-" + "-".join(f"{k}={v}" for k, v in options.items())
             run = runner.run(study_runs.Run(scene, label, 1, [flags]))
             row.update(run_seconds=run["wall"], run_lights=run["lights"],
                        run_quality=quality(native, scene.path, runner_result(runner, scene, flags, label), ref))

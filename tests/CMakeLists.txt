@@ -38,3 +38,9 @@ gtest_discover_tests(capi_tests DISCOVERY_TIMEOUT 60)
 add_test(NAME cli_tests
   COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 set_tests_properties(cli_tests PROPERTIES ENVIRONMENT "LIGHTOPT_CLI=$<TARGET_FILE:lightopt_cli>")
+
+# The benchmark study's scene script (real headless Blender) and its results
+# file handling, with pytest from Debian's python.
+add_test(NAME study_tests
+  COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/study)
+set_tests_properties(study_tests PROPERTIES ENVIRONMENT "LIGHTOPT_LIBRARY=$<TARGET_FILE:lightopt>")
