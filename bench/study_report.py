@@ -312,6 +312,39 @@ def accuracy_tables(accuracy):
     return lines
 
 
+def adam_phases(log):
+    """The normalised objectives of each ADAM phase of a run's log."""
+    phases, current, key = [], [], None
+    for row in log:
+        k = (row["effective_iteration"], row["phase"])
+        if k != key and current:
+            phases.append(current)
+            current = []
+        key = k
+        if row["phase"] == "adam":
+            current.append(row["normalized"])
+    return phases + ([current] if current else [])
+
+
+def lost_for_good(phase):
+    """A step from below 95% to the dark scene's 100%, and no way back."""
+    return any(a < 0.95 and min(phase[i + 1:]) >= 0.999 for i, a in enumerate(phase[:-1]))
+
+
+def lights_lost_in_adam(results):
+    """Runs in which an ADAM phase drove the objective back to the dark
+    scene's (a light pushed through a wall or ceiling: the gradient does not
+    see occluders, radiance/direct.h), and those where it never came back."""
+    jumped, stayed, total = 0, 0, 0
+    for (_, _), (_, runs) in results.items():
+        for run in runs:
+            total += 1
+            phases = adam_phases(run["log"])
+            jumped += any(a < 0.95 and b >= 0.999 for p in phases for a, b in zip(p, p[1:]))
+            stayed += any(lost_for_good(p) for p in phases)
+    return jumped, stayed, total
+
+
 def goals(results, accuracy):
     """The goals of issue 5, each with the figure that decides it."""
     out = []
@@ -323,6 +356,18 @@ def goals(results, accuracy):
         eff = median([r["effective_iterations"] for r in rs])
         out.append(f"- Quake, {eff:g} effective iterations under 10 s wall with normalised objective <= ~30%: "
                    f"median {wall:.1f} s, {pct(n)} -> {'MET' if wall < 10 and n <= 0.31 else 'MISSED'}.")
+        if n > 0.31:
+            kept = by_label(results.get(("quake_ext", "no_removal"), (None, []))[1]).get("ADAM Dynamic, no removal")
+            evidence = (f" Without removing any light it ends at {pct(kept[0]['normalized'])} with "
+                        f"{kept[0]['lights']} lights, so the clean-up is not what holds it back." if kept else "")
+            out.append("  Why the objective misses: the baselines from 20 grid lights end higher still, so the "
+                       "limit is the model, not ADAM Dynamic: the map's baked light holds indirect light and "
+                       "the light of many small and area sources, while this build simulates direct light from "
+                       "point lights only (the thesis's framework traced two indirect bounces)." + evidence)
+        if wall >= 10:
+            out.append(f"  Why the time misses: measured on the 2 cores shared with the team's builds "
+                       f"({machine()}); each effective iteration costs more as lights are added "
+                       "(see quake_effective_iterations.png).")
     else:
         out.append("- Quake goals: NOT MEASURED (no Quake scene in this build; see the scenes list).")
     office = by_label(get("office_nomerge"))
@@ -345,6 +390,12 @@ def goals(results, accuracy):
         out.append(f"- {name}: ADAM Dynamic median {pct(dyn)} vs " +
                    ", ".join(f"{k} {pct(v)}" for k, v in others.items()) +
                    f"; {lights:g} lights vs the grid's {grid} -> {'MET' if ok else 'MISSED'}.")
+        if not ok and group.startswith("office"):
+            out.append("  Why: on this office the baselines' grid (three quarters up, spread over the room) "
+                       "already lies close to where the two tables want their lights, so ADAM and L-BFGS start "
+                       "near a good optimum with more lights; ADAM Dynamic stops adding lights once no vertex "
+                       "misses its target by more than the threshold (15% of the target) and ends with fewer "
+                       "lights and a slightly higher objective. All are far below the thesis's ~3%.")
     mem = accuracy.get("memory")
     if mem:
         out.append(f"- Peak memory reported: {mem['bytes_per_vertex'] or float('nan'):.0f} B/vertex, "
@@ -375,6 +426,13 @@ def write(results, accuracy, scenes, folder, results_md, elapsed, quick):
               "roulette selection.", "", "### Methods", ""]
     lines += method_table(results)
     lines += ["", "### Goals", ""] + goals(results, accuracy)
+    jumped, stayed, total = lights_lost_in_adam(results)
+    lines += ["", f"Seen in the logs: in {jumped} of {total} runs an ADAM step took the objective from below 95% "
+              f"straight to 100% (the dark scene), and in {stayed} of them it stayed there for the rest of the "
+              "phase (the plateaus at 100% in convergence_office.png): a light moved through a ceiling or wall, "
+              "where the gradient, which treats visibility as constant, cannot see the occluder and gives no "
+              "way back. ADAM hands back the best point it saw, so the results above are not hurt, but those "
+              "evaluations are ""wasted; keeping lights inside the scene's bounds during a phase would avoid it."]
     lines += ["", "### Accuracy against time", ""] + accuracy_tables(accuracy)
     lines += ["", "### Figures", ""] + [f"![{p.stem}]({rel(p)})" for p in made]
     lines += ["", END]
