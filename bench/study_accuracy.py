@@ -13,10 +13,11 @@ built with coarser and finer cells, their lights measured on the finest mesh.
 Peak memory per vertex and per light: straight-line fits of the peak RSS of
 runs over meshes of several sizes and over grids of several light counts.
 """
+import copy
 import statistics
 import subprocess
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -192,7 +193,7 @@ def measure_resolution(native, scene, ref, runner, seeds):
 
 
 def study_runs_scene(scene, path, cell):
-    import copy
+    """The scene at another target resolution."""
     variant = copy.copy(scene)
     variant.path = path
     variant.name = f"{scene.name}_cell{cell}"
@@ -201,14 +202,14 @@ def study_runs_scene(scene, path, cell):
 
 def measure_memory(scene, runner, resolution_rows):
     """Bytes per vertex from the resolution runs; bytes per light from
-    two-iteration ADAM runs on grids of 1, 64 and 256 lights."""
+    two-iteration ADAM runs on grids of 1, 256 and 1024 lights."""
     per_vertex = None
     if len(resolution_rows) >= 2:
         v = np.array([r["vertices"] for r in resolution_rows], float)
         rss = np.array([r["peak_rss_kb"] for r in resolution_rows], float) * 1024
         per_vertex = float(np.polyfit(v, rss, 1)[0])
     points = []
-    for n in (1, 8, 16):
+    for n in (1, 16, 32):
         flags = study_runs.flags(method="adam", iterations=2, max_lights=1024) + ["--grid", f"{n}x{n}"]
         run = runner.run(study_runs.Run(scene, f"memory-{n}x{n}", 1, [flags]))
         points.append((n * n, run["peak_rss_kb"] * 1024, run["vertices"]))

@@ -2,7 +2,6 @@
 the runs' reports and logs only."""
 import os
 import platform
-import re
 import statistics
 import subprocess
 from pathlib import Path
@@ -25,6 +24,8 @@ THESIS = {
                                "64 min for 26 effective iterations (Fig. 5.6)",
     ("quake", "ADAM"): "> 30 min per run",
     ("quake", "L-BFGS"): "< 2 min per run, slightly above ADAM Dynamic",
+    ("multi_floor", "alpha=1e-05"): "low enough to keep the lights on separate floors (Fig. 3.8c)",
+    ("multi_floor", "alpha=10"): "may find no stable light constellation (Fig. 3.8f)",
     ("quake_long", "ADAM Dynamic"): "64 min for 26 effective iterations; 1.3% gained after the 20th (Fig. 5.6)",
 }
 

@@ -100,7 +100,7 @@ def multi_floor_experiments(scene, seeds):
                 insert_threshold=office_threshold(scene))
     e = Experiment("multi_floor", "height", "Multi-floor office: same-height penalty (Fig. 3.8)")
     for s in seeds:
-        for alpha in (0, 1e-5, 3.0):
+        for alpha in (0, 1e-5, 3.0, 10.0):
             e.runs.append(Run(scene, f"alpha={alpha:g}", s, [dyn + flags(penalty_height=alpha) + ["--dark"]]))
         e.runs.append(Run(scene, "alpha=3, falloff 4 m", s,
                           [dyn + flags(penalty_height=3.0, penalty_falloff=4.0) + ["--dark"]]))
