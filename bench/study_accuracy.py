@@ -59,6 +59,9 @@ def settings_to_measure(options, quick):
         samples = [16, 32, 64, 128, 256] if not quick else [16, 128]
         out.append(Setting("indirect samples", one_option("indirect.samples", samples),
                            options["indirect.samples"], "set by branch indirect"))
+    if "indirect.bounce_samples" in options:
+        out.append(Setting("indirect bounce samples", one_option("indirect.bounce_samples", [4, 16, 64]),
+                           options["indirect.bounce_samples"], "set by branch indirect"))
     return out
 
 
@@ -71,7 +74,9 @@ def reference_options(options):
     if "shadows" in options:
         ref["shadows"] = "on"
     if "indirect.bounces" in options:
-        ref.update({"indirect": "on", "indirect.bounces": 8, "indirect.samples": 512})
+        # 32 bounces: what is left after them is below 0.8^32 ~ 1e-3 of the
+        # direct light even under the brightest (ceiling) albedo.
+        ref.update({"indirect": "on", "indirect.bounces": 32, "indirect.samples": 512})
     if "indirect.bounce_samples" in options:
         ref["indirect.bounce_samples"] = 128
     return ref
