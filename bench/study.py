@@ -63,7 +63,8 @@ def main():
     accuracy = study_accuracy.measure(cli, scenes, work / "accuracy", runner, quick=args.quick)
     elapsed = time.monotonic() - started
     args.figures.mkdir(parents=True, exist_ok=True)
-    study_report.write(results, accuracy, scenes, args.figures, args.results, elapsed, quick=args.quick)
+    study_report.write(results, accuracy, scenes, args.figures, args.results, elapsed, quick=args.quick,
+                       stages=(runner.ran, runner.reused))
     print(f"study: done in {elapsed:.0f} s; figures in {args.figures}, table in {args.results}")
 
 

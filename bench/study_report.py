@@ -404,13 +404,14 @@ def goals(results, accuracy):
     return out
 
 
-def write(results, accuracy, scenes, folder, results_md, elapsed, quick):
+def write(results, accuracy, scenes, folder, results_md, elapsed, quick, stages=(0, 0)):
     made = figures(results, accuracy, folder, quick)
     rel = lambda p: os.path.relpath(p, results_md.parent)
     lines = [BEGIN, "## Benchmark study (issue 5, thesis chapter 5)", ""]
     if quick:
         lines += ["**This is a `--quick` run: fewer seeds and shorter Quake runs; not the study's figures.**", ""]
-    lines += [f"Made by `scripts/study.sh{' --quick' if quick else ''}` in {elapsed / 60:.1f} min on {machine()}, "
+    reuse = f" ({stages[1]} of {stages[0] + stages[1]} runs read back from an earlier study)" if stages[1] else ""
+    lines += [f"Made by `scripts/study.sh{' --quick' if quick else ''}` in {elapsed / 60:.1f} min{reuse} on {machine()}, "
               f"`{platform.platform()}`, revision {git_revision()}. Timings were taken on a machine shared with "
               "other builds; treat them as upper bounds.", "", "Scenes:", ""]
     for s in scenes.values():

@@ -160,6 +160,8 @@ class Runner:
     def __init__(self, cli, folder):
         self.cli = Path(cli)
         self.folder = Path(folder)
+        self.ran = 0     # stages run now
+        self.reused = 0  # stages read back from an earlier study
 
     def stage(self, scene_path, args, seed, folder):
         folder.mkdir(parents=True, exist_ok=True)
@@ -170,7 +172,9 @@ class Runner:
         key = {"command": command, "scene_mtime": Path(scene_path).stat().st_mtime,
                "cli_mtime": self.cli.stat().st_mtime}
         if stamp.exists() and report.exists() and json.loads(stamp.read_text()).get("key") == key:
+            self.reused += 1
             return json.loads(stamp.read_text())["measured"], report, log, out
+        self.ran += 1
         done = subprocess.run(["/usr/bin/time", "-v"] + command, capture_output=True, text=True)
         if done.returncode != 0:
             raise RuntimeError(f"lightopt failed ({done.returncode}): {' '.join(command)}\n{done.stderr[-3000:]}")
