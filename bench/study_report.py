@@ -73,6 +73,7 @@ def box(ax, runs, title, key="normalized", scale=100.0, ylabel="best normalised 
     ax.set_title(title, fontsize=9)
     ax.set_ylabel(ylabel)
     ax.tick_params(axis="x", labelsize=7)
+    plt.setp(ax.get_xticklabels(), rotation=20, ha="right")
     ax.grid(axis="y", alpha=0.3)
 
 
