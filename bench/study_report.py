@@ -432,9 +432,10 @@ def write(results, accuracy, scenes, folder, results_md, elapsed, quick, stages=
     jumped, stayed, total = lights_lost_in_adam(results)
     lines += ["", f"Seen in the logs: in {jumped} of {total} runs an ADAM step took the objective from below 95% "
               f"straight to 100% (the dark scene), and in {stayed} of them it stayed there for the rest of the "
-              "phase (the plateaus at 100% in convergence_office.png): a light moved through a ceiling or wall, "
-              "where the gradient, which treats visibility as constant, cannot see the occluder and gives no "
-              "way back. ADAM hands back the best point it saw, so the results above are not hurt, but those "
+              "phase (the plateaus at 100% in convergence_office.png). In the case we traced, the small "
+              "office's only light had reached the ceiling (y = 3.0 m) the step before: ADAM's step carried it "
+              "through, where the gradient, which treats visibility as constant, cannot see the occluder and "
+              "gives no way back. ADAM hands back the best point it saw, so the results above are not hurt, but those "
               "evaluations are ""wasted; keeping lights inside the scene's bounds during a phase would avoid it."]
     lines += ["", "### Accuracy against time", ""] + accuracy_tables(accuracy)
     lines += ["", "### Figures", ""] + [f"![{p.stem}]({rel(p)})" for p in made]
