@@ -45,9 +45,11 @@ def one_option(option, values):
 def settings_to_measure(options, quick):
     """Each setting's values, one at a time over the defaults (so the
     default's own error shows), against one high-accuracy reference."""
-    out = [Setting("accumulate", one_option("accumulate", ["double", "float"]), "double",
-                   "the shadow rays, not the sums, take the time, so float saves little; double keeps the "
-                   "gradient exact to the model, which L-BFGS's line search and the tests rely on")]
+    out = []
+    if "accumulate" in options:
+        out.append(Setting("accumulate", one_option("accumulate", ["double", "float"]), options["accumulate"],
+                           "the shadow rays, not the sums, take the time, so float saves little; double keeps the "
+                           "gradient exact to the model, which L-BFGS's line search and the tests rely on"))
     if "effects.tolerance" in options:
         values = [0.0, 1e-3, 1e-2, 3e-2, 1e-1] if not quick else [0.0, 1e-3, 1e-1]
         out.append(Setting("shadow-ray culling (effects.tolerance)", one_option("effects.tolerance", values),
@@ -68,7 +70,7 @@ def settings_to_measure(options, quick):
 def reference_options(options):
     """The most accurate the solver can be: double sums, every shadow ray,
     and (where the build has indirect light) many bounces and samples."""
-    ref = {"accumulate": "double"}
+    ref = {"accumulate": "double"} if "accumulate" in options else {}
     if "effects.tolerance" in options:
         ref["effects.tolerance"] = 0.0
     if "shadows" in options:
@@ -230,6 +232,8 @@ def measure(cli, scenes, folder, runner, quick):
     settings = settings_to_measure(options, quick)
     ref = reference_options(options)
     out = {"reference": ref, "settings": settings, "scenes": {}, "missing": []}
+    if "accumulate" not in options:
+        out["missing"].append("float against double accumulation (option accumulate) is not in this build")
     if "effects.tolerance" not in options:
         out["missing"].append("shadow-ray culling tolerance (effects.tolerance, branch indirect) is not in this build")
     if "indirect.bounces" not in options:

@@ -30,6 +30,25 @@ THESIS = {
 }
 
 
+CAPTIONS = {
+    "best_objective": "Best normalised objective per method and seed (thesis Figs. 5.2, 5.3, 5.7a/5.8) and "
+                      "ADAM Dynamic with and without merging (Fig. 5.4); dashed: the thesis's figures.",
+    "time_and_lights": "Wall time per run (Fig. 5.7b) and final light count per method.",
+    "convergence_office": "Normalised objective of every evaluation of one ADAM Dynamic run on the small office, "
+                          "coloured by effective iteration (Fig. 5.9).",
+    "convergence_quake": "The same for the Quake map (Fig. 5.10).",
+    "quake_effective": "Normalised objective after each effective iteration and the seconds each took, 26 effective "
+             "iterations on the Quake map (Fig. 5.6).",
+    "extensions": "ADAM Dynamic against its extensions: moments kept across effective iterations, cosine (SGDR) "
+                  "steps, settling after a clean-up, best instead of roulette selection, a grid first.",
+    "multi_floor": "The same-height penalty on the multi-floor office (Fig. 3.8): objective, and the lights' heights "
+             "against the floors' rooms.",
+    "accuracy": "Accuracy against time for every setting that trades one for the other: error of radiance and "
+                "gradient against the reference per ms of evaluation, and the result of a full run (measured "
+                "at reference accuracy) against its time.",
+}
+
+
 def pct(x):
     return f"{100 * x:.2f}%"
 
@@ -438,7 +457,11 @@ def write(results, accuracy, scenes, folder, results_md, elapsed, quick, stages=
               "gives no way back. ADAM hands back the best point it saw, so the results above are not hurt, but those "
               "evaluations are ""wasted; keeping lights inside the scene's bounds during a phase would avoid it."]
     lines += ["", "### Accuracy against time", ""] + accuracy_tables(accuracy)
-    lines += ["", "### Figures", ""] + [f"![{p.stem}]({rel(p)})" for p in made]
+    lines += ["", "### Figures", ""]
+    for p in made:
+        caption = next((text for prefix, text in CAPTIONS.items() if p.stem.startswith(prefix)), "")
+        lines += [caption, "",
+                  f"![{p.stem}]({rel(p)})", ""]
     lines += ["", END]
     section = "\n".join(lines) + "\n"
     text = results_md.read_text() if results_md.exists() else "# lightopt results\n\n"
