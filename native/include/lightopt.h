@@ -13,8 +13,8 @@
  *  - No C++ exception ever leaves the library.
  *  - Arrays are caller-owned. Mesh arrays are float, light parameters double.
  *  - A context is used by one thread at a time. The exceptions are
- *    lo_run_cancel and lo_run_current_lights, which may be called from any
- *    thread while lo_run_execute runs on another.
+ *    lo_run_cancel, lo_run_current_lights and lo_run_progress, which may be
+ *    called from any thread while lo_run_execute runs on another.
  *  - Units: metres, watts (Blender's point-lamp "energy"), radiance in
  *    W / (m^2 sr), colours linear RGB in [0, 1].
  */
@@ -206,10 +206,21 @@ LO_API lo_status lo_scene_grid_lights(const lo_scene *scene, const lo_options *o
 
 /* Evaluate radiance (3 floats per vertex, NULL to skip), the objective and,
  * when gradient is not NULL, d(phi + penalty)/d(light): 7 doubles per light
- * (position xyz, power, color rgb). options may be NULL for the defaults. */
+ * (position xyz, power, color rgb). options may be NULL for the defaults.
+ * Radiance is direct light plus the indirect light the plan asks for. */
 LO_API lo_status lo_scene_evaluate(lo_scene *scene, const lo_options *options,
                                    size_t light_count, const lo_light *lights, float *radiance,
                                    lo_evaluation *evaluation, double *gradient);
+
+/* The effects plan: which effects the solver simulates for this scene and
+ * options (colour, shadows, indirect light), each with the reason, as JSON
+ * text: {"tolerance", "color", "shadows", "indirect": {"on", "reason", ...},
+ * "lines": [one line of text per effect]}. *needed receives its size with the
+ * terminating NUL; a NULL buffer only asks for it, a smaller buffer is an
+ * error. Planning indirect light traces the scene's transport operator once;
+ * the scene keeps it for lo_scene_evaluate. options may be NULL. */
+LO_API lo_status lo_scene_plan(lo_scene *scene, const lo_options *options, char *buffer,
+                               size_t size, size_t *needed);
 
 /* ---- candidates ("Find Candidates" in the thesis's UI) ---------------------- */
 LO_API lo_status lo_scene_find_candidates(lo_scene *scene, const lo_options *options,
@@ -234,6 +245,11 @@ LO_API void lo_run_cancel(lo_run *run);
 /* A snapshot of the lights being optimised, safe to call during execute. */
 LO_API lo_status lo_run_current_lights(lo_run *run, size_t capacity, lo_light *lights,
                                        size_t *count);
+/* The latest progress (what the callback was last handed; all zero before
+ * the first evaluation), safe to call during execute: a UI can watch a run
+ * that was given no callback, so its worker thread never calls back into
+ * the UI's language runtime. */
+LO_API lo_status lo_run_progress(const lo_run *run, lo_progress *progress);
 LO_API lo_status lo_run_summary_get(const lo_run *run, lo_run_summary *summary);
 LO_API lo_status lo_run_lights(const lo_run *run, size_t capacity, lo_light *lights,
                                size_t *count);

@@ -44,7 +44,7 @@ Scene::Scene(const MeshArrays &mesh) {
                          mesh.triangles[3 * t + 2]};
     deriveNormals(mesh.normals);
     deriveAreasAndBounds();
-    rays_ = std::make_unique<RayTracer>(positions_, triangles_);
+    rays_ = std::make_unique<RayTracer>(positions_, triangles_, normals_, 2.0 * ray_offset_);
 }
 
 // Input normals are normalised. Where none was given, or one has zero length,

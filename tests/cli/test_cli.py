@@ -15,7 +15,8 @@ TABLE_CENTRE = 6 * 81 + 3 * 7 + 3  # after the room's six 9 x 9 faces
 def test_evaluate_prints_the_objective_and_writes_radiance_per_vertex(lightopt, tmp_path):
     scene = gltf_fixture.room(tmp_path / "room.gltf")
     out = tmp_path / "radiance.csv"
-    result = lightopt("evaluate", scene, "--out", out)
+    # Direct light only: the closed form below knows nothing of the walls.
+    result = lightopt("evaluate", scene, "--out", out, "--indirect", "off")
     assert result.returncode == 0, result.stderr
     assert "lights: 1" in result.stdout
     assert "normalized objective:" in result.stdout
@@ -25,6 +26,21 @@ def test_evaluate_prints_the_objective_and_writes_radiance_per_vertex(lightopt, 
     # The table's centre, 2.05 m below the 40 W light: L = rho P / (4 pi^2 h^2).
     expected = 0.7 * 40.0 / (4 * math.pi ** 2 * 2.05 ** 2)
     assert float(rows[1 + TABLE_CENTRE][1]) == pytest.approx(expected, rel=1e-5)
+
+
+def test_evaluate_prints_the_effects_plan_and_follows_the_flags(lightopt, tmp_path):
+    scene = gltf_fixture.room(tmp_path / "room.gltf")
+    planned = lightopt("evaluate", scene)
+    assert planned.returncode == 0, planned.stderr
+    lines = planned.stdout.splitlines()
+    start = lines.index("effects plan:")
+    assert [line.split(":")[0].strip() for line in lines[start + 1:start + 4]] == [
+        "color", "shadows", "indirect light"]
+    assert "indirect light: on, " in planned.stdout
+    direct = lightopt("evaluate", scene, "--indirect", "off")
+    assert "  indirect light: off - forced off" in direct.stdout.splitlines()
+    objective = lambda out: float(next(l for l in out.splitlines() if l.startswith("objective:")).split()[1])
+    assert objective(planned.stdout) != objective(direct.stdout)
 
 
 def test_a_binary_glb_reads_the_same_as_gltf(lightopt, tmp_path):

@@ -1,13 +1,12 @@
 // Exact gradients against central finite differences, lights close to
 // surfaces included.
 #include <cmath>
-#include <functional>
 
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
+#include "finite_differences.h"
 #include "mesh_builder.h"
-#include "objective.h"
 
 namespace lightopt {
 namespace {
@@ -21,61 +20,18 @@ test::Mesh openScene() {
     return mesh;
 }
 
-using Parameter = std::function<double &(LightSet &)>;
-
-struct Case {
-    const char *name;
-    Parameter parameter;
-    std::function<double(const std::vector<LightGradient> &)> analytic;
-};
-
-std::vector<Case> casesForLight(size_t l) {
-    std::vector<Case> cases;
-    for (int k = 0; k < 3; ++k) {
-        cases.push_back({"position", [=](LightSet &s) -> double & { return s[l].position[k]; },
-                         [=](const auto &g) { return g[l].position[k]; }});
-        cases.push_back({"color", [=](LightSet &s) -> double & { return s[l].color[k]; },
-                         [=](const auto &g) { return g[l].color[k]; }});
-    }
-    cases.push_back({"power", [=](LightSet &s) -> double & { return s[l].power; },
-                     [=](const auto &g) { return g[l].power; }});
-    return cases;
-}
-
-void expectGradientMatchesFiniteDifferences(const Scene &scene, const Settings &settings,
-                                            const LightSet &lights, double tolerance) {
-    Objective objective(scene, settings);
-    const Evaluation at = objective.evaluate(lights, true);
-    for (size_t l = 0; l < lights.size(); ++l)
-        for (const Case &c : casesForLight(l)) {
-            LightSet probe = lights;
-            const double x = c.parameter(probe);
-            const double h = 1e-6 * std::max(1.0, std::abs(x));
-            c.parameter(probe) = x + h;
-            const double up = objective.evaluate(probe, false).total();
-            c.parameter(probe) = x - h;
-            const double down = objective.evaluate(probe, false).total();
-            const double numeric = (up - down) / (2 * h);
-            const double analytic = c.analytic(at.gradient);
-            const double scale = std::max(std::abs(numeric), 1e-9 * std::abs(at.total()));
-            EXPECT_NEAR(analytic, numeric, tolerance * scale)
-                << c.name << " of light " << l << " at " << lights[l].position.x << ", "
-                << lights[l].position.y << ", " << lights[l].position.z;
-        }
-}
-
 TEST(Gradients, MatchFiniteDifferencesForLightsInTheOpen) {
     const Scene scene = openScene().scene();
     const LightSet lights = {Light{{0.3, -0.4, 1.2}, 15.0, {1.0, 0.8, 0.6}},
                              Light{{-1.0, 1.0, 0.8}, 7.0, {0.5, 0.9, 1.0}}};
-    expectGradientMatchesFiniteDifferences(scene, Settings{}, lights, 1e-5);
+    test::expectGradientMatchesFiniteDifferences(scene, Settings{}, lights, 1e-5);
 }
 
 TEST(Gradients, MatchFiniteDifferencesForLightsCloseToSurfaces) {
     const Scene scene = openScene().scene();
     for (const double height : {0.05, 0.01, 0.002}) {
         const LightSet lights = {Light{{0.11, 0.13, height}, 2.0, {1, 1, 1}}};
-        expectGradientMatchesFiniteDifferences(scene, Settings{}, lights, 1e-5);
+        test::expectGradientMatchesFiniteDifferences(scene, Settings{}, lights, 1e-5);
     }
 }
 
@@ -86,7 +42,7 @@ TEST(Gradients, MatchFiniteDifferencesAwayFromShadowEdges) {
     // Power and colour never move a shadow edge; a light's step of 1e-6 m
     // does not carry an edge across a vertex of this coarse grid.
     const LightSet lights = {Light{{0.05, 0.1, 1.5}, 12.0, {1, 0.7, 0.4}}};
-    expectGradientMatchesFiniteDifferences(scene, Settings{}, lights, 1e-5);
+    test::expectGradientMatchesFiniteDifferences(scene, Settings{}, lights, 1e-5);
 }
 
 TEST(Gradients, IncludeTheSoftConstraints) {
@@ -98,9 +54,9 @@ TEST(Gradients, IncludeTheSoftConstraints) {
     const LightSet lights = {Light{{0.3, -0.4, 1.2}, 15.0, {1, 1, 1}},
                              Light{{-1.0, 1.0, 0.8}, 7.0, {1, 1, 1}},
                              Light{{1.0, 1.0, 1.7}, 9.0, {1, 1, 1}}};
-    expectGradientMatchesFiniteDifferences(scene, settings, lights, 1e-5);
+    test::expectGradientMatchesFiniteDifferences(scene, settings, lights, 1e-5);
     settings.penalty_falloff = 1.5;
-    expectGradientMatchesFiniteDifferences(scene, settings, lights, 1e-5);
+    test::expectGradientMatchesFiniteDifferences(scene, settings, lights, 1e-5);
 }
 
 // Float sums (setting "accumulate") trade digits for speed: on a floor of

@@ -69,7 +69,7 @@ lo_status lo_scene_find_candidates(lo_scene *scene, const lo_options *options, s
     *out = nullptr;
     return guarded(scene->context, [&] {
         const Settings &settings = capi::settingsOf(options);
-        Objective objective(*scene->scene, settings);
+        Objective objective(*scene->scene, settings, capi::transportOf(*scene, settings));
         const Evaluation evaluation = objective.evaluate(capi::toLights(light_count, lights), false);
         Random random(settings.seed);
         *out = new lo_candidates{scene->context,
@@ -127,6 +127,12 @@ lo_status lo_run_current_lights(lo_run *run, size_t capacity, lo_light *lights, 
     } catch (...) {
         return LO_ERROR_OUT_OF_MEMORY;
     }
+}
+
+lo_status lo_run_progress(const lo_run *run, lo_progress *progress) {
+    if (!run || !progress) return LO_ERROR_INVALID_ARGUMENT;
+    *progress = run->optimization->latestProgress();  // cannot throw: a copy under a mutex
+    return LO_OK;
 }
 
 lo_status lo_run_summary_get(const lo_run *run, lo_run_summary *summary) {

@@ -4,6 +4,7 @@
 
 #include "capi/handles.h"
 #include "io/scene_file.h"
+#include "effects.h"
 #include "objective.h"
 
 using namespace lightopt;
@@ -21,7 +22,7 @@ lo_status lo_scene_create(lo_context *ctx, size_t vertex_count, const float *pos
     return guarded(ctx, [&] {
         const MeshArrays mesh{vertex_count, positions, normals, albedo, target,
                               weight,       triangle_count, triangles};
-        auto handle = std::make_unique<lo_scene>(lo_scene{ctx, std::make_unique<Scene>(mesh), {}, {}});
+        auto handle = std::make_unique<lo_scene>(lo_scene{ctx, std::make_unique<Scene>(mesh), {}, {}, {}});
         *out = handle.release();
     });
 }
@@ -33,7 +34,7 @@ lo_status lo_scene_load(lo_context *ctx, const char *path, lo_scene **out) {
         requirePointer(path, "path");
         const SceneFile file = readSceneFile(path);
         auto scene = std::make_unique<Scene>(file.arrays());
-        *out = new lo_scene{ctx, std::move(scene), file.lights, file.document};
+        *out = new lo_scene{ctx, std::move(scene), file.lights, file.document, {}};
     });
 }
 
@@ -96,7 +97,8 @@ lo_status lo_scene_evaluate(lo_scene *scene, const lo_options *options, size_t l
     if (!scene) return LO_ERROR_INVALID_ARGUMENT;
     return guarded(scene->context, [&] {
         const LightSet set = capi::toLights(light_count, lights);
-        Objective objective(*scene->scene, capi::settingsOf(options));
+        const Settings &settings = capi::settingsOf(options);
+        Objective objective(*scene->scene, settings, capi::transportOf(*scene, settings));
         const Evaluation result = objective.evaluate(set, gradient != nullptr, radiance != nullptr);
         if (radiance)
             for (size_t v = 0; v < result.radiance.size(); ++v)
@@ -109,6 +111,23 @@ lo_status lo_scene_evaluate(lo_scene *scene, const lo_options *options, size_t l
                                           g.color.x,    g.color.y,    g.color.z};
                 std::copy(values, values + 7, gradient + 7 * l);
             }
+    });
+}
+
+lo_status lo_scene_plan(lo_scene *scene, const lo_options *options, char *buffer, size_t size,
+                        size_t *needed) {
+    if (!scene) return LO_ERROR_INVALID_ARGUMENT;
+    return guarded(scene->context, [&] {
+        requirePointer(needed, "needed");
+        const Settings &settings = capi::settingsOf(options);
+        const auto transport = capi::transportOf(*scene, settings);
+        const std::string text = planJson(planEffects(*scene->scene, settings, transport.get())).dump();
+        *needed = text.size() + 1;
+        if (!buffer) return;
+        if (size < *needed)
+            fail(LO_ERROR_INVALID_ARGUMENT, "buffer of ", size, " bytes is too small for the plan (", *needed,
+                 " needed)");
+        std::memcpy(buffer, text.c_str(), *needed);
     });
 }
 

@@ -1,5 +1,6 @@
 #include "radiance/direct.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -57,12 +58,16 @@ DirectLighting::DirectLighting(const Scene &scene, Precision accumulate)
 
 // Traces the shadow rays of 64 vertices to one light, 16 at a time, and
 // returns the bits of the vertices that face the light and see it, with the
-// geometric kernel of each such pair in kernel[bit].
-uint64_t DirectLighting::traceWord(size_t word, const Light &light, bool weighted_only,
+// geometric kernel of each such pair in kernel[bit]. Pairs that cannot be
+// shadowed, or whose unshadowed radiance stays below negligible in every
+// channel, count as visible without a ray.
+uint64_t DirectLighting::traceWord(size_t word, const Light &light, const Pass &pass,
                                    double kernel[kWord]) const {
     const auto &x = scene_.positions();
     const auto &n = scene_.normals();
     const auto &w = scene_.weight();
+    const auto &rho = scene_.albedo();
+    const glm::dvec3 emitted = light.color * (light.power * kDirectFactor);
     const size_t count = scene_.vertexCount();
     const double offset = scene_.rayOffset();
     uint64_t bits = 0;
@@ -75,14 +80,18 @@ uint64_t DirectLighting::traceWord(size_t word, const Light &light, bool weighte
         for (size_t lane = 0; lane < kPacket; ++lane) {
             valid[lane] = 0;
             const size_t v = first + lane;
-            if (v >= count || (weighted_only && w[v] == 0.0f)) continue;
+            if (v >= count || (pass.weighted_only && w[v] == 0.0f)) continue;
             const size_t bit = packet * kPacket + lane;
             kernel[bit] = makePair(x[v], n[v], light.position, epsilon2_).kernel;
             if (kernel[bit] == 0.0) continue;  // facing away
             const glm::dvec3 origin = glm::dvec3(x[v]) + offset * glm::dvec3(n[v]);
             const glm::dvec3 to_light = light.position - origin;
             const double length = glm::length(to_light);
-            if (length <= 2.0 * offset) {  // touching: nothing fits in between
+            // Touching (nothing fits in between), in the clear, or too faint
+            // for its shadow to matter: no ray.
+            const glm::dvec3 unshadowed = glm::dvec3(rho[v]) * emitted * kernel[bit];
+            if (length <= 2.0 * offset || !pass.can_be_shadowed ||
+                std::max({unshadowed.x, unshadowed.y, unshadowed.z}) < pass.negligible) {
                 bits |= uint64_t(1) << bit;
                 continue;
             }
@@ -121,13 +130,16 @@ void DirectLighting::radiance(const LightSet &lights, bool weighted_only,
     out.assign(scene_.vertexCount(), glm::dvec3(0.0));
     visible_.assign(lights.size() * words_, 0);
     const auto &rho = scene_.albedo();
+    const double negligible = lights.empty() ? 0.0 : shadow_rays_.negligible / double(lights.size());
     for (size_t l = 0; l < lights.size(); ++l) {
         const Light &light = lights[l];
         const glm::dvec3 emitted = light.color * (light.power * kDirectFactor);
+        const bool in_the_clear = shadow_rays_.clear && shadow_rays_.clear->holds(light.position);
+        const Pass pass{weighted_only, shadow_rays_.trace && !in_the_clear, negligible};
         tbb::parallel_for(tbb::blocked_range<size_t>(0, words_, kGrainWords), [&](const auto &range) {
             double kernel[kWord];
             for (size_t word = range.begin(); word != range.end(); ++word) {
-                uint64_t bits = traceWord(word, light, weighted_only, kernel);
+                uint64_t bits = traceWord(word, light, pass, kernel);
                 visible_[l * words_ + word] = bits;
                 while (bits) {
                     const size_t bit = size_t(__builtin_ctzll(bits));

@@ -1,0 +1,228 @@
+// Indirect light: the bounces against closed forms, the adjoint against its
+// definition and against finite differences, and determinism.
+#include <cmath>
+#include <random>
+
+#include <glm/geometric.hpp>
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include "finite_differences.h"
+#include "mesh_builder.h"
+#include "objective.h"
+
+namespace lightopt {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+Settings bounces(int count) {
+    Settings settings;
+    settings.indirect = Toggle::On;
+    settings.indirect_bounces = count;
+    return settings;
+}
+
+// A closed room seen from inside with a floating block: every kind of
+// transport (wall to wall, wall to block, block to wall, shadows between).
+test::Mesh roomWithABlock(glm::vec3 albedo = {0.7f, 0.5f, 0.3f}) {
+    test::Mesh mesh;
+    mesh.addBox({0, 0, 0}, {4, 3, 2.5f}, 6, true, albedo);
+    mesh.addBox({1.5f, 1.0f, 0.6f}, {2.5f, 2.0f, 1.2f}, 3, false, {0.4f, 0.6f, 0.8f});
+    mesh.paintTarget({-0.01f, -0.01f, -0.01f}, {4.01f, 3.01f, 0.01f}, {0.05f, 0.04f, 0.03f});
+    return mesh;
+}
+
+std::vector<glm::dvec3> randomField(size_t count, uint32_t seed) {
+    std::mt19937 random(seed);
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    std::vector<glm::dvec3> field(count);
+    for (glm::dvec3 &x : field) x = {unit(random), unit(random), unit(random)};
+    return field;
+}
+
+double dot(const std::vector<glm::dvec3> &a, const std::vector<glm::dvec3> &b) {
+    double sum = 0.0;
+    for (size_t v = 0; v < a.size(); ++v) sum += glm::dot(a[v], b[v]);
+    return sum;
+}
+
+TEST(Indirect, PullBackIsTheExactTransposeOfTheBounces) {
+    const Scene scene = roomWithABlock().scene();
+    const auto transport = std::make_shared<const Transport>(scene, 32, 8);
+    const IndirectLighting indirect(scene, transport, 5);
+    const std::vector<glm::dvec3> x = randomField(scene.vertexCount(), 1);
+    const std::vector<glm::dvec3> y = randomField(scene.vertexCount(), 2);
+    std::vector<glm::dvec3> ax = x, aty = y;
+    indirect.addBounces(ax);
+    indirect.pullBack(aty);
+    // <y, A x> = <A^T y, x> for the linear map A of the bounces.
+    const double left = dot(y, ax), right = dot(aty, x);
+    EXPECT_NEAR(left, right, 1e-12 * (std::abs(left) + dot(x, x)));
+    EXPECT_GT(std::abs(left - dot(y, x)), 1e-3 * std::abs(left));  // the bounces did something
+}
+
+TEST(Indirect, GradientMatchesFiniteDifferencesWithBounces) {
+    // A bare convex room: no light inside it casts a shadow, so the
+    // objective is smooth in every parameter, bounces included.
+    test::Mesh mesh;
+    mesh.addBox({0, 0, 0}, {4, 3, 2.5f}, 8, true, {0.7f, 0.5f, 0.3f});
+    mesh.paintTarget({-0.01f, -0.01f, -0.01f}, {4.01f, 3.01f, 0.01f}, {0.05f, 0.04f, 0.03f});
+    mesh.paintTarget({3.99f, -0.01f, -0.01f}, {4.01f, 3.01f, 2.51f}, {0.02f, 0.03f, 0.04f});
+    const Scene scene = mesh.scene();
+    const LightSet lights = {Light{{1.2, 1.1, 2.0}, 25.0, {1.0, 0.8, 0.6}},
+                             Light{{3.5, 2.2, 0.4}, 9.0, {0.5, 0.9, 1.0}}};
+    test::expectGradientMatchesFiniteDifferences(scene, bounces(4), lights, 1e-5);
+}
+
+TEST(Indirect, GradientMatchesFiniteDifferencesAwayFromShadowEdges) {
+    const Scene scene = roomWithABlock().scene();
+    // Power and colour never move a shadow edge; a step of 1e-6 m carries
+    // none across a vertex of these coarse grids.
+    const LightSet lights = {Light{{0.9, 0.7, 2.1}, 20.0, {1.0, 0.7, 0.4}}};
+    test::expectGradientMatchesFiniteDifferences(scene, bounces(3), lights, 1e-5);
+}
+
+// In a closed room seen from inside, every ray hits the lit side of a wall,
+// so T 1 = 1 and a uniform radiance c comes back as c sum_b a^b.
+TEST(Indirect, AClosedBoxSumsTheGeometricSeries) {
+    const double a = 0.6f;  // as the scene stores it
+    test::Mesh mesh;
+    mesh.addBox({0, 0, 0}, {3, 2, 2.5f}, 8, true, glm::vec3(float(a)));
+    const Scene scene = mesh.scene();
+    const auto transport = std::make_shared<const Transport>(scene, 64, 16);
+    const int count = 7;
+    const IndirectLighting indirect(scene, transport, count);
+    std::vector<glm::dvec3> radiance(scene.vertexCount(), glm::dvec3(0.25));
+    indirect.addBounces(radiance);
+    const double series = 0.25 * (1.0 - std::pow(a, count + 1)) / (1.0 - a);
+    for (const glm::dvec3 &l : radiance)
+        for (int k = 0; k < 3; ++k) ASSERT_NEAR(l[k], series, 1e-12 * series);
+
+    // The plan's norms are the same powers, so its bound is exactly the tail
+    // a^{B+1} / (1 - a), and B is the first to bring it within tolerance.
+    const double tolerance = 0.01;
+    const BounceBounds bounds = boundBounces(scene, *transport, 64, tolerance);
+    for (int b = 0; b < int(bounds.gather.size()); ++b)
+        EXPECT_NEAR(bounds.norm(b), std::pow(a, b), 1e-12);
+    const int expected = int(std::ceil(std::log(tolerance * (1.0 - a)) / std::log(a))) - 1;
+    EXPECT_EQ(bounds.bounces(), expected);
+    EXPECT_NEAR(bounds.tail(), std::pow(a, expected + 1) / (1.0 - a), 1e-12);
+    EXPECT_GT(std::pow(a, expected) / (1.0 - a), tolerance);
+}
+
+// The form factor from a point to a parallel rectangle of sides a, b whose
+// corner lies straight above it at height h (the standard closed form).
+double cornerFormFactor(double a, double b, double h) {
+    const double x = a / h, y = b / h;
+    const double sx = std::sqrt(1.0 + x * x), sy = std::sqrt(1.0 + y * y);
+    return (x / sx * std::atan(y / sx) + y / sy * std::atan(x / sy)) / (2.0 * kPi);
+}
+
+// A point below the square [-s, s]^2 at height h: four corner rectangles.
+double squareFormFactor(double px, double py, double s, double h) {
+    double f = 0.0;
+    for (const double a : {s - px, s + px})
+        for (const double b : {s - py, s + py}) f += cornerFormFactor(a, b, h);
+    return f;
+}
+
+// Two parallel squares facing each other, nothing else: with the upper one
+// at radiance 1, one bounce gives each lower vertex rho times its form
+// factor to the upper square, whatever the one-vertex spreading picks.
+TEST(Indirect, TwoFacingSquaresMatchTheFormFactor) {
+    const float s = 1.0f, h = 0.8f;
+    const double rho = 0.5;
+    test::Mesh mesh;
+    mesh.addGrid({-s, -s, 0}, {2 * s, 0, 0}, {0, 2 * s, 0}, 16, 16, glm::vec3(float(rho)));  // up
+    const size_t lower = mesh.vertexCount();  // vertices of the lower square
+    mesh.addGrid({-s, -s, h}, {0, 2 * s, 0}, {2 * s, 0, 0}, 16, 16, glm::vec3(0.5f));  // down
+    const Scene scene = mesh.scene();
+    const int samples = 256;
+    const auto transport = std::make_shared<const Transport>(scene, samples, samples);
+    const IndirectLighting indirect(scene, transport, 1);
+    std::vector<glm::dvec3> radiance(scene.vertexCount(), glm::dvec3(0.0));
+    for (size_t v = lower; v < scene.vertexCount(); ++v) radiance[v] = glm::dvec3(1.0);  // upper
+    indirect.addBounces(radiance);
+    double error = 0.0, variance = 0.0;
+    for (size_t v = 0; v < lower; ++v) {
+        const glm::vec3 p = scene.positions()[v];
+        const double exact = squareFormFactor(p.x, p.y, s, h);
+        error += radiance[v].x / rho - exact;
+        variance += exact * (1.0 - exact) / samples;  // independent samples; stratified do better
+    }
+    const double mean_error = error / double(lower);
+    const double sigma = std::sqrt(variance) / double(lower);
+    EXPECT_LT(std::abs(mean_error), 4.0 * sigma) << "sigma " << sigma;
+}
+
+// Only the floor under a plate is weighted, and the plate hides the light
+// from it: all its light comes from the unweighted walls, so their direct
+// light must be computed too.
+TEST(Indirect, UnweightedWallsLightTheWeightedVertices) {
+    test::Mesh mesh;
+    mesh.addBox({0, 0, 0}, {4, 4, 3}, 8, true, glm::vec3(0.6f));
+    mesh.addGrid({1.5f, 1.5f, 0.5f}, {0, 1, 0}, {1, 0, 0}, 2, 2);  // facing the floor
+    mesh.paintTarget({1.6f, 1.6f, -0.01f}, {2.4f, 2.4f, 0.01f}, glm::vec3(0.1f));
+    const Scene scene = mesh.scene();
+    Objective objective(scene, bounces(3));
+    const LightSet lights = {Light{{2.0, 2.0, 1.5}, 30.0, {1, 1, 1}}};
+    const Evaluation weighted = objective.evaluate(lights, false, false);
+    const Evaluation all = objective.evaluate(lights, false, true);
+    Settings direct_only;
+    direct_only.indirect = Toggle::Off;
+    const Evaluation direct = Objective(scene, direct_only).evaluate(lights, false, true);
+    size_t under_the_plate = 0;
+    for (size_t v = 0; v < scene.vertexCount(); ++v) {
+        if (scene.weight()[v] == 0.0f) continue;
+        ++under_the_plate;
+        EXPECT_EQ(direct.radiance[v], glm::dvec3(0.0));
+        EXPECT_GT(weighted.radiance[v].x, 0.0);
+        EXPECT_EQ(weighted.radiance[v], all.radiance[v]);
+    }
+    EXPECT_GT(under_the_plate, 0u);
+    EXPECT_EQ(weighted.phi, all.phi);
+}
+
+TEST(Indirect, TheSameSceneGivesTheSameBitsTwiceAndForAnyThreadCount) {
+    const Scene scene = roomWithABlock().scene();
+    const LightSet lights = {Light{{0.9, 0.7, 2.1}, 20.0, {1.0, 0.7, 0.4}},
+                             Light{{3.1, 2.2, 1.9}, 12.0, {0.6, 0.8, 1.0}}};
+    auto evaluate = [&] {
+        Objective objective(scene, Settings{});  // traces its own transport
+        EXPECT_TRUE(objective.plan().indirect.on);
+        return objective.evaluate(lights, true, true);
+    };
+    const Evaluation first = evaluate();
+    const Evaluation again = evaluate();
+    const Evaluation serial = [&] {
+        tbb::global_control one_thread(tbb::global_control::max_allowed_parallelism, 1);
+        return evaluate();
+    }();
+    for (const Evaluation *other : {&again, &serial}) {
+        EXPECT_EQ(other->phi, first.phi);
+        ASSERT_EQ(other->radiance.size(), first.radiance.size());
+        for (size_t v = 0; v < first.radiance.size(); ++v) ASSERT_EQ(other->radiance[v], first.radiance[v]);
+        for (size_t l = 0; l < lights.size(); ++l) {
+            EXPECT_EQ(other->gradient[l].position, first.gradient[l].position);
+            EXPECT_EQ(other->gradient[l].power, first.gradient[l].power);
+            EXPECT_EQ(other->gradient[l].color, first.gradient[l].color);
+        }
+    }
+}
+
+TEST(Indirect, BlackVerticesGatherNothing) {
+    test::Mesh mesh;
+    mesh.addBox({0, 0, 0}, {3, 2, 2.5f}, 4, true, glm::vec3(0.5f));
+    const size_t first_black = mesh.vertexCount();
+    mesh.addBox({1, 0.5f, 0.5f}, {2, 1.5f, 1.5f}, 2, false, glm::vec3(0.0f));
+    const Scene scene = mesh.scene();
+    const TransportMatrix t(scene, 16);
+    std::vector<glm::dvec3> ones(scene.vertexCount(), glm::dvec3(1.0)), gathered;
+    t.apply(ones, gathered);
+    for (size_t v = first_black; v < scene.vertexCount(); ++v) ASSERT_EQ(gathered[v], glm::dvec3(0.0));
+    for (size_t v = 0; v < first_black; ++v) ASSERT_GT(gathered[v].x, 0.0);
+}
+
+}  // namespace
+}  // namespace lightopt
