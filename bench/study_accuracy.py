@@ -21,8 +21,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-import lightopt_native
 import study_runs
+from study_bridge import native
 
 
 @dataclass
@@ -84,29 +84,32 @@ def reference_options(options):
     return ref
 
 
-def interleaved_timings(native, scene, option_sets, lights, count, repeats):
-    """Median seconds per evaluation (with gradient) of each option set. The
-    sets take turns in every round, so that a change in the machine's load
-    (shared by other work) falls on all of them alike."""
-    gradient = np.zeros(7 * max(count, 1))
-    times = [[] for _ in option_sets]
-    for _ in range(repeats):
-        for i, options in enumerate(option_sets):
+def timings(scene, option_sets, lights, repeats):
+    """Median seconds per evaluation (with gradient) of each option set,
+    after one evaluation that builds what the set needs once per scene (the
+    indirect light's transport operator, cached by the scene for its
+    sample counts)."""
+    out = []
+    for options in option_sets:
+        scene.evaluate(lights, options, gradient=True)
+        times = []
+        for _ in range(repeats):
             start = time.perf_counter()
-            native.evaluate(scene, options, lights, count, gradient=gradient)
-            times[i].append(time.perf_counter() - start)
-    return [statistics.median(t) for t in times]
+            scene.evaluate(lights, options, gradient=True)
+            times.append(time.perf_counter() - start)
+        out.append(statistics.median(times))
+    return out
 
 
-def evaluation_error(native, scene, options, lights, count, reference):
-    radiance = np.zeros((native.arrays(scene)["weight"].shape[0], 3), np.float32)
-    gradient = np.zeros(7 * max(count, 1))
-    native.evaluate(scene, options, lights, count, radiance=radiance, gradient=gradient)
-    ref_radiance, ref_gradient, weight = reference
-    w = weight[:, None]
-    radiance_error = float(np.sqrt(np.sum(w * (radiance - ref_radiance) ** 2) / np.sum(w * ref_radiance ** 2)))
-    gradient_error = float(np.linalg.norm(gradient - ref_gradient) / np.linalg.norm(ref_gradient))
-    return radiance_error, gradient_error
+def evaluation_error(scene, options, lights, reference):
+    """Relative RMS error of the weighted vertices' radiance and relative
+    error of the gradient, against the reference evaluation."""
+    evaluation = scene.evaluate(lights, options, radiance=True, gradient=True)
+    w = scene.arrays()["weight"][:, None]
+    radiance_error = np.sqrt(np.sum(w * (evaluation.radiance - reference.radiance) ** 2) /
+                             np.sum(w * reference.radiance ** 2))
+    gradient_error = np.linalg.norm(evaluation.gradient - reference.gradient) / np.linalg.norm(reference.gradient)
+    return float(radiance_error), float(gradient_error)
 
 
 def dynamic_run(scene):
@@ -119,42 +122,32 @@ def dynamic_run(scene):
                             insert_threshold=study_runs.office_threshold(scene), merge_enabled=False) + ["--dark"]
 
 
-def quality(native, scene_path, result_glb, reference_options):
+def quality(context, scene_path, result_glb, reference_options):
     """Normalised objective of a result's lights under the reference settings."""
-    scene = native.load(scene_path)
-    result = native.load(result_glb)
-    lights, count = native.file_lights(result)
-    options = native.options(reference_options)
-    value = native.evaluate(scene, options, lights, count).normalized_objective
-    native.lib.lo_options_destroy(options)
-    native.lib.lo_scene_destroy(result)
-    native.lib.lo_scene_destroy(scene)
-    return value
+    lights = context.load_scene(result_glb).file_lights()
+    scene = context.load_scene(scene_path)
+    return scene.evaluate(lights, context.options(reference_options)).normalized_objective
 
 
 def as_flag(option, value):
     return ["--" + option.replace(".", "-").replace("_", "-"), str(value)]
 
 
-def measure_scene(native, scene, settings, ref, runner, quick):
+def measure_scene(context, scene, settings, ref, runner, quick):
     base = dynamic_run(scene)
     standard = runner.run(study_runs.Run(scene, "accuracy-standard", 1, [base]))
-    handle = native.load(scene.path)
-    result = native.load(runner_result(runner, scene, base))
-    lights, count = native.file_lights(result)
-    ref_handle = native.options(ref)
-    ref_radiance = np.zeros((scene.vertices, 3), np.float32)
-    ref_gradient = np.zeros(7 * max(count, 1))
-    native.evaluate(handle, ref_handle, lights, count, radiance=ref_radiance, gradient=ref_gradient)
-    reference = (ref_radiance, ref_gradient, native.arrays(handle)["weight"])
-    repeats = 7 if quick else 21
+    handle = context.load_scene(scene.path)
+    lights = context.load_scene(runner_result(runner, scene, base)).file_lights()
+    reference = handle.evaluate(lights, context.options(ref), radiance=True, gradient=True)
+    repeats = 3 if quick else 7
     cases = [(setting, label, options) for setting in settings for label, options in setting.values]
-    handles = [native.options(options) for _, _, options in cases]
-    seconds = interleaved_timings(native, handle, handles, lights, count, repeats)
+    handles = [context.options(options) for _, _, options in cases]
+    seconds = timings(handle, handles, lights, repeats)
     rows = []
-    full_runs = scene.name != "quake"  # a Quake run per setting would not fit the study's time
+    # A full run per setting fits the study's time on the small office only.
+    full_runs = scene.name == "small_office"
     for (setting, value, options), handle_options, per_evaluation in zip(cases, handles, seconds):
-        radiance_error, gradient_error = evaluation_error(native, handle, handle_options, lights, count, reference)
+        radiance_error, gradient_error = evaluation_error(handle, handle_options, lights, reference)
         row = {"setting": setting.name, "value": value, "default": value == setting.default,
                "radiance_error": radiance_error, "gradient_error": gradient_error,
                "seconds_per_evaluation": per_evaluation}
@@ -163,13 +156,9 @@ def measure_scene(native, scene, settings, ref, runner, quick):
             label = "acc-" + "-".join(f"{k}={v}" for k, v in options.items())
             run = runner.run(study_runs.Run(scene, label, 1, [flags]))
             row.update(run_seconds=run["wall"], run_lights=run["lights"],
-                       run_quality=quality(native, scene.path, runner_result(runner, scene, flags, label), ref))
+                       run_quality=quality(context, scene.path, runner_result(runner, scene, flags, label), ref))
         rows.append(row)
-    for h in handles + [ref_handle]:
-        native.lib.lo_options_destroy(h)
-    native.lib.lo_scene_destroy(result)
-    native.lib.lo_scene_destroy(handle)
-    return {"lights": count, "standard_seconds": standard["wall"], "rows": rows}
+    return {"lights": len(lights), "standard_seconds": standard["wall"], "rows": rows}
 
 
 def runner_result(runner, scene, flags, label="accuracy-standard", seed=1):
@@ -178,7 +167,7 @@ def runner_result(runner, scene, flags, label="accuracy-standard", seed=1):
     return runner.folder / runner.folder_name(run) / "stage0" / "result.glb"
 
 
-def measure_resolution(native, scene, ref, runner, seeds):
+def measure_resolution(context, scene, ref, runner, seeds):
     """Target resolution: runs on meshes of several cell sizes, their lights
     measured on the finest mesh; medians over seeds, since which light goes
     where first depends on the seed more than on the mesh."""
@@ -188,7 +177,7 @@ def measure_resolution(native, scene, ref, runner, seeds):
     for cell, path in sorted(scene.variants.items(), reverse=True):
         variant = study_runs_scene(scene, path, cell)
         runs = [runner.run(study_runs.Run(variant, "resolution", seed, [flags])) for seed in seeds]
-        qualities = [quality(native, scene.variants[finest], runner_result(runner, variant, flags, "resolution", seed), ref)
+        qualities = [quality(context, scene.variants[finest], runner_result(runner, variant, flags, "resolution", seed), ref)
                      for seed in seeds]
         rows.append({"cell": cell, "vertices": runs[0]["vertices"], "seeds": len(seeds),
                      "run_seconds": statistics.median(r["wall"] for r in runs),
@@ -227,7 +216,7 @@ def measure_memory(scene, runner, resolution_rows):
 
 
 def measure(cli, scenes, folder, runner, quick):
-    native = lightopt_native.Native()
+    context = native.load().context()
     options = available_options(cli)
     settings = settings_to_measure(options, quick)
     ref = reference_options(options)
@@ -243,10 +232,10 @@ def measure(cli, scenes, folder, runner, quick):
         if not scene.path:
             continue
         print(f"study: accuracy / {name}", flush=True)
-        out["scenes"][name] = measure_scene(native, scene, settings, ref, runner, quick)
+        out["scenes"][name] = measure_scene(context, scene, settings, ref, runner, quick)
     multi = scenes["multi_floor"]
     if multi.path:
         print("study: accuracy / target resolution, memory", flush=True)
-        out["resolution"] = measure_resolution(native, multi, ref, runner, [1] if quick else [1, 2, 3])
+        out["resolution"] = measure_resolution(context, multi, ref, runner, [1] if quick else [1, 2, 3])
         out["memory"] = measure_memory(multi, runner, out["resolution"])
     return out

@@ -378,13 +378,17 @@ def goals(results, accuracy):
         out.append(f"- Quake, {eff:g} effective iterations under 10 s wall with normalised objective <= ~30%: "
                    f"median {wall:.1f} s, {pct(n)} -> {'MET' if wall < 10 and n <= 0.31 else 'MISSED'}.")
         if n > 0.31:
-            kept = by_label(results.get(("quake_ext", "no_removal"), (None, []))[1]).get("ADAM Dynamic, no removal")
+            extra = by_label(results.get(("quake_ext", "no_removal"), (None, []))[1])
+            kept = extra.get("ADAM Dynamic, no removal")
             evidence = (f" Without removing any light it ends at {pct(kept[0]['normalized'])} with "
                         f"{kept[0]['lights']} lights, so the clean-up is not what holds it back." if kept else "")
+            bounced = extra.get("ADAM Dynamic, default effects (indirect light)")
+            evidence += (f" With the solver's default effects (indirect light on) one run ends at "
+                         f"{pct(bounced[0]['normalized'])} in {bounced[0]['wall']:.1f} s." if bounced else "")
             out.append("  Why the objective misses: the baselines from 20 grid lights end higher still, so the "
-                       "limit is the model, not ADAM Dynamic: the map's baked light holds indirect light and "
-                       "the light of many small and area sources, while this build simulates direct light from "
-                       "point lights only (the thesis's framework traced two indirect bounces)." + evidence)
+                       "limit is the model more than ADAM Dynamic: the map's baked light holds the light of many "
+                       "small and area sources and its bounces, which point lights with (here) direct light only "
+                       "cannot reproduce (the thesis's framework traced two indirect bounces)." + evidence)
         if wall >= 10:
             out.append(f"  Why the time misses: measured on the 2 cores shared with the team's builds "
                        f"({machine()}); each effective iteration costs more as lights are added "
@@ -436,8 +440,9 @@ def write(results, accuracy, scenes, folder, results_md, elapsed, quick, stages=
               "other builds; treat them as upper bounds.", "", "Scenes:", ""]
     for s in scenes.values():
         if s.path:
+            flags = f" Every run on it adds `{' '.join(s.flags)}`." if s.flags else ""
             lines.append(f"- {s.title}: {s.vertices} vertices ({s.weighted} with a target, largest target "
-                         f"{s.target_max:.4f} W/(m^2 sr)); {s.note}.")
+                         f"{s.target_max:.4f} W/(m^2 sr)); {s.note}.{flags}")
         else:
             lines.append(f"- {s.title}: MISSING: {s.missing}.")
     lines += ["", "Set-up as in thesis 5.1: ADAM Dynamic from the dark scene, the baselines (ADAM, L-BFGS) from "

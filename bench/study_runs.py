@@ -6,6 +6,7 @@ then ADAM Dynamic"). Every stage runs under /usr/bin/time -v for its peak
 memory. A run whose command and scene are unchanged is read back from its
 folder instead of being run again (delete the work folder for a fresh study).
 """
+import copy
 import csv
 import hashlib
 import json
@@ -64,7 +65,7 @@ def small_office_experiments(scene, seeds):
             e.runs.append(Run(scene, "ADAM", s, [base("adam") + m + ["--grid", grid]]))
             e.runs.append(Run(scene, "L-BFGS", s, [base("lbfgs") + m + ["--grid", grid]]))
         groups.append(e)
-    groups.append(extension_experiment(scene, seeds, dyn + flags(merge_enabled=False), "office_ext",
+    groups.append(extension_experiment(scene, seeds[:3], dyn + flags(merge_enabled=False), "office_ext",
                                        "Small office: extensions of ADAM Dynamic (no merging)"))
     return groups
 
@@ -129,9 +130,14 @@ def quake_experiments(scene, seeds, quick):
                                                           adam_step=1, lbfgs_step=1, insert_threshold=0.05, color="on",
                                                           merge_enabled=False) + ["--dark"]]))
     # Is the removal of dim and stuck lights what keeps the objective high?
-    keep = Experiment("quake_ext", "no_removal", "Quake: ADAM Dynamic without removing any light")
+    keep = Experiment("quake_ext", "no_removal", "Quake: ADAM Dynamic without removing any light, and with indirect light")
     keep.runs.append(Run(scene, "ADAM Dynamic, no removal", 1,
                          [dyn + flags(remove_dim=False, remove_stuck=False, remove_out_of_bounds=False) + ["--dark"]]))
+    # The same run with the solver's default effects (indirect light on where
+    # the plan asks for it): what the direct-only comparison leaves out.
+    with_indirect = copy.copy(scene)
+    with_indirect.flags = []
+    keep.runs.append(Run(with_indirect, "ADAM Dynamic, default effects (indirect light)", 1, [dyn + ["--dark"]]))
     return [e, long, keep]
 
 
@@ -197,7 +203,7 @@ class Runner:
                   "peak_rss_kb": 0, "evaluations": 0, "log": [], "stages": len(run.stages)}
         offset = 0.0
         for index, args in enumerate(run.stages):
-            measured, report_path, log_path, out = self.stage(scene_path, args, run.seed,
+            measured, report_path, log_path, out = self.stage(scene_path, args + run.scene.flags, run.seed,
                                                               self.folder / name / f"stage{index}")
             report = json.loads(report_path.read_text())
             log = read_log(log_path)

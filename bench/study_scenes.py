@@ -19,7 +19,7 @@ from typing import Optional
 
 import numpy as np
 
-import lightopt_native
+from study_bridge import native
 
 ROOT = Path(__file__).resolve().parent.parent
 PK3 = Path("/usr/share/games/openarena/baseoa/pak1-maps.pk3")
@@ -38,6 +38,8 @@ class Scene:
     vertices: int = 0
     weighted: int = 0
     variants: dict = field(default_factory=dict)  # cell size -> path (accuracy study)
+    # Solver flags every run on this scene gets (said in the results).
+    flags: list = field(default_factory=list)
 
 
 def blender_scene(out, layout, cell=0.25, blend=None):
@@ -57,14 +59,11 @@ def blender_scene(out, layout, cell=0.25, blend=None):
 
 def describe(scene):
     """Target statistics from the file, through the library's own reader."""
-    native = lightopt_native.Native()
-    handle = native.load(scene.path)
-    arrays = native.arrays(handle)
+    arrays = native.load().context().load_scene(scene.path).arrays()
     weighted = arrays["weight"] > 0
     scene.vertices = len(arrays["weight"])
     scene.weighted = int(np.count_nonzero(weighted))
     scene.target_max = float(arrays["target"][weighted].max()) if scene.weighted else 0.0
-    native.lib.lo_scene_destroy(handle)
     return scene
 
 
@@ -81,8 +80,11 @@ def small_office(folder):
 
 def multi_floor(folder, quick):
     path = blender_scene(folder / "multi_floor_office.glb", "multi", 0.25, blend=folder / "multi_floor_office.blend")
-    scene = Scene("multi_floor", "Multi-floor office", path,
-                  note="blender_scenes/multi_floor_office.py, 3 floors of 16x10 m, 0.25 m cells (generated)")
+    # With indirect light a run here takes minutes (26k vertices, ~2000
+    # evaluations): too long for the study's many runs.
+    scene = Scene("multi_floor", "Multi-floor office", path, flags=["--indirect", "off"],
+                  note="blender_scenes/multi_floor_office.py, 3 floors of 16x10 m, 0.25 m cells (generated); "
+                       "direct light only, to keep its many runs within the study's time")
     cells = (0.5, 0.25) if quick else (1.0, 0.5, 0.25, 0.125)
     scene.variants = {c: blender_scene(folder / f"multi_floor_office_cell{c}.glb", "multi", c)
                       if c != 0.25 else path for c in cells}
@@ -126,7 +128,10 @@ def quake(cli, folder):
             scene.missing = f"lightopt convert failed: {done.stderr.strip()[-300:]}"
             return scene
     scene.path = out
-    scene.note = f"{PK3.name}:maps/{QUAKE_MAP}.bsp converted by lightopt convert (baked vertex light as target)"
+    scene.flags = ["--indirect", "off"]
+    scene.note = (f"{PK3.name}:maps/{QUAKE_MAP}.bsp converted by lightopt convert (baked vertex light as target); "
+                  "direct light only for the method comparison (a run with indirect light takes about 5x as "
+                  "long), plus one ADAM Dynamic run with the default indirect light")
     return scene
 
 

@@ -1,9 +1,9 @@
 """The large office with several floors (thesis 3.5, Fig. 3.8), built in
 headless Blender: a stack of open-plan floors with desks, the light target
 (500 lx on each desk top) painted as a colour attribute. Saves the .blend and
-writes the glTF that `lightopt optimize` reads, through liblightopt's own
-writer (lo_scene_create + lo_scene_write_gltf over ctypes): target = COLOR_0
-linear RGB with alpha = weight, albedo = _ALBEDO.
+writes the glTF that `lightopt optimize` reads with liblightopt's own writer,
+through the add-on's ctypes bridge (lo_scene_create, lo_scene_write_gltf):
+target = COLOR_0 linear RGB with alpha = weight, albedo = _ALBEDO.
 
   blender -b --factory-startup --python-exit-code 1 \
       --python blender_scenes/multi_floor_office.py -- \
@@ -22,8 +22,8 @@ from pathlib import Path
 import bpy
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "bench"))
-import lightopt_native  # noqa: E402
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "addon"))
+from lightopt.core import native, packing  # noqa: E402
 
 LUX_PER_WATT = 683.0
 DESK_ALBEDO = 0.7
@@ -179,9 +179,9 @@ def main():
     if args.blend:
         bpy.ops.wm.save_as_mainfile(filepath=str(Path(args.blend).resolve()))
     arrays = gather(objects)
-    native = lightopt_native.Native()
-    scene = native.scene_from_arrays(**arrays)
-    native.write_gltf(scene, native.options({"up": "z"}), Path(args.gltf).resolve())
+    context = native.load().context()
+    scene = context.scene(packing.scene_arrays(**arrays))
+    scene.write_gltf(Path(args.gltf).resolve(), options=context.options({"up": "z"}))
     weighted = int(np.count_nonzero(arrays["weight"]))
     print(f"multi_floor_office: {args.layout}, {len(arrays['positions'])} vertices "
           f"({weighted} with a target of {DESK_TARGET:.4f} W/(m^2 sr)), "

@@ -46,9 +46,8 @@ def multi_floor(tmp_path_factory):
                            str(ROOT / "blender_scenes" / "multi_floor_office.py"), "--", "--gltf", str(out),
                            "--cell", "0.5"], capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-2000:]
-    import lightopt_native
-    native = lightopt_native.Native()
-    return native.arrays(native.load(out))
+    from study_bridge import native
+    return native.load().context().load_scene(out).arrays()
 
 
 def test_multi_floor_office_has_a_desk_target_on_every_floor(multi_floor):
