@@ -173,6 +173,9 @@ def measure_resolution(context, scene, ref, runner, seeds):
     where first depends on the seed more than on the mesh."""
     finest = min(scene.variants)
     flags = dynamic_run(scene)
+    # Measured as the runs were made, with direct light only: a reference
+    # with indirect light on the finest mesh would take minutes per run.
+    ref = dict({k: v for k, v in ref.items() if not k.startswith("indirect")}, indirect="off")
     rows = []
     for cell, path in sorted(scene.variants.items(), reverse=True):
         variant = study_runs_scene(scene, path, cell)

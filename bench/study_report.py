@@ -315,8 +315,8 @@ def accuracy_tables(accuracy):
     for r in accuracy.get("resolution", []):
         lines.append(f"| multi_floor | target resolution (cell, m) | {r['cell']}{'*' if r['default'] else ''} "
                      f"| - | - | {1e3 * r['seconds_per_evaluation']:.2f} ({r['vertices']} vertices) "
-                     f"| {r['run_seconds']:.3f} | {r['run_lights']:g} | {pct(r['run_quality'])} (on the finest mesh; "
-                     f"medians of {r['seeds']} seeds) |")
+                     f"| {r['run_seconds']:.3f} | {r['run_lights']:g} | {pct(r['run_quality'])} (on the finest mesh, "
+                     f"direct light; medians of {r['seeds']} seeds) |")
     lines.append("")
     for s in accuracy.get("settings", []):
         lines.append(f"- {s.name}: default {s.default}. " + measured_trade(accuracy, s) + f" Why: {s.why}.")
@@ -402,6 +402,12 @@ def goals(results, accuracy):
         out.append(f"- Small office, each ADAM Dynamic run under 1 s: slowest {wall:.3f} s -> "
                    f"{'MET' if wall < 1 else 'MISSED'}; median normalised objective <= ~3%: {pct(n)} -> "
                    f"{'MET' if n <= 0.031 else 'MISSED'}.")
+        direct = [r for r in accuracy.get("scenes", {}).get("small_office", {}).get("rows", [])
+                  if r["setting"] == "indirect bounces" and r["value"] == "on, 0" and "run_seconds" in r]
+        if wall >= 1 and direct:
+            out.append(f"  Why the time misses: the solver's defaults simulate indirect light in this closed room "
+                       f"(the effects plan asks for it); the same run with direct light only takes "
+                       f"{direct[0]['run_seconds']:.3f} s (accuracy table, indirect bounces 'on, 0').")
     for group, name in (("office_nomerge", "small office, no merging"), ("office_merge", "small office, merging"),
                         ("quake", "Quake")):
         g = by_label(get(group))
