@@ -101,14 +101,17 @@ def timings(scene, option_sets, lights, repeats):
     return out
 
 
-def evaluation_error(scene, options, lights, reference):
-    """Relative RMS error of the weighted vertices' radiance and relative
-    error of the gradient, against the reference evaluation."""
-    evaluation = scene.evaluate(lights, options, radiance=True, gradient=True)
+def evaluation_error(scene, options, lights, probe, reference):
+    """Relative RMS error of the weighted vertices' radiance at the result's
+    lights, and relative error of the gradient at the probe lights (a grid,
+    far from the optimum: at the optimum the gradient is near zero and its
+    relative error means nothing), against the reference evaluations."""
+    at_result = scene.evaluate(lights, options, radiance=True)
+    at_probe = scene.evaluate(probe, options, gradient=True)
     w = scene.arrays()["weight"][:, None]
-    radiance_error = np.sqrt(np.sum(w * (evaluation.radiance - reference.radiance) ** 2) /
-                             np.sum(w * reference.radiance ** 2))
-    gradient_error = np.linalg.norm(evaluation.gradient - reference.gradient) / np.linalg.norm(reference.gradient)
+    radiance_error = np.sqrt(np.sum(w * (at_result.radiance - reference[0].radiance) ** 2) /
+                             np.sum(w * reference[0].radiance ** 2))
+    gradient_error = np.linalg.norm(at_probe.gradient - reference[1].gradient) / np.linalg.norm(reference[1].gradient)
     return float(radiance_error), float(gradient_error)
 
 
@@ -138,7 +141,9 @@ def measure_scene(context, scene, settings, ref, runner, quick):
     standard = runner.run(study_runs.Run(scene, "accuracy-standard", 1, [base]))
     handle = context.load_scene(scene.path)
     lights = context.load_scene(runner_result(runner, scene, base)).file_lights()
-    reference = handle.evaluate(lights, context.options(ref), radiance=True, gradient=True)
+    probe = handle.grid_lights(2, 2, 20.0)
+    reference = (handle.evaluate(lights, context.options(ref), radiance=True),
+                 handle.evaluate(probe, context.options(ref), gradient=True))
     repeats = 3 if quick else 7
     cases = [(setting, label, options) for setting in settings for label, options in setting.values]
     handles = [context.options(options) for _, _, options in cases]
@@ -147,7 +152,7 @@ def measure_scene(context, scene, settings, ref, runner, quick):
     # A full run per setting fits the study's time on the small office only.
     full_runs = scene.name == "small_office"
     for (setting, value, options), handle_options, per_evaluation in zip(cases, handles, seconds):
-        radiance_error, gradient_error = evaluation_error(handle, handle_options, lights, reference)
+        radiance_error, gradient_error = evaluation_error(handle, handle_options, lights, probe, reference)
         row = {"setting": setting.name, "value": value, "default": value == setting.default,
                "radiance_error": radiance_error, "gradient_error": gradient_error,
                "seconds_per_evaluation": per_evaluation}

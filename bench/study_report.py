@@ -298,8 +298,11 @@ def measured_trade(accuracy, setting):
 def accuracy_tables(accuracy):
     lines = []
     ref = ", ".join(f"{k}={v}" for k, v in accuracy.get("reference", {}).items())
-    lines.append(f"Reference: {ref}. Error = relative RMS error of the weighted vertices' radiance and relative "
-                 "error of the gradient, both against the reference; quality = normalised objective of the run's "
+    lines.append(f"Reference: {ref}. Error = relative RMS error of the weighted vertices' radiance at the "
+                 "result's lights and relative error of the gradient at a 2x2 grid of 20 W lights (far from "
+                 "the optimum, where the gradient is not near zero), both against the reference (itself a "
+                 "Monte Carlo estimate: errors below its own sampling error, about 0.5% at 512 samples, are "
+                 "not resolved); timings are medians of a few evaluations on a shared machine (+-20%); quality = normalised objective of the run's "
                  "lights under the reference settings. `*` marks the default.")
     lines.append("")
     lines.append("| scene | setting | value | radiance error | gradient error | ms / evaluation | full run s | "
