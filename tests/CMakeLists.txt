@@ -87,3 +87,9 @@ if(LIGHTOPT_BLENDER)
                          TIMEOUT 600)
   endif()
 endif()
+
+# The benchmark study's scene script (real headless Blender) and its results
+# file handling, with pytest from Debian's python.
+add_test(NAME study_tests
+  COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/study)
+set_tests_properties(study_tests PROPERTIES ENVIRONMENT "LIGHTOPT_LIBRARY=$<TARGET_FILE:lightopt>")

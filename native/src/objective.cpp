@@ -30,7 +30,7 @@ double weightedSquaredError(const Scene &scene, const std::vector<glm::dvec3> &r
 
 Objective::Objective(const Scene &scene, const Settings &settings,
                      std::shared_ptr<const Transport> transport)
-    : scene_(scene), settings_(settings), direct_(scene) {
+    : scene_(scene), settings_(settings), direct_(scene, settings.accumulate) {
     transport = transportFor(scene_, settings_, std::move(transport));
     plan_ = planEffects(scene_, settings_, transport.get());
     // Shadows off with a clear region: still traced for lights outside it.

@@ -7,8 +7,9 @@
 // phi / phi_0. L is the total radiance: direct light plus the bounces of
 // indirect light that the effects plan asks for (effects.h). Gradients are
 // exact for the model (see radiance/direct.h for what visibility means for
-// them, radiance/indirect.h for the adjoint of the bounces); all sums are
-// accumulated in double.
+// them, radiance/indirect.h for the adjoint of the bounces); phi and radiance are
+// summed in double, the direct gradient's sums over vertices in the type the
+// `accumulate` setting names.
 #pragma once
 
 #include <memory>

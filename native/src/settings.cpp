@@ -164,6 +164,8 @@ const std::vector<Option> &registry() {
                "what a skipped effect may change: the bounces not simulated carry at most this "
                "fraction of the brightest direct radiance, the shadow rays not traced change "
                "a vertex by at most this fraction of the largest target radiance"),
+        choice("accumulate", &Settings::accumulate, {"double", "float"},
+               "type of the gradient's sums over vertices (float: faster, less exact)"),
         flag("merge.enabled", &Settings::merge, "merge dim lights into bright ones"),
         number("merge.threshold", &Settings::merge_threshold, 0.0, inf,
                "lights below this power (W) are dim"),

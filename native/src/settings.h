@@ -17,6 +17,9 @@ enum class Axis { X = 0, Y = 1, Z = 2 };
 // An effect the solver may simulate: decided by the effects plan (Auto) or
 // forced by the user.
 enum class Toggle { Auto, On, Off };
+// The type of the gradient's sums over vertices (radiance/direct.h): float
+// trades accuracy for speed.
+enum class Precision { Double, Float };
 
 struct Settings {
     Method method = Method::Dynamic;
@@ -71,6 +74,9 @@ struct Settings {
     int indirect_samples = 128;       // directions per vertex of the last gather
     int indirect_bounce_samples = 16;  // of the bounces before it (radiance/indirect.h)
     double effects_tolerance = 1e-2;
+
+    // Accuracy against speed
+    Precision accumulate = Precision::Double;
 
     // Clean-up (thesis 3.4)
     bool merge = true;

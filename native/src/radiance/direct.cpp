@@ -42,15 +42,17 @@ inline glm::dvec3 kernelGradient(const Pair &pair, const glm::vec3 &n) {
     return glm::dvec3(n) * inv_s32 - pair.d * (3.0 * pair.cosine_term * inv_s32 * pair.inv_s);
 }
 
+template <typename Real>
 struct LightSums {
-    glm::dvec3 channel{0.0};   // sum_v K h_v, h_v = dphi/dL_v * rho_v / (4 pi^2)
-    glm::dvec3 position{0.0};  // sum_v (h_v . c) dK/dp
+    glm::vec<3, Real> channel{0};   // sum_v K h_v, h_v = dphi/dL_v * rho_v / (4 pi^2)
+    glm::vec<3, Real> position{0};  // sum_v (h_v . c) dK/dp
 };
 
 }  // namespace
 
-DirectLighting::DirectLighting(const Scene &scene)
+DirectLighting::DirectLighting(const Scene &scene, Precision accumulate)
     : scene_(scene),
+      accumulate_(accumulate),
       epsilon2_(std::pow(1e-5 * scene.lengthScale(), 2)),
       words_((scene.vertexCount() + kWord - 1) / kWord) {}
 
@@ -157,6 +159,15 @@ void DirectLighting::radiance(const LightSet &lights, bool weighted_only,
 
 void DirectLighting::gradient(const LightSet &lights, const std::vector<glm::dvec3> &dphi_dL,
                               std::vector<LightGradient> &out) const {
+    if (accumulate_ == Precision::Float) accumulateGradient<float>(lights, dphi_dL, out);
+    else accumulateGradient<double>(lights, dphi_dL, out);
+}
+
+template <typename Real>
+void DirectLighting::accumulateGradient(const LightSet &lights, const std::vector<glm::dvec3> &dphi_dL,
+                                        std::vector<LightGradient> &out) const {
+    using Vec = glm::vec<3, Real>;
+    using Sums = LightSums<Real>;
     const auto &x = scene_.positions();
     const auto &n = scene_.normals();
     const auto &rho = scene_.albedo();
@@ -165,9 +176,9 @@ void DirectLighting::gradient(const LightSet &lights, const std::vector<glm::dve
         const Light &light = lights[l];
         // A deterministic reduction: the same split and join order for any
         // number of threads, so the same inputs give the same bits.
-        const LightSums sums = tbb::parallel_deterministic_reduce(
-            tbb::blocked_range<size_t>(0, words_, kGrainWords), LightSums{},
-            [&](const tbb::blocked_range<size_t> &range, LightSums partial) {
+        const Sums sums = tbb::parallel_deterministic_reduce(
+            tbb::blocked_range<size_t>(0, words_, kGrainWords), Sums{},
+            [&](const tbb::blocked_range<size_t> &range, Sums partial) {
                 for (size_t word = range.begin(); word != range.end(); ++word) {
                     uint64_t bits = visible_[l * words_ + word];
                     while (bits) {
@@ -176,20 +187,21 @@ void DirectLighting::gradient(const LightSet &lights, const std::vector<glm::dve
                         const glm::dvec3 h = dphi_dL[v] * glm::dvec3(rho[v]) * kDirectFactor;
                         if (h == glm::dvec3(0.0)) continue;
                         const Pair pair = makePair(x[v], n[v], light.position, epsilon2_);
-                        partial.channel += h * pair.kernel;
-                        partial.position += glm::dot(h, light.color) * kernelGradient(pair, n[v]);
+                        partial.channel += Vec(h * pair.kernel);
+                        partial.position += Vec(glm::dot(h, light.color) * kernelGradient(pair, n[v]));
                     }
                 }
                 return partial;
             },
-            [](LightSums a, const LightSums &b) {
+            [](Sums a, const Sums &b) {
                 a.channel += b.channel;
                 a.position += b.position;
                 return a;
             });
-        out[l].power = glm::dot(light.color, sums.channel);
-        out[l].color = light.power * sums.channel;
-        out[l].position = light.power * sums.position;
+        const glm::dvec3 channel(sums.channel), position(sums.position);
+        out[l].power = glm::dot(light.color, channel);
+        out[l].color = light.power * channel;
+        out[l].position = light.power * position;
     }
 }
 

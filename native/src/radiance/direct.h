@@ -24,6 +24,7 @@
 #include "light.h"
 #include "radiance/convex_interior.h"
 #include "scene.h"
+#include "settings.h"
 
 namespace lightopt {
 
@@ -45,7 +46,11 @@ struct ShadowRays {
 
 class DirectLighting {
 public:
-    explicit DirectLighting(const Scene &scene);
+    // accumulate: the type of the gradient's sums over all vertices (the
+    // long sums, where float loses digits). The kernel is always evaluated in
+    // double, and a vertex's radiance, a sum over a few lights, always
+    // summed in double.
+    explicit DirectLighting(const Scene &scene, Precision accumulate = Precision::Double);
 
     void setShadowRays(const ShadowRays &rays) { shadow_rays_ = rays; }
 
@@ -71,8 +76,12 @@ private:
         double negligible;
     };
     uint64_t traceWord(size_t word, const Light &light, const Pass &pass, double kernel[kWord]) const;
+    template <typename Real>
+    void accumulateGradient(const LightSet &lights, const std::vector<glm::dvec3> &dphi_dL,
+                            std::vector<LightGradient> &out) const;
 
     const Scene &scene_;
+    Precision accumulate_;
     ShadowRays shadow_rays_;
     double epsilon2_;  // regularises 1/r^2 for a light touching a surface
     size_t words_;
