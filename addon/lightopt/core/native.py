@@ -164,6 +164,7 @@ _FUNCTIONS = {
                                        POINTER(LoLight), POINTER(c_size_t)]),
     "lo_scene_evaluate": (_status, [_scene, _opt, c_size_t, POINTER(LoLight), _f32,
                                     POINTER(LoEvaluation), _f64]),
+    "lo_scene_plan": (_status, [_scene, _opt, c_char_p, c_size_t, POINTER(c_size_t)]),
     "lo_scene_find_candidates": (_status, [_scene, _opt, c_size_t, POINTER(LoLight),
                                            POINTER(c_void_p)]),
     "lo_candidates_counts": (_status, [_cand, POINTER(c_size_t), POINTER(c_size_t)]),

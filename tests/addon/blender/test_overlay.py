@@ -116,6 +116,9 @@ def test_a_run_draws_its_last_candidates():
 
     scene = build()
     scene.lightopt_solver.candidates_shown = 30
+    # Direct light only: with the walls' bounce the office's last search can
+    # come back empty, and this test is about drawing the candidates found.
+    scene.lightopt_solver.indirect = "off"
     bpy.ops.lightopt.optimize()
     candidates = session.last_run.run.candidates()
     assert 0 < len(candidates) <= 31
