@@ -113,9 +113,18 @@ struct Row {
     uint64_t rays = 0;
 };
 
+// The direct model alone, every pair traced: what issue 2 measures. (The
+// effects plan's culling and indirect light have their own benchmark.)
+Settings directOnly() {
+    Settings settings;
+    settings.indirect = Toggle::Off;
+    settings.shadows = Toggle::On;
+    return settings;
+}
+
 Row measure(const Scene &scene, size_t light_count) {
     const LightSet lights = randomLights(light_count, 1234);
-    Objective objective(scene, Settings{});
+    Objective objective(scene, directOnly());
     objective.evaluate(lights, true);  // warm-up
     std::vector<double> evaluation, bare, ratio;
     Row row;
@@ -149,7 +158,7 @@ int main(int argc, char **argv) {
     const double build = secondsSince(build_start);
     // The solver's own peak: the scene, its BVH and an evaluation with 64
     // lights, before the benchmark's packets of bare rays add theirs.
-    Objective(scene, Settings{}).evaluate(randomLights(64, 1234), true);
+    Objective(scene, directOnly()).evaluate(randomLights(64, 1234), true);
     const double bytes_per_vertex = double(bench::peakResidentBytes() - before) / double(scene.vertexCount());
     std::vector<Row> rows;
     for (const size_t count : {16, 64}) rows.push_back(measure(scene, count));
