@@ -7,6 +7,7 @@
 
 #include "finite_differences.h"
 #include "mesh_builder.h"
+#include "objective.h"
 
 namespace lightopt {
 namespace {
