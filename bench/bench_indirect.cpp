@@ -1,7 +1,7 @@
 // bench_indirect: what indirect light and the effects plan cost, on synthetic
 // rooms of about 100k vertices (walls subdivided, furniture boxes inside).
 //
-//   build/bench/bench_indirect [--results docs/RESULTS.md] [--quick]
+//   build/bench/bench_indirect [docs/RESULTS.md] [--quick]
 //
 // Prints every figure and writes them as the bench_indirect section of the
 // results file (replacing the section of an earlier run). Figures:
@@ -309,14 +309,10 @@ int run(const std::string &results, bool quick) {
 
 int main(int argc, char **argv) {
     std::string results = "docs/RESULTS.md";
-    bool quick = false;
+    bool quick = false;  // small scenes, one run: to try the program, not to record
     for (int i = 1; i < argc; ++i) {
-        if (std::strcmp(argv[i], "--results") == 0 && i + 1 < argc) results = argv[++i];
-        else if (std::strcmp(argv[i], "--quick") == 0) quick = true;
-        else {
-            std::fprintf(stderr, "usage: bench_indirect [--results FILE] [--quick]\n");
-            return 2;
-        }
+        if (std::strcmp(argv[i], "--quick") == 0) quick = true;
+        else results = argv[i];
     }
     try {
         return lightopt::run(results, quick);

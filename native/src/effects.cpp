@@ -56,6 +56,12 @@ std::string percent(double fraction) {
     return text.str();
 }
 
+// Transport serves the gather's directions to the bounces where they are
+// no more than these.
+int bounceSamples(const Settings &settings) {
+    return std::min(settings.indirect_samples, settings.indirect_bounce_samples);
+}
+
 bool everyAlbedoBlack(const Scene &scene) {
     return std::all_of(scene.albedo().begin(), scene.albedo().end(),
                        [](const glm::vec3 &rho) { return rho == glm::vec3(0.0f); });
@@ -98,7 +104,7 @@ std::string indirectReason(const EffectsPlan &plan, const Settings &settings) {
 void decideIndirect(const Scene &scene, const Settings &settings, const Transport *transport,
                     EffectsPlan &plan) {
     plan.samples = settings.indirect_samples;
-    plan.bounce_samples = std::min(settings.indirect_samples, settings.indirect_bounce_samples);
+    plan.bounce_samples = bounceSamples(settings);
     if (settings.indirect == Toggle::Off) {
         plan.indirect = {false, "forced off"};
         return;
@@ -111,11 +117,8 @@ void decideIndirect(const Scene &scene, const Settings &settings, const Transpor
         plan.indirect = {false, "every albedo is black: surfaces reflect nothing"};
         return;
     }
-    std::unique_ptr<Transport> own;
-    if (!transport)
-        transport = (own = std::make_unique<Transport>(scene, settings.indirect_samples,
-                                                        settings.indirect_bounce_samples))
-                        .get();
+    std::shared_ptr<const Transport> own;
+    if (!transport) transport = (own = transportFor(scene, settings)).get();
     // Forced on: a tolerance no bound meets, so exactly indirect.bounces.
     const double tolerance = settings.indirect == Toggle::On ? -1.0 : plan.tolerance;
     const BounceBounds bounds = boundBounces(scene, *transport, settings.indirect_bounces, tolerance);
@@ -126,8 +129,9 @@ void decideIndirect(const Scene &scene, const Settings &settings, const Transpor
     plan.indirect = {plan.bounces > 0, indirectReason(plan, settings)};
 }
 
-// gain: how much an error of the direct light can grow through the bounces.
-void decideShadows(const Scene &scene, const Settings &settings, double gain, EffectsPlan &plan) {
+// After decideIndirect: an error of the direct light grows by up to
+// plan.bounce_gain through the bounces.
+void decideShadows(const Scene &scene, const Settings &settings, EffectsPlan &plan) {
     if (settings.shadows != Toggle::Auto) {
         plan.shadows = {settings.shadows == Toggle::On,
                         settings.shadows == Toggle::On ? "forced on: every shadow ray is traced"
@@ -139,19 +143,18 @@ void decideShadows(const Scene &scene, const Settings &settings, double gain, Ef
     std::string not_convex;
     if (auto region = ConvexInterior::find(scene, &not_convex)) {
         reason << "the scene bounds a convex region from inside (" << region->planeCount()
-               << " planes): a light inside it casts no shadow, rays are traced only for lights "
-                  "outside it";
+               << " planes): lights inside it cast no shadow, rays are traced for lights outside it only";
         plan.clear_region = std::make_shared<const ConvexInterior>(std::move(*region));
     } else {
-        reason << "shadows can fall (" << not_convex << ")";
+        reason << "something can stand in the light (" << not_convex << ")";
     }
-    plan.negligible_radiance = plan.tolerance * largestTarget(scene) / gain;
+    plan.negligible_radiance = plan.tolerance * largestTarget(scene) / plan.bounce_gain;
     if (plan.negligible_radiance > 0.0)
-        reason << "; pairs whose unshadowed radiance is below " << plan.negligible_radiance
-               << " W/(m^2 sr), shared among the lights (tolerance x largest target / " << gain
-               << ", the gain of the bounces), are not traced";
+        reason << "; no ray for a pair whose unshadowed radiance is below " << plan.negligible_radiance
+               << " W/(m^2 sr) over the number of lights (" << percent(plan.tolerance)
+               << " of the largest target, over the bounces' gain of " << plan.bounce_gain << ")";
     else
-        reason << "; the target is black, so no pair is negligible";
+        reason << "; the target is black: no pair is negligible";
     plan.shadows = {!plan.clear_region, reason.str()};
 }
 
@@ -166,7 +169,7 @@ std::shared_ptr<const Transport> transportFor(const Scene &scene, const Settings
                                               std::shared_ptr<const Transport> cached) {
     if (!mayNeedTransport(scene, settings)) return nullptr;
     if (cached && cached->gather().samples() == settings.indirect_samples &&
-        cached->bounce().samples() == std::min(settings.indirect_samples, settings.indirect_bounce_samples))
+        cached->bounce().samples() == bounceSamples(settings))
         return cached;
     return std::make_shared<const Transport>(scene, settings.indirect_samples,
                                              settings.indirect_bounce_samples);
@@ -177,7 +180,7 @@ EffectsPlan planEffects(const Scene &scene, const Settings &settings, const Tran
     plan.tolerance = settings.effects_tolerance;
     plan.color = decideColor(scene, settings.color);
     decideIndirect(scene, settings, transport, plan);
-    decideShadows(scene, settings, plan.indirect.on ? plan.bounce_gain : 1.0, plan);
+    decideShadows(scene, settings, plan);
     return plan;
 }
 

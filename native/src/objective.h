@@ -56,8 +56,6 @@ public:
     const Settings &settings() const { return settings_; }
     const EffectsPlan &plan() const { return plan_; }
     const DirectLighting &direct() const { return direct_; }
-    // Null when the plan simulates no indirect light.
-    const IndirectLighting *indirect() const { return indirect_ ? &*indirect_ : nullptr; }
 
 private:
     const Scene &scene_;

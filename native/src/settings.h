@@ -63,10 +63,15 @@ struct Settings {
     Toggle color = Toggle::Auto;  // optimise colour in phase 2 (effects.h)
 
     // Effects the objective simulates (effects.h), and the accuracy asked for.
+    // The defaults keep indirect light within about 1% of converged, many-
+    // bounce path tracing on a furnished room (docs/RESULTS.md: sampling
+    // error 1%, bounces past the plan's below 1% of the brightest direct
+    // light), well inside a 5% comparison with Cycles, at the cost of one
+    // sparse product with 128 entries per vertex and ~15 with 16.
     Toggle shadows = Toggle::Auto;
     Toggle indirect = Toggle::Auto;
-    int indirect_bounces = 64;   // the most; exactly this many when forced on
-    int indirect_samples = 128;       // directions per vertex of the last gather
+    int indirect_bounces = 64;         // the most; exactly this many when forced on
+    int indirect_samples = 128;        // directions per vertex of the last gather
     int indirect_bounce_samples = 16;  // of the bounces before it (radiance/indirect.h)
     double effects_tolerance = 1e-2;
 

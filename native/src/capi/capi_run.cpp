@@ -97,8 +97,10 @@ lo_status lo_run_create(lo_scene *scene, const lo_options *options, size_t light
     if (!scene || !out) return LO_ERROR_INVALID_ARGUMENT;
     *out = nullptr;
     return guarded(scene->context, [&] {
-        auto optimization = std::make_unique<LightOptimization>(
-            *scene->scene, capi::settingsOf(options), capi::toLights(light_count, initial_lights));
+        const Settings &settings = capi::settingsOf(options);
+        auto optimization =
+            std::make_unique<LightOptimization>(*scene->scene, settings, capi::toLights(light_count, initial_lights),
+                                                capi::transportOf(*scene, settings));
         *out = new lo_run{scene->context, scene, std::move(optimization), std::nullopt};
     });
 }

@@ -7,10 +7,11 @@
 
 namespace lightopt {
 
-LightOptimization::LightOptimization(const Scene &scene, const Settings &settings, LightSet initial)
+LightOptimization::LightOptimization(const Scene &scene, const Settings &settings, LightSet initial,
+                                     std::shared_ptr<const Transport> transport)
     : scene_(scene),
       settings_(settings),
-      objective_(scene, settings),
+      objective_(scene, settings, std::move(transport)),
       context_(objective_, cancel_, settings.method == Method::Dynamic ? settings.effective_iterations : 1),
       random_(settings.seed),
       lights_(std::move(initial)) {

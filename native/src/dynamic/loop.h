@@ -41,7 +41,9 @@ struct RunResult {
 
 class LightOptimization {
 public:
-    LightOptimization(const Scene &scene, const Settings &settings, LightSet initial);
+    // transport: one the scene already traced (see Objective), or null.
+    LightOptimization(const Scene &scene, const Settings &settings, LightSet initial,
+                      std::shared_ptr<const Transport> transport = nullptr);
 
     // Runs to the end; call once. progress may be empty.
     RunResult run(ProgressFunction progress);

@@ -43,9 +43,6 @@ class IndirectLighting {
 public:
     IndirectLighting(const Scene &scene, std::shared_ptr<const Transport> transport, int bounces);
 
-    int bounces() const { return bounces_; }
-    const Transport &transport() const { return *transport_; }
-
     // radiance: L_direct in, L = L_direct + the B bounces out.
     void addBounces(std::vector<glm::dvec3> &radiance) const;
     // dphi: dphi/dL in, dphi/dL_direct out: the transpose of addBounces.

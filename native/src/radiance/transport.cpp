@@ -151,7 +151,8 @@ void gatherRows(const Matrix &m, const std::vector<glm::dvec3> &x, std::vector<g
 }  // namespace
 
 TransportMatrix::TransportMatrix(const Scene &scene, int samples) : samples_(samples) {
-    if (samples < 1) fail(LO_ERROR_INVALID_ARGUMENT, "a transport estimate needs at least 1 sample, not ", samples);
+    if (samples < 1)
+        fail(LO_ERROR_INVALID_ARGUMENT, "a transport estimate needs at least 1 sample, not ", samples);
     const size_t count = scene.vertexCount();
     const RowTracer tracer(scene, samples);
     std::vector<RowBlock> blocks((count + kGrainRows - 1) / kGrainRows);
@@ -163,8 +164,9 @@ TransportMatrix::TransportMatrix(const Scene &scene, int samples) : samples_(sam
         }
     });
 
-    // Assemble the CSR arrays of T in place: row offsets first, then every
-    // block copies its entries to its own range.
+    // Fill the Eigen matrix's compressed arrays in place, rows offsets first,
+    // then every block its own range, in parallel: setFromTriplets would sort
+    // on one thread and hold three times the entries on the way.
     std::vector<size_t> block_start(blocks.size() + 1, 0);
     for (size_t b = 0; b < blocks.size(); ++b) {
         block_start[b + 1] = block_start[b] + blocks[b].entries.size();
@@ -190,7 +192,7 @@ TransportMatrix::TransportMatrix(const Scene &scene, int samples) : samples_(sam
                 forward_.innerIndexPtr()[block_start[b] + i] = blocks[b].entries[i].column;
                 forward_.valuePtr()[block_start[b] + i] = blocks[b].entries[i].value;
             }
-            blocks[b] = RowBlock{};  // keeps the peak near one copy of T
+            blocks[b] = RowBlock{};  // freed once copied: the peak stays near two copies of T
         }
     });
     transposed_ = forward_.transpose();
