@@ -125,7 +125,7 @@ void decideIndirect(const Scene &scene, const Settings &settings, const Transpor
     plan.bounces = bounds.bounces();
     plan.bounce_tail = bounds.tail();
     plan.bounce_gain = bounds.gain();
-    for (int b = 0; b < int(bounds.gather.size()); ++b) plan.bounce_norms.push_back(bounds.norm(b));
+    for (int b = 0; b <= plan.bounces + 1; ++b) plan.bounce_norms.push_back(bounds.norm(b));
     plan.indirect = {plan.bounces > 0, indirectReason(plan, settings)};
 }
 

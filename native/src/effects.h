@@ -52,7 +52,8 @@ struct EffectsPlan {
     // bounces before it; bounce_tail bounds what the bounces past them
     // could add (a fraction of the brightest direct radiance), bounce_gain how
     // much an error of the direct light can grow through them, bounce_norms
-    // the m_b of radiance/indirect.h (m_0 .. m_{bounces+1}).
+    // the bounds on what each bounce can carry (radiance/indirect.h,
+    // BounceBounds::norm, for bounces 0 .. bounces + 1).
     EffectDecision indirect;
     int bounces = 0;
     int samples = 0;

@@ -99,11 +99,11 @@ TEST(Indirect, AClosedBoxSumsTheGeometricSeries) {
     for (const glm::dvec3 &l : radiance)
         for (int k = 0; k < 3; ++k) ASSERT_NEAR(l[k], series, 1e-12 * series);
 
-    // The plan's norms are the same powers, so its bound is exactly the tail
+    // The plan's bounds are the same powers, so its bound is exactly the tail
     // a^{B+1} / (1 - a), and B is the first to bring it within tolerance.
     const double tolerance = 0.01;
     const BounceBounds bounds = boundBounces(scene, *transport, 64, tolerance);
-    for (int b = 0; b < int(bounds.gather.size()); ++b)
+    for (int b = 0; b <= bounds.bounces() + 1; ++b)
         EXPECT_NEAR(bounds.norm(b), std::pow(a, b), 1e-12);
     const int expected = int(std::ceil(std::log(tolerance * (1.0 - a)) / std::log(a))) - 1;
     EXPECT_EQ(bounds.bounces(), expected);

@@ -41,18 +41,18 @@ void reflectTransposed(const Scene &scene, const TransportMatrix &m, std::vector
     m.applyTransposed(y, out);
 }
 
-// sum_{b > B} m_b for one channel (see indirect.h): at most m_{B+1} sum_j c_j,
-// and grouping j = i K + r gives sum_j c_j <= (sum_{r < K} c_r) / (1 - c_K)
-// for every K with c_K < 1; the best K is taken.
-double channelTail(const std::vector<double> &m, const std::vector<double> &c) {
-    const double last = m.back();
-    if (last == 0.0) return 0.0;
+// sum_{b > B} g c_{b-1} for one channel, from c_0 .. c_{B+1}: c_{B+i} <=
+// c_B c_i, and grouping i = k K + r gives sum_i c_i <= (sum_{r < K} c_r) /
+// (1 - c_K) for every K with c_K < 1; the best K is taken.
+double channelTail(double g, const std::vector<double> &c) {
+    const double last = c[c.size() - 2];  // c_B
+    if (g == 0.0 || last == 0.0) return 0.0;
     double series = std::numeric_limits<double>::infinity(), head = 0.0;
     for (size_t k = 1; k < c.size(); ++k) {
         head += c[k - 1];
         if (c[k] < 1.0) series = std::min(series, head / (1.0 - c[k]));
     }
-    return last * series;
+    return g * last * series;
 }
 
 }  // namespace
@@ -91,36 +91,36 @@ void IndirectLighting::pullBack(std::vector<glm::dvec3> &dphi) const {
 double BounceBounds::tail() const {
     double worst = 0.0;
     for (int k = 0; k < 3; ++k) {
-        std::vector<double> m, c;
-        for (const glm::dvec3 &x : gather) m.push_back(x[k]);
+        std::vector<double> c;
         for (const glm::dvec3 &x : bounce) c.push_back(x[k]);
-        worst = std::max(worst, channelTail(m, c));
+        worst = std::max(worst, channelTail(gather[k], c));
     }
     return worst;
 }
 
 double BounceBounds::gain() const {
     glm::dvec3 sum(0.0);
-    for (size_t b = 0; b + 1 < gather.size(); ++b) sum += gather[b];
-    return largestChannel(sum);
+    for (int j = 0; j < bounces(); ++j) sum += bounce[size_t(j)];
+    return largestChannel(glm::dvec3(1.0) + gather * sum);
 }
 
-double BounceBounds::norm(int b) const { return largestChannel(gather[size_t(b)]); }
+double BounceBounds::norm(int b) const {
+    return b == 0 ? 1.0 : largestChannel(gather * bounce[size_t(b - 1)]);
+}
 
-// Iteration b finds m_b = |rho G p| and c_b = |rho C p| for p = (rho C)^(b-1) 1,
-// which is what the tail of B = b - 1 bounces needs.
+// g first, then c_j = |(rho C)^j 1| one product at a time until the tail of
+// B = j - 1 bounces is small enough.
 BounceBounds boundBounces(const Scene &scene, const Transport &transport, int max_bounces,
                           double tolerance) {
     BounceBounds bounds;
-    bounds.gather.push_back(glm::dvec3(1.0));
+    std::vector<glm::dvec3> power(scene.vertexCount(), glm::dvec3(1.0)), next;
+    reflect(scene, transport.gather(), power, next);
+    bounds.gather = largestEntry(next);
     bounds.bounce.push_back(glm::dvec3(1.0));
-    std::vector<glm::dvec3> power(scene.vertexCount(), glm::dvec3(1.0)), gathered, bounced;
     for (;;) {
-        reflect(scene, transport.gather(), power, gathered);
-        reflect(scene, transport.bounce(), power, bounced);
-        bounds.gather.push_back(largestEntry(gathered));
-        bounds.bounce.push_back(largestEntry(bounced));
-        power.swap(bounced);
+        reflect(scene, transport.bounce(), power, next);
+        power.swap(next);
+        bounds.bounce.push_back(largestEntry(power));
         if (bounds.tail() <= tolerance || bounds.bounces() >= max_bounces) return bounds;
     }
 }

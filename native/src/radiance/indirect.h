@@ -55,27 +55,29 @@ private:
 };
 
 // How much light each bounce can carry, whatever the lights. Bounce b
-// (b >= 1) is the operator M_b = rho G (rho C)^(b-1); neither has a negative
-// entry, so infinity norms are exact and cheap:
+// (b >= 1) is the operator M_b = rho G (rho C)^(b-1). Neither matrix has a
+// negative entry, so infinity norms are exact and cheap (one product with
+// the vector of ones), and they are submultiplicative:
 //
-//   m_b = ||M_b||_inf = max_v (M_b 1)_v,   c_j = ||(rho C)^j||_inf   (per channel),
+//   ||M_b||_inf <= g c_{b-1},   g = ||rho G||_inf,   c_j = ||(rho C)^j||_inf
 //
-// m_0 = c_0 = 1, and bounce b adds at most m_b times the brightest direct
-// radiance to any vertex. M_b = M_{B+1} (rho C)^(b-B-1) and norms are
-// submultiplicative, which bounds the bounces never simulated.
+// (per channel, c_0 = 1): bounce b adds at most g c_{b-1} times the
+// brightest direct radiance to any vertex. The bound costs one product with
+// G and a few with C, and is exact where every row of G and C sums alike
+// (a closed room of one albedo).
 struct BounceBounds {
-    std::vector<glm::dvec3> gather;  // m_0 .. m_{B+1}
+    glm::dvec3 gather{0.0};          // g
     std::vector<glm::dvec3> bounce;  // c_0 .. c_{B+1}
 
-    int bounces() const { return int(gather.size()) - 2; }  // B
-    // An upper bound on sum_{b > B} m_b (the largest channel): what the
+    int bounces() const { return int(bounce.size()) - 2; }  // B
+    // An upper bound on sum_{b > B} ||M_b|| (the largest channel): what the
     // bounces past B can add, as a fraction of the brightest direct radiance.
     // Infinite when the series may not converge.
     double tail() const;
-    // sum_{b = 0..B} m_b (largest channel): how much an error in L_direct can
-    // grow through the B bounces.
+    // An upper bound on sum_{b = 0..B} ||M_b|| (largest channel, M_0 = I):
+    // how much an error in L_direct can grow through the B bounces.
     double gain() const;
-    // The largest channel of m_b.
+    // The bound on ||M_b|| (largest channel): 1 for b = 0, g c_{b-1} after.
     double norm(int b) const;
 };
 
