@@ -9,16 +9,6 @@ namespace lightopt {
 
 namespace {
 
-// x_v = rho_v * x_v, the diagonal of albedos.
-void scaleByAlbedo(const Scene &scene, std::vector<glm::dvec3> &x) {
-    const auto &rho = scene.albedo();
-    for (size_t v = 0; v < x.size(); ++v) x[v] *= glm::dvec3(rho[v]);
-}
-
-void addTo(std::vector<glm::dvec3> &sum, const std::vector<glm::dvec3> &x) {
-    for (size_t v = 0; v < x.size(); ++v) sum[v] += x[v];
-}
-
 double largestChannel(const glm::dvec3 &x) { return std::max({x.x, x.y, x.z}); }
 
 glm::dvec3 largestEntry(const std::vector<glm::dvec3> &x) {
@@ -30,15 +20,9 @@ glm::dvec3 largestEntry(const std::vector<glm::dvec3> &x) {
 // out = rho M x for one estimate M of the transport operator.
 void reflect(const Scene &scene, const TransportMatrix &m, const std::vector<glm::dvec3> &x,
              std::vector<glm::dvec3> &out) {
-    m.apply(x, out);
-    scaleByAlbedo(scene, out);
-}
-
-// out = M^T rho y.
-void reflectTransposed(const Scene &scene, const TransportMatrix &m, std::vector<glm::dvec3> y,
-                       std::vector<glm::dvec3> &out) {
-    scaleByAlbedo(scene, y);
-    m.applyTransposed(y, out);
+    const auto &rho = scene.albedo();
+    out.resize(x.size());
+    m.applyEach(x, [&](size_t v, const glm::dvec3 &gathered) { out[v] = glm::dvec3(rho[v]) * gathered; });
 }
 
 // sum_{b > B} g c_{b-1} for one channel, from c_0 .. c_{B+1}: c_{B+i} <=
@@ -61,30 +45,39 @@ IndirectLighting::IndirectLighting(const Scene &scene, std::shared_ptr<const Tra
                                    int bounces)
     : scene_(scene), transport_(std::move(transport)), bounces_(bounces) {}
 
-// L = L_d + rho G w with w = sum_{b < B} (rho C)^b L_d.
+// L = L_d + rho G w with w = sum_{b < B} (rho C)^b L_d; each product
+// reflects and adds up its rows in the same pass.
 void IndirectLighting::addBounces(std::vector<glm::dvec3> &radiance) const {
     if (bounces_ == 0) return;
-    std::vector<glm::dvec3> sum = radiance, bounce = radiance, next;
+    const auto &rho = scene_.albedo();
+    std::vector<glm::dvec3> sum = radiance, bounce = radiance, next(radiance.size());
     for (int b = 1; b < bounces_; ++b) {
-        reflect(scene_, transport_->bounce(), bounce, next);
+        transport_->bounce().applyEach(bounce, [&](size_t v, const glm::dvec3 &gathered) {
+            next[v] = glm::dvec3(rho[v]) * gathered;
+            sum[v] += next[v];
+        });
         bounce.swap(next);
-        addTo(sum, bounce);
     }
-    reflect(scene_, transport_->gather(), sum, next);
-    addTo(radiance, next);
+    transport_->gather().applyEach(
+        sum, [&](size_t v, const glm::dvec3 &gathered) { radiance[v] += glm::dvec3(rho[v]) * gathered; });
 }
 
-// The transpose of addBounces, in reverse: dphi/dw = G^T rho dphi/dL, then
-// dphi/dL_d = dphi/dL + sum_{b < B} (C^T rho)^b dphi/dw.
+// The transpose of addBounces, in reverse: a_0 = G^T rho dphi/dL and
+// a_b = C^T rho a_{b-1}, then dphi/dL_d = dphi/dL + sum_{b < B} a_b. Each
+// product adds its rows up and scales them for the next in the same pass.
 void IndirectLighting::pullBack(std::vector<glm::dvec3> &dphi) const {
     if (bounces_ == 0) return;
-    std::vector<glm::dvec3> adjoint, next;
-    reflectTransposed(scene_, transport_->gather(), dphi, adjoint);
-    addTo(dphi, adjoint);
+    const auto &rho = scene_.albedo();
+    std::vector<glm::dvec3> scaled(dphi.size()), next(dphi.size());  // rho a_{b-1}, rho a_b
+    for (size_t v = 0; v < dphi.size(); ++v) scaled[v] = glm::dvec3(rho[v]) * dphi[v];
+    auto addAndScale = [&](size_t v, const glm::dvec3 &gathered) {
+        dphi[v] += gathered;
+        next[v] = glm::dvec3(rho[v]) * gathered;
+    };
+    transport_->gather().applyTransposedEach(scaled, addAndScale);
     for (int b = 1; b < bounces_; ++b) {
-        reflectTransposed(scene_, transport_->bounce(), adjoint, next);
-        adjoint.swap(next);
-        addTo(dphi, adjoint);
+        scaled.swap(next);
+        transport_->bounce().applyTransposedEach(scaled, addAndScale);
     }
 }
 

@@ -6,9 +6,6 @@
 
 #include <glm/geometric.hpp>
 #include <glm/vec2.hpp>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
 #include "error.h"
 
 namespace lightopt {
@@ -16,9 +13,6 @@ namespace lightopt {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-// Rows per TBB task, for the build and for every product: a fixed split, so
-// results do not depend on the thread count (rows are independent anyway).
-constexpr size_t kGrainRows = 256;
 // The directions' sequence is part of the model: a fixed seed, not a setting.
 constexpr uint64_t kSequenceSeed = 0x6c696768746f7074ull;  // "lightopt"
 
@@ -135,19 +129,6 @@ private:
     int samples_;
 };
 
-template <typename Matrix>
-void gatherRows(const Matrix &m, const std::vector<glm::dvec3> &x, std::vector<glm::dvec3> &out) {
-    out.resize(size_t(m.rows()));
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, out.size(), kGrainRows), [&](const auto &range) {
-        for (size_t row = range.begin(); row != range.end(); ++row) {
-            glm::dvec3 sum(0.0);
-            for (typename Matrix::InnerIterator it(m, Eigen::Index(row)); it; ++it)
-                sum += double(it.value()) * x[size_t(it.index())];
-            out[row] = sum;
-        }
-    });
-}
-
 }  // namespace
 
 TransportMatrix::TransportMatrix(const Scene &scene, int samples) : samples_(samples) {
@@ -207,11 +188,13 @@ size_t TransportMatrix::memoryBytes() const {
 }
 
 void TransportMatrix::apply(const std::vector<glm::dvec3> &x, std::vector<glm::dvec3> &out) const {
-    gatherRows(forward_, x, out);
+    out.resize(size_t(forward_.rows()));
+    applyEach(x, [&](size_t v, const glm::dvec3 &gathered) { out[v] = gathered; });
 }
 
 void TransportMatrix::applyTransposed(const std::vector<glm::dvec3> &y, std::vector<glm::dvec3> &out) const {
-    gatherRows(transposed_, y, out);
+    out.resize(size_t(transposed_.rows()));
+    applyTransposedEach(y, [&](size_t v, const glm::dvec3 &gathered) { out[v] = gathered; });
 }
 
 Transport::Transport(const Scene &scene, int gather_samples, int bounce_samples)

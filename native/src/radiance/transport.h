@@ -49,6 +49,8 @@
 
 #include <Eigen/SparseCore>
 #include <glm/vec3.hpp>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include "scene.h"
 
@@ -67,9 +69,34 @@ public:
     // out = T x and out = T^T y (one RGB triple per vertex).
     void apply(const std::vector<glm::dvec3> &x, std::vector<glm::dvec3> &out) const;
     void applyTransposed(const std::vector<glm::dvec3> &y, std::vector<glm::dvec3> &out) const;
+    // finish(v, (T x)_v) or finish(v, (T^T y)_v) for every row v, once each,
+    // rows in parallel: what a bounce does with its row (reflect it, add it
+    // up) happens in the same pass.
+    template <typename Finish>
+    void applyEach(const std::vector<glm::dvec3> &x, const Finish &finish) const {
+        gatherEach(forward_, x, finish);
+    }
+    template <typename Finish>
+    void applyTransposedEach(const std::vector<glm::dvec3> &y, const Finish &finish) const {
+        gatherEach(transposed_, y, finish);
+    }
 
 private:
     using Matrix = Eigen::SparseMatrix<float, Eigen::RowMajor, int32_t>;
+    // Rows per TBB task: a fixed split (rows are independent anyway).
+    static constexpr size_t kGrainRows = 256;
+
+    template <typename Finish>
+    static void gatherEach(const Matrix &m, const std::vector<glm::dvec3> &x, const Finish &finish) {
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, size_t(m.rows()), kGrainRows), [&](const auto &range) {
+            for (size_t row = range.begin(); row != range.end(); ++row) {
+                glm::dvec3 sum(0.0);
+                for (Matrix::InnerIterator it(m, Eigen::Index(row)); it; ++it)
+                    sum += double(it.value()) * x[size_t(it.index())];
+                finish(row, sum);
+            }
+        });
+    }
 
     int samples_;
     uint64_t rays_traced_ = 0;
