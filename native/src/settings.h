@@ -17,18 +17,23 @@ enum class Axis { X = 0, Y = 1, Z = 2 };
 // An effect the solver may simulate: decided by the effects plan (Auto) or
 // forced by the user.
 enum class Toggle { Auto, On, Off };
+// The type of the gradient's sums over vertices (radiance/direct.h): float
+// trades accuracy for speed.
+enum class Precision { Double, Float };
 
 struct Settings {
     Method method = Method::Dynamic;
     uint64_t seed = 1;
     Axis up = Axis::Y;  // glTF's convention; the add-on passes z
 
-    // ADAM (thesis 2.2.2; beta and epsilon as in Kingma and Ba)
+    // ADAM (thesis 2.2.2; beta as in Kingma and Ba)
     double adam_step = 0.15;
     int adam_iterations = 80;  // phase 2 of each effective iteration
     double adam_beta1 = 0.9;
     double adam_beta2 = 0.999;
-    double adam_epsilon = 1e-8;
+    // On the gradient times adam_step, so that it is scale-free: Kingma and
+    // Ba's 1e-8 on the gradient at the default step of 0.15.
+    double adam_epsilon = 1.5e-9;
     bool adam_keep_moments = false;  // the "warm restart" of thesis 4.2.2
     // Constant, as in the thesis, or annealed along half a cosine to
     // adam_final_step * adam_step over each ADAM phase (Loshchilov and Hutter's
@@ -74,6 +79,9 @@ struct Settings {
     int indirect_samples = 128;        // directions per vertex of the last gather
     int indirect_bounce_samples = 16;  // of the bounces before it (radiance/indirect.h)
     double effects_tolerance = 1e-2;
+
+    // Accuracy against speed
+    Precision accumulate = Precision::Double;
 
     // Clean-up (thesis 3.4)
     bool merge = true;

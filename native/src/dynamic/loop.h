@@ -48,7 +48,10 @@ public:
     // Runs to the end; call once. progress may be empty.
     RunResult run(ProgressFunction progress);
     void cancel() { cancel_.store(true); }
+    // See EvaluationFilter (run_context.h); set before run().
+    void setEvaluationFilter(EvaluationFilter filter) { context_.setEvaluationFilter(std::move(filter)); }
     LightSet currentLights() const { return context_.currentLights(); }
+    lo_progress latestProgress() const { return context_.latestProgress(); }
     const std::vector<LogRow> &log() const { return context_.log(); }
     const Settings &settings() const { return settings_; }
 

@@ -42,15 +42,17 @@ inline glm::dvec3 kernelGradient(const Pair &pair, const glm::vec3 &n) {
     return glm::dvec3(n) * inv_s32 - pair.d * (3.0 * pair.cosine_term * inv_s32 * pair.inv_s);
 }
 
+template <typename Real>
 struct LightSums {
-    glm::dvec3 channel{0.0};   // sum_v K h_v, h_v = dphi/dL_v * rho_v / (4 pi^2)
-    glm::dvec3 position{0.0};  // sum_v (h_v . c) dK/dp
+    glm::vec<3, Real> channel{0};   // sum_v K h_v, h_v = dphi/dL_v * rho_v / (4 pi^2)
+    glm::vec<3, Real> position{0};  // sum_v (h_v . c) dK/dp
 };
 
 }  // namespace
 
-DirectLighting::DirectLighting(const Scene &scene)
+DirectLighting::DirectLighting(const Scene &scene, Precision accumulate)
     : scene_(scene),
+      accumulate_(accumulate),
       epsilon2_(std::pow(1e-5 * scene.lengthScale(), 2)),
       words_((scene.vertexCount() + kWord - 1) / kWord) {}
 
@@ -59,8 +61,8 @@ DirectLighting::DirectLighting(const Scene &scene)
 // geometric kernel of each such pair in kernel[bit]. Pairs that cannot be
 // shadowed, or whose unshadowed radiance stays below negligible in every
 // channel, count as visible without a ray.
-uint64_t DirectLighting::traceWord(size_t word, const Light &light, bool weighted_only,
-                                   bool can_be_shadowed, double negligible, double kernel[kWord]) const {
+uint64_t DirectLighting::traceWord(size_t word, const Light &light, const Pass &pass,
+                                   double kernel[kWord]) const {
     const auto &x = scene_.positions();
     const auto &n = scene_.normals();
     const auto &w = scene_.weight();
@@ -68,6 +70,11 @@ uint64_t DirectLighting::traceWord(size_t word, const Light &light, bool weighte
     const glm::dvec3 emitted = light.color * (light.power * kDirectFactor);
     const size_t count = scene_.vertexCount();
     const double offset = scene_.rayOffset();
+    // Only an optimiser's trial point (a line search's long step) can be this
+    // far away; what such a light would add is far below anything a target
+    // resolves, so it lights nothing rather than handing Embree invalid rays.
+    for (int k = 0; k < 3; ++k)
+        if (std::abs(light.position[k]) > kMaxTraceableCoordinate) return 0;
     uint64_t bits = 0;
     uint64_t traced = 0;
     for (size_t packet = 0; packet < kWord / kPacket; ++packet) {
@@ -78,20 +85,18 @@ uint64_t DirectLighting::traceWord(size_t word, const Light &light, bool weighte
         for (size_t lane = 0; lane < kPacket; ++lane) {
             valid[lane] = 0;
             const size_t v = first + lane;
-            if (v >= count || (weighted_only && w[v] == 0.0f)) continue;
+            if (v >= count || (pass.weighted_only && w[v] == 0.0f)) continue;
             const size_t bit = packet * kPacket + lane;
             kernel[bit] = makePair(x[v], n[v], light.position, epsilon2_).kernel;
             if (kernel[bit] == 0.0) continue;  // facing away
             const glm::dvec3 origin = glm::dvec3(x[v]) + offset * glm::dvec3(n[v]);
             const glm::dvec3 to_light = light.position - origin;
             const double length = glm::length(to_light);
-            // Touching (nothing fits in between) or in the clear: no ray.
-            if (length <= 2.0 * offset || !can_be_shadowed) {
-                bits |= uint64_t(1) << bit;
-                continue;
-            }
+            // Touching (nothing fits in between), in the clear, or too faint
+            // for its shadow to matter: no ray.
             const glm::dvec3 unshadowed = glm::dvec3(rho[v]) * emitted * kernel[bit];
-            if (std::max({unshadowed.x, unshadowed.y, unshadowed.z}) < negligible) {
+            if (length <= 2.0 * offset || !pass.can_be_shadowed ||
+                std::max({unshadowed.x, unshadowed.y, unshadowed.z}) < pass.negligible) {
                 bits |= uint64_t(1) << bit;
                 continue;
             }
@@ -134,12 +139,12 @@ void DirectLighting::radiance(const LightSet &lights, bool weighted_only,
     for (size_t l = 0; l < lights.size(); ++l) {
         const Light &light = lights[l];
         const glm::dvec3 emitted = light.color * (light.power * kDirectFactor);
-        const bool can_be_shadowed =
-            shadow_rays_.trace && !(shadow_rays_.clear && shadow_rays_.clear->holds(light.position));
+        const bool in_the_clear = shadow_rays_.clear && shadow_rays_.clear->holds(light.position);
+        const Pass pass{weighted_only, shadow_rays_.trace && !in_the_clear, negligible};
         tbb::parallel_for(tbb::blocked_range<size_t>(0, words_, kGrainWords), [&](const auto &range) {
             double kernel[kWord];
             for (size_t word = range.begin(); word != range.end(); ++word) {
-                uint64_t bits = traceWord(word, light, weighted_only, can_be_shadowed, negligible, kernel);
+                uint64_t bits = traceWord(word, light, pass, kernel);
                 visible_[l * words_ + word] = bits;
                 while (bits) {
                     const size_t bit = size_t(__builtin_ctzll(bits));
@@ -154,6 +159,15 @@ void DirectLighting::radiance(const LightSet &lights, bool weighted_only,
 
 void DirectLighting::gradient(const LightSet &lights, const std::vector<glm::dvec3> &dphi_dL,
                               std::vector<LightGradient> &out) const {
+    if (accumulate_ == Precision::Float) accumulateGradient<float>(lights, dphi_dL, out);
+    else accumulateGradient<double>(lights, dphi_dL, out);
+}
+
+template <typename Real>
+void DirectLighting::accumulateGradient(const LightSet &lights, const std::vector<glm::dvec3> &dphi_dL,
+                                        std::vector<LightGradient> &out) const {
+    using Vec = glm::vec<3, Real>;
+    using Sums = LightSums<Real>;
     const auto &x = scene_.positions();
     const auto &n = scene_.normals();
     const auto &rho = scene_.albedo();
@@ -162,9 +176,9 @@ void DirectLighting::gradient(const LightSet &lights, const std::vector<glm::dve
         const Light &light = lights[l];
         // A deterministic reduction: the same split and join order for any
         // number of threads, so the same inputs give the same bits.
-        const LightSums sums = tbb::parallel_deterministic_reduce(
-            tbb::blocked_range<size_t>(0, words_, kGrainWords), LightSums{},
-            [&](const tbb::blocked_range<size_t> &range, LightSums partial) {
+        const Sums sums = tbb::parallel_deterministic_reduce(
+            tbb::blocked_range<size_t>(0, words_, kGrainWords), Sums{},
+            [&](const tbb::blocked_range<size_t> &range, Sums partial) {
                 for (size_t word = range.begin(); word != range.end(); ++word) {
                     uint64_t bits = visible_[l * words_ + word];
                     while (bits) {
@@ -173,20 +187,21 @@ void DirectLighting::gradient(const LightSet &lights, const std::vector<glm::dve
                         const glm::dvec3 h = dphi_dL[v] * glm::dvec3(rho[v]) * kDirectFactor;
                         if (h == glm::dvec3(0.0)) continue;
                         const Pair pair = makePair(x[v], n[v], light.position, epsilon2_);
-                        partial.channel += h * pair.kernel;
-                        partial.position += glm::dot(h, light.color) * kernelGradient(pair, n[v]);
+                        partial.channel += Vec(h * pair.kernel);
+                        partial.position += Vec(glm::dot(h, light.color) * kernelGradient(pair, n[v]));
                     }
                 }
                 return partial;
             },
-            [](LightSums a, const LightSums &b) {
+            [](Sums a, const Sums &b) {
                 a.channel += b.channel;
                 a.position += b.position;
                 return a;
             });
-        out[l].power = glm::dot(light.color, sums.channel);
-        out[l].color = light.power * sums.channel;
-        out[l].position = light.power * sums.position;
+        const glm::dvec3 channel(sums.channel), position(sums.position);
+        out[l].power = glm::dot(light.color, channel);
+        out[l].color = light.power * channel;
+        out[l].position = light.power * position;
     }
 }
 

@@ -24,6 +24,7 @@
 #include "light.h"
 #include "radiance/convex_interior.h"
 #include "scene.h"
+#include "settings.h"
 
 namespace lightopt {
 
@@ -34,7 +35,7 @@ inline constexpr double kDirectFactor = 1.0 / (4.0 * 3.14159265358979323846 * 3.
 // Which shadow rays may stay untraced (the effects plan decides, effects.h).
 // An untraced pair counts as visible.
 struct ShadowRays {
-    bool trace = true;                            // false: nothing casts a shadow
+    bool trace = true;                         // false: nothing casts a shadow
     std::shared_ptr<const ConvexInterior> clear;  // lights inside it cast no shadow
     // A vertex's radiance may be off by at most this in each channel: a pair
     // whose unshadowed radiance is below it divided by the number of lights
@@ -45,7 +46,11 @@ struct ShadowRays {
 
 class DirectLighting {
 public:
-    explicit DirectLighting(const Scene &scene);
+    // accumulate: the type of the gradient's sums over all vertices (the
+    // long sums, where float loses digits). The kernel is always evaluated in
+    // double, and a vertex's radiance, a sum over a few lights, always
+    // summed in double.
+    explicit DirectLighting(const Scene &scene, Precision accumulate = Precision::Double);
 
     void setShadowRays(const ShadowRays &rays) { shadow_rays_ = rays; }
 
@@ -64,10 +69,19 @@ public:
 
 private:
     static constexpr size_t kWord = 64;  // vertices per visibility word
-    uint64_t traceWord(size_t word, const Light &light, bool weighted_only, bool can_be_shadowed,
-                       double negligible, double kernel[kWord]) const;
+    // What one light's pass needs to know besides the light.
+    struct Pass {
+        bool weighted_only;
+        bool can_be_shadowed;
+        double negligible;
+    };
+    uint64_t traceWord(size_t word, const Light &light, const Pass &pass, double kernel[kWord]) const;
+    template <typename Real>
+    void accumulateGradient(const LightSet &lights, const std::vector<glm::dvec3> &dphi_dL,
+                            std::vector<LightGradient> &out) const;
 
     const Scene &scene_;
+    Precision accumulate_;
     ShadowRays shadow_rays_;
     double epsilon2_;  // regularises 1/r^2 for a light touching a surface
     size_t words_;
