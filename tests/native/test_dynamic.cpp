@@ -39,7 +39,13 @@ TEST(AdamDynamic, DarkRoomWithOneTableGetsLitFromNoLight) {
 
 TEST(AdamDynamic, TwoRoomsJoinedByADoorGetALightOverEachTable) {
     const Scene scene = test::twoRoomsWithADoor().scene();
-    const RunResult result = optimize(scene, roomSettings());
+    // Direct light only: "a light over each table" is what direct light asks
+    // for; with the walls' bounce two lights flanking a table, 1.4 m off,
+    // light it as well (0.10% against 0.17%), depending on the transport's
+    // sample directions.
+    Settings settings = roomSettings();
+    settings.indirect = Toggle::Off;
+    const RunResult result = optimize(scene, settings);
     ASSERT_GE(result.best.lights.size(), 2u);
     for (const glm::dvec2 table : {glm::dvec2(2.0, 2.0), glm::dvec2(6.0, 2.0)}) {
         int over = 0;

@@ -318,16 +318,16 @@ TEST(HardCases, ScaledRoomsGiveTheSameNormalisedResult) {
         mesh.scale(float(s));
         const Scene scene = mesh.scene();
         Settings settings = quickSettings();
-        // Known open bug: with indirect light the millimetre room does not
-        // yet give the kilometre room's result (0.158% against 0.140%); until
-        // it is found this test holds direct light only to similarity.
-        settings.indirect = Toggle::Off;
         settings.adam_step *= s;
         settings.lbfgs_step *= s;
         settings.merge_range *= s;
         settings.insert_power *= s * s;
         settings.merge_threshold *= s * s;
-        const LightSet start = {whiteLight(glm::dvec3(1.0, 1.0, 2.0) * s, 20.0 * s * s)};
+        // Not at y = 1: with the floor vertices there, its shadow rays would
+        // run inside the plane of the table's side, where a ray tracer's
+        // answer is rounding and changes with the scale (indirect light
+        // makes those unweighted vertices count).
+        const LightSet start = {whiteLight(glm::dvec3(1.013, 1.027, 2.0) * s, 20.0 * s * s)};
         SCOPED_TRACE(s);
         runs.push_back({s, expectHealthyRun(scene, settings, start)});
     }

@@ -211,6 +211,29 @@ TEST(Indirect, TheSameSceneGivesTheSameBitsTwiceAndForAnyThreadCount) {
     }
 }
 
+// A z-up model and its y-up glTF: the same floats, turned by a quarter about
+// x. The transport's directions turn with the mesh, so only the order of
+// some double sums differs between the two.
+TEST(Indirect, TheSampleDirectionsTurnWithTheScene) {
+    const test::Mesh z_up = roomWithABlock();
+    test::Mesh y_up = z_up;
+    for (std::vector<float> *xyz : {&y_up.positions, &y_up.normals})
+        for (size_t i = 0; i < y_up.vertexCount(); ++i) {
+            const float y = (*xyz)[3 * i + 1], z = (*xyz)[3 * i + 2];
+            (*xyz)[3 * i + 1] = z;
+            (*xyz)[3 * i + 2] = -y;
+        }
+    const Scene a = z_up.scene(), b = y_up.scene();
+    LightSet lights_a = {Light{{0.93, 0.71, 2.13}, 20.0, {1.0, 0.7, 0.4}}};
+    LightSet lights_b = lights_a;
+    for (Light &light : lights_b) light.position = {light.position.x, light.position.z, -light.position.y};
+    const Evaluation ea = Objective(a, bounces(4)).evaluate(lights_a, false, true);
+    const Evaluation eb = Objective(b, bounces(4)).evaluate(lights_b, false, true);
+    EXPECT_NEAR(eb.phi, ea.phi, 1e-12 * ea.phi);
+    for (size_t v = 0; v < ea.radiance.size(); ++v)
+        for (int k = 0; k < 3; ++k) ASSERT_NEAR(eb.radiance[v][k], ea.radiance[v][k], 1e-12 * ea.radiance[v][k]);
+}
+
 TEST(Indirect, BlackVerticesGatherNothing) {
     test::Mesh mesh;
     mesh.addBox({0, 0, 0}, {3, 2, 2.5f}, 4, true, glm::vec3(0.5f));

@@ -41,12 +41,27 @@ glm::dvec2 concentricDisk(double a, double b) {
 }
 
 // Duff et al.'s branchless orthonormal basis around a unit vector.
-void tangentFrame(const glm::dvec3 &n, glm::dvec3 &s, glm::dvec3 &t) {
+void duffFrame(const glm::dvec3 &n, glm::dvec3 &s, glm::dvec3 &t) {
     const double sign = std::copysign(1.0, n.z);
     const double a = -1.0 / (sign + n.z);
     const double b = n.x * n.y * a;
     s = {1.0 + sign * n.x * n.x * a, sign * b, -sign * n.x};
     t = {b, sign + n.y * n.y * a, -n.y};
+}
+
+// For every vertex, the vertex after it in the first triangle that holds it
+// (or itself when none does): the mesh's own direction at the vertex.
+std::vector<uint32_t> firstEdges(const Scene &scene) {
+    std::vector<uint32_t> next(scene.vertexCount());
+    std::vector<bool> seen(scene.vertexCount(), false);
+    for (uint32_t v = 0; v < next.size(); ++v) next[v] = v;
+    for (const glm::uvec3 &tri : scene.triangles())
+        for (int k = 0; k < 3; ++k)
+            if (!seen[tri[k]]) {
+                seen[tri[k]] = true;
+                next[tri[k]] = tri[(k + 1) % 3];
+            }
+    return next;
 }
 
 // Sample i of N over the cosine-weighted hemisphere around n: a Fibonacci
@@ -75,14 +90,15 @@ struct RowBlock {
 
 class RowTracer {
 public:
-    RowTracer(const Scene &scene, int samples) : scene_(scene), samples_(samples) {}
+    RowTracer(const Scene &scene, int samples)
+        : scene_(scene), samples_(samples), first_edges_(firstEdges(scene)) {}
 
     // Appends row v's entries to block.entries and returns how many.
     int32_t traceRow(size_t v, RowBlock &block) const {
         const glm::dvec3 n = scene_.normals()[v];
         if (n == glm::dvec3(0.0) || scene_.albedo()[v] == glm::vec3(0.0f)) return 0;
         glm::dvec3 s, t;
-        tangentFrame(n, s, t);
+        tangentFrame(v, n, s, t);
         // The vertex and the sample count pick the shift: the two estimates
         // of a scene see different directions.
         const uint64_t hash = splitmix64(kSequenceSeed ^ splitmix64(v) ^ uint64_t(samples_));
@@ -109,6 +125,20 @@ public:
     }
 
 private:
+    // The frame of v's directions: its first edge, projected onto the
+    // tangent plane, so that the directions turn with the scene (a z-up
+    // model and its y-up glTF see the same rays); Duff's frame where that
+    // edge is missing or along the normal.
+    void tangentFrame(size_t v, const glm::dvec3 &n, glm::dvec3 &s, glm::dvec3 &t) const {
+        const glm::dvec3 edge =
+            glm::dvec3(scene_.positions()[first_edges_[v]]) - glm::dvec3(scene_.positions()[v]);
+        const glm::dvec3 along = edge - glm::dot(edge, n) * n;
+        const double length = glm::length(along);
+        if (!(length > 1e-6 * glm::length(edge))) return duffFrame(n, s, t);
+        s = along / length;
+        t = glm::cross(n, s);
+    }
+
     // Sorts the entries from first on by column, sums duplicates and drops
     // zeros; returns how many remain.
     static int32_t mergeColumns(std::vector<Entry> &entries, size_t first) {
@@ -127,6 +157,7 @@ private:
 
     const Scene &scene_;
     int samples_;
+    std::vector<uint32_t> first_edges_;
 };
 
 }  // namespace

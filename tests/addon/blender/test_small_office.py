@@ -54,9 +54,11 @@ def test_the_committed_glb_is_what_the_script_writes(repo, tmp_path):
 def test_the_cli_on_the_glb_finds_the_lights_the_add_on_finds(repo, tmp_path):
     cli = os.environ.get("LIGHTOPT_CLI", str(repo / "build" / "native" / "lightopt"))
     scene = build()
-    # Direct light only: the indirect transport's sample directions are not
-    # yet invariant under the glTF's turn from z-up to y-up (a known open
-    # point), so with bounces the two runs differ in the third digit.
+    # Direct light only: the transport's directions turn with the scene, but a
+    # few rays meet a mesh edge exactly (at the room's corners, a table's
+    # edge), and Embree breaks such ties differently once the glTF's y-up
+    # coordinates are permuted; with bounces those rays reach the table tops
+    # and move the lights in the fourth decimal.
     scene.lightopt_solver.indirect = "off"
     bpy.ops.lightopt.optimize()
     ours = sorted(tuple(round(c, 4) for c in o.matrix_world.translation) + (round(o.data.energy, 3),)
