@@ -9,16 +9,6 @@ namespace lightopt {
 
 namespace {
 
-// x_v = rho_v * x_v, the diagonal of albedos.
-void scaleByAlbedo(const Scene &scene, std::vector<glm::dvec3> &x) {
-    const auto &rho = scene.albedo();
-    for (size_t v = 0; v < x.size(); ++v) x[v] *= glm::dvec3(rho[v]);
-}
-
-void addTo(std::vector<glm::dvec3> &sum, const std::vector<glm::dvec3> &x) {
-    for (size_t v = 0; v < x.size(); ++v) sum[v] += x[v];
-}
-
 double largestChannel(const glm::dvec3 &x) { return std::max({x.x, x.y, x.z}); }
 
 glm::dvec3 largestEntry(const std::vector<glm::dvec3> &x) {
@@ -30,29 +20,23 @@ glm::dvec3 largestEntry(const std::vector<glm::dvec3> &x) {
 // out = rho M x for one estimate M of the transport operator.
 void reflect(const Scene &scene, const TransportMatrix &m, const std::vector<glm::dvec3> &x,
              std::vector<glm::dvec3> &out) {
-    m.apply(x, out);
-    scaleByAlbedo(scene, out);
+    const auto &rho = scene.albedo();
+    out.resize(x.size());
+    m.applyEach(x, [&](size_t v, const glm::dvec3 &gathered) { out[v] = glm::dvec3(rho[v]) * gathered; });
 }
 
-// out = M^T rho y.
-void reflectTransposed(const Scene &scene, const TransportMatrix &m, std::vector<glm::dvec3> y,
-                       std::vector<glm::dvec3> &out) {
-    scaleByAlbedo(scene, y);
-    m.applyTransposed(y, out);
-}
-
-// sum_{b > B} m_b for one channel (see indirect.h): at most m_{B+1} sum_j c_j,
-// and grouping j = i K + r gives sum_j c_j <= (sum_{r < K} c_r) / (1 - c_K)
-// for every K with c_K < 1; the best K is taken.
-double channelTail(const std::vector<double> &m, const std::vector<double> &c) {
-    const double last = m.back();
-    if (last == 0.0) return 0.0;
+// sum_{b > B} g c_{b-1} for one channel, from c_0 .. c_{B+1}: c_{B+i} <=
+// c_B c_i, and grouping i = k K + r gives sum_i c_i <= (sum_{r < K} c_r) /
+// (1 - c_K) for every K with c_K < 1; the best K is taken.
+double channelTail(double g, const std::vector<double> &c) {
+    const double last = c[c.size() - 2];  // c_B
+    if (g == 0.0 || last == 0.0) return 0.0;
     double series = std::numeric_limits<double>::infinity(), head = 0.0;
     for (size_t k = 1; k < c.size(); ++k) {
         head += c[k - 1];
         if (c[k] < 1.0) series = std::min(series, head / (1.0 - c[k]));
     }
-    return last * series;
+    return g * last * series;
 }
 
 }  // namespace
@@ -61,66 +45,75 @@ IndirectLighting::IndirectLighting(const Scene &scene, std::shared_ptr<const Tra
                                    int bounces)
     : scene_(scene), transport_(std::move(transport)), bounces_(bounces) {}
 
-// L = L_d + rho G w with w = sum_{b < B} (rho C)^b L_d.
+// L = L_d + rho G w with w = sum_{b < B} (rho C)^b L_d; each product
+// reflects and adds up its rows in the same pass.
 void IndirectLighting::addBounces(std::vector<glm::dvec3> &radiance) const {
     if (bounces_ == 0) return;
-    std::vector<glm::dvec3> sum = radiance, bounce = radiance, next;
+    const auto &rho = scene_.albedo();
+    std::vector<glm::dvec3> sum = radiance, bounce = radiance, next(radiance.size());
     for (int b = 1; b < bounces_; ++b) {
-        reflect(scene_, transport_->bounce(), bounce, next);
+        transport_->bounce().applyEach(bounce, [&](size_t v, const glm::dvec3 &gathered) {
+            next[v] = glm::dvec3(rho[v]) * gathered;
+            sum[v] += next[v];
+        });
         bounce.swap(next);
-        addTo(sum, bounce);
     }
-    reflect(scene_, transport_->gather(), sum, next);
-    addTo(radiance, next);
+    transport_->gather().applyEach(
+        sum, [&](size_t v, const glm::dvec3 &gathered) { radiance[v] += glm::dvec3(rho[v]) * gathered; });
 }
 
-// The transpose of addBounces, in reverse: dphi/dw = G^T rho dphi/dL, then
-// dphi/dL_d = dphi/dL + sum_{b < B} (C^T rho)^b dphi/dw.
+// The transpose of addBounces, in reverse: a_0 = G^T rho dphi/dL and
+// a_b = C^T rho a_{b-1}, then dphi/dL_d = dphi/dL + sum_{b < B} a_b. Each
+// product adds its rows up and scales them for the next in the same pass.
 void IndirectLighting::pullBack(std::vector<glm::dvec3> &dphi) const {
     if (bounces_ == 0) return;
-    std::vector<glm::dvec3> adjoint, next;
-    reflectTransposed(scene_, transport_->gather(), dphi, adjoint);
-    addTo(dphi, adjoint);
+    const auto &rho = scene_.albedo();
+    std::vector<glm::dvec3> scaled(dphi.size()), next(dphi.size());  // rho a_{b-1}, rho a_b
+    for (size_t v = 0; v < dphi.size(); ++v) scaled[v] = glm::dvec3(rho[v]) * dphi[v];
+    auto addAndScale = [&](size_t v, const glm::dvec3 &gathered) {
+        dphi[v] += gathered;
+        next[v] = glm::dvec3(rho[v]) * gathered;
+    };
+    transport_->gather().applyTransposedEach(scaled, addAndScale);
     for (int b = 1; b < bounces_; ++b) {
-        reflectTransposed(scene_, transport_->bounce(), adjoint, next);
-        adjoint.swap(next);
-        addTo(dphi, adjoint);
+        scaled.swap(next);
+        transport_->bounce().applyTransposedEach(scaled, addAndScale);
     }
 }
 
 double BounceBounds::tail() const {
     double worst = 0.0;
     for (int k = 0; k < 3; ++k) {
-        std::vector<double> m, c;
-        for (const glm::dvec3 &x : gather) m.push_back(x[k]);
+        std::vector<double> c;
         for (const glm::dvec3 &x : bounce) c.push_back(x[k]);
-        worst = std::max(worst, channelTail(m, c));
+        worst = std::max(worst, channelTail(gather[k], c));
     }
     return worst;
 }
 
 double BounceBounds::gain() const {
     glm::dvec3 sum(0.0);
-    for (size_t b = 0; b + 1 < gather.size(); ++b) sum += gather[b];
-    return largestChannel(sum);
+    for (int j = 0; j < bounces(); ++j) sum += bounce[size_t(j)];
+    return largestChannel(glm::dvec3(1.0) + gather * sum);
 }
 
-double BounceBounds::norm(int b) const { return largestChannel(gather[size_t(b)]); }
+double BounceBounds::norm(int b) const {
+    return b == 0 ? 1.0 : largestChannel(gather * bounce[size_t(b - 1)]);
+}
 
-// Iteration b finds m_b = |rho G p| and c_b = |rho C p| for p = (rho C)^(b-1) 1,
-// which is what the tail of B = b - 1 bounces needs.
+// g first, then c_j = |(rho C)^j 1| one product at a time until the tail of
+// B = j - 1 bounces is small enough.
 BounceBounds boundBounces(const Scene &scene, const Transport &transport, int max_bounces,
                           double tolerance) {
     BounceBounds bounds;
-    bounds.gather.push_back(glm::dvec3(1.0));
+    std::vector<glm::dvec3> power(scene.vertexCount(), glm::dvec3(1.0)), next;
+    reflect(scene, transport.gather(), power, next);
+    bounds.gather = largestEntry(next);
     bounds.bounce.push_back(glm::dvec3(1.0));
-    std::vector<glm::dvec3> power(scene.vertexCount(), glm::dvec3(1.0)), gathered, bounced;
     for (;;) {
-        reflect(scene, transport.gather(), power, gathered);
-        reflect(scene, transport.bounce(), power, bounced);
-        bounds.gather.push_back(largestEntry(gathered));
-        bounds.bounce.push_back(largestEntry(bounced));
-        power.swap(bounced);
+        reflect(scene, transport.bounce(), power, next);
+        power.swap(next);
+        bounds.bounce.push_back(largestEntry(power));
         if (bounds.tail() <= tolerance || bounds.bounces() >= max_bounces) return bounds;
     }
 }

@@ -6,9 +6,6 @@
 
 #include <glm/geometric.hpp>
 #include <glm/vec2.hpp>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
 #include "error.h"
 
 namespace lightopt {
@@ -16,9 +13,6 @@ namespace lightopt {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-// Rows per TBB task, for the build and for every product: a fixed split, so
-// results do not depend on the thread count (rows are independent anyway).
-constexpr size_t kGrainRows = 256;
 // The directions' sequence is part of the model: a fixed seed, not a setting.
 constexpr uint64_t kSequenceSeed = 0x6c696768746f7074ull;  // "lightopt"
 
@@ -47,12 +41,27 @@ glm::dvec2 concentricDisk(double a, double b) {
 }
 
 // Duff et al.'s branchless orthonormal basis around a unit vector.
-void tangentFrame(const glm::dvec3 &n, glm::dvec3 &s, glm::dvec3 &t) {
+void duffFrame(const glm::dvec3 &n, glm::dvec3 &s, glm::dvec3 &t) {
     const double sign = std::copysign(1.0, n.z);
     const double a = -1.0 / (sign + n.z);
     const double b = n.x * n.y * a;
     s = {1.0 + sign * n.x * n.x * a, sign * b, -sign * n.x};
     t = {b, sign + n.y * n.y * a, -n.y};
+}
+
+// For every vertex, the vertex after it in the first triangle that holds it
+// (or itself when none does): the mesh's own direction at the vertex.
+std::vector<uint32_t> firstEdges(const Scene &scene) {
+    std::vector<uint32_t> next(scene.vertexCount());
+    std::vector<bool> seen(scene.vertexCount(), false);
+    for (uint32_t v = 0; v < next.size(); ++v) next[v] = v;
+    for (const glm::uvec3 &tri : scene.triangles())
+        for (int k = 0; k < 3; ++k)
+            if (!seen[tri[k]]) {
+                seen[tri[k]] = true;
+                next[tri[k]] = tri[(k + 1) % 3];
+            }
+    return next;
 }
 
 // Sample i of N over the cosine-weighted hemisphere around n: a Fibonacci
@@ -81,14 +90,15 @@ struct RowBlock {
 
 class RowTracer {
 public:
-    RowTracer(const Scene &scene, int samples) : scene_(scene), samples_(samples) {}
+    RowTracer(const Scene &scene, int samples)
+        : scene_(scene), samples_(samples), first_edges_(firstEdges(scene)) {}
 
     // Appends row v's entries to block.entries and returns how many.
     int32_t traceRow(size_t v, RowBlock &block) const {
         const glm::dvec3 n = scene_.normals()[v];
         if (n == glm::dvec3(0.0) || scene_.albedo()[v] == glm::vec3(0.0f)) return 0;
         glm::dvec3 s, t;
-        tangentFrame(n, s, t);
+        tangentFrame(v, n, s, t);
         // The vertex and the sample count pick the shift: the two estimates
         // of a scene see different directions.
         const uint64_t hash = splitmix64(kSequenceSeed ^ splitmix64(v) ^ uint64_t(samples_));
@@ -115,6 +125,20 @@ public:
     }
 
 private:
+    // The frame of v's directions: its first edge, projected onto the
+    // tangent plane, so that the directions turn with the scene (a z-up
+    // model and its y-up glTF see the same rays); Duff's frame where that
+    // edge is missing or along the normal.
+    void tangentFrame(size_t v, const glm::dvec3 &n, glm::dvec3 &s, glm::dvec3 &t) const {
+        const glm::dvec3 edge =
+            glm::dvec3(scene_.positions()[first_edges_[v]]) - glm::dvec3(scene_.positions()[v]);
+        const glm::dvec3 along = edge - glm::dot(edge, n) * n;
+        const double length = glm::length(along);
+        if (!(length > 1e-6 * glm::length(edge))) return duffFrame(n, s, t);
+        s = along / length;
+        t = glm::cross(n, s);
+    }
+
     // Sorts the entries from first on by column, sums duplicates and drops
     // zeros; returns how many remain.
     static int32_t mergeColumns(std::vector<Entry> &entries, size_t first) {
@@ -133,25 +157,14 @@ private:
 
     const Scene &scene_;
     int samples_;
+    std::vector<uint32_t> first_edges_;
 };
-
-template <typename Matrix>
-void gatherRows(const Matrix &m, const std::vector<glm::dvec3> &x, std::vector<glm::dvec3> &out) {
-    out.resize(size_t(m.rows()));
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, out.size(), kGrainRows), [&](const auto &range) {
-        for (size_t row = range.begin(); row != range.end(); ++row) {
-            glm::dvec3 sum(0.0);
-            for (typename Matrix::InnerIterator it(m, Eigen::Index(row)); it; ++it)
-                sum += double(it.value()) * x[size_t(it.index())];
-            out[row] = sum;
-        }
-    });
-}
 
 }  // namespace
 
 TransportMatrix::TransportMatrix(const Scene &scene, int samples) : samples_(samples) {
-    if (samples < 1) fail(LO_ERROR_INVALID_ARGUMENT, "a transport estimate needs at least 1 sample, not ", samples);
+    if (samples < 1)
+        fail(LO_ERROR_INVALID_ARGUMENT, "a transport estimate needs at least 1 sample, not ", samples);
     const size_t count = scene.vertexCount();
     const RowTracer tracer(scene, samples);
     std::vector<RowBlock> blocks((count + kGrainRows - 1) / kGrainRows);
@@ -163,8 +176,9 @@ TransportMatrix::TransportMatrix(const Scene &scene, int samples) : samples_(sam
         }
     });
 
-    // Assemble the CSR arrays of T in place: row offsets first, then every
-    // block copies its entries to its own range.
+    // Fill the Eigen matrix's compressed arrays in place, rows offsets first,
+    // then every block its own range, in parallel: setFromTriplets would sort
+    // on one thread and hold three times the entries on the way.
     std::vector<size_t> block_start(blocks.size() + 1, 0);
     for (size_t b = 0; b < blocks.size(); ++b) {
         block_start[b + 1] = block_start[b] + blocks[b].entries.size();
@@ -190,7 +204,7 @@ TransportMatrix::TransportMatrix(const Scene &scene, int samples) : samples_(sam
                 forward_.innerIndexPtr()[block_start[b] + i] = blocks[b].entries[i].column;
                 forward_.valuePtr()[block_start[b] + i] = blocks[b].entries[i].value;
             }
-            blocks[b] = RowBlock{};  // keeps the peak near one copy of T
+            blocks[b] = RowBlock{};  // freed once copied: the peak stays near two copies of T
         }
     });
     transposed_ = forward_.transpose();
@@ -205,11 +219,13 @@ size_t TransportMatrix::memoryBytes() const {
 }
 
 void TransportMatrix::apply(const std::vector<glm::dvec3> &x, std::vector<glm::dvec3> &out) const {
-    gatherRows(forward_, x, out);
+    out.resize(size_t(forward_.rows()));
+    applyEach(x, [&](size_t v, const glm::dvec3 &gathered) { out[v] = gathered; });
 }
 
 void TransportMatrix::applyTransposed(const std::vector<glm::dvec3> &y, std::vector<glm::dvec3> &out) const {
-    gatherRows(transposed_, y, out);
+    out.resize(size_t(transposed_.rows()));
+    applyTransposedEach(y, [&](size_t v, const glm::dvec3 &gathered) { out[v] = gathered; });
 }
 
 Transport::Transport(const Scene &scene, int gather_samples, int bounce_samples)
