@@ -7,6 +7,7 @@
 
 #include "finite_differences.h"
 #include "mesh_builder.h"
+#include "objective.h"
 
 namespace lightopt {
 namespace {
@@ -68,9 +69,11 @@ TEST(Gradients, FloatAccumulationStaysCloseToDouble) {
     const Scene scene = mesh.scene();
     const LightSet lights = {Light{{0.3, -0.4, 1.2}, 15.0, {1.0, 0.8, 0.6}},
                              Light{{-1.0, 1.0, 0.8}, 7.0, {0.5, 0.9, 1.0}}};
-    Settings as_float;
+    Settings as_double;
+    as_double.indirect = Toggle::Off;  // the direct light's sums alone
+    Settings as_float = as_double;
     as_float.accumulate = Precision::Float;
-    const Evaluation exact = Objective(scene, Settings{}).evaluate(lights, true);
+    const Evaluation exact = Objective(scene, as_double).evaluate(lights, true);
     const Evaluation rough = Objective(scene, as_float).evaluate(lights, true);
     EXPECT_EQ(exact.phi, rough.phi);  // phi and radiance stay in double
     bool any_bit_differs = false;
