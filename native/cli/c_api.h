@@ -49,16 +49,6 @@ inline SceneHandle loadScene(const Library &library, const std::string &path) {
     return SceneHandle(scene);
 }
 
-// The effects plan of the scene for these options, as lo_scene_plan's JSON.
-inline nlohmann::json scenePlan(const Library &library, lo_scene *scene, const lo_options *options) {
-    size_t needed = 0;
-    library.check(lo_scene_plan(scene, options, nullptr, 0, &needed));
-    std::string text(needed, '\0');
-    library.check(lo_scene_plan(scene, options, text.data(), text.size(), &needed));
-    text.resize(needed - 1);
-    return nlohmann::json::parse(text);
-}
-
 // Calls a getter of the ABI's (capacity, out, count) kind twice: once for
 // the count, once for the items. get(capacity, items, &count) -> lo_status.
 template <typename Item, typename Getter>
@@ -74,6 +64,14 @@ inline std::vector<lo_light> fileLights(const Library &library, const lo_scene *
     return fetchAll<lo_light>(library, [scene](size_t capacity, lo_light *out, size_t *count) {
         return lo_scene_file_lights(scene, capacity, out, count);
     });
+}
+
+// The effects plan of the scene for these options, as lo_scene_plan's JSON.
+inline nlohmann::json scenePlan(const Library &library, lo_scene *scene, const lo_options *options) {
+    const std::vector<char> text = fetchAll<char>(library, [&](size_t size, char *buffer, size_t *needed) {
+        return lo_scene_plan(scene, options, buffer, size, needed);
+    });
+    return nlohmann::json::parse(text.data());
 }
 
 }  // namespace lightopt::cli

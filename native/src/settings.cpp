@@ -23,11 +23,12 @@ struct Option {
     fail(LO_ERROR_INVALID_ARGUMENT, "option ", name, ": '", value, "' is not ", expected);
 }
 
+// The shortest text that reads back as the same double ("0.15", not
+// "0.14999999999999999").
 std::string formatDouble(double value) {
-    std::ostringstream text;
-    text.precision(17);
-    text << value;
-    return text.str();
+    char text[32];
+    const auto result = std::to_chars(text, text + sizeof text, value);
+    return std::string(text, result.ptr);
 }
 
 template <typename Number>
@@ -106,7 +107,8 @@ const std::vector<Option> &registry() {
         number("adam.beta1", &Settings::adam_beta1, 0.0, 0.999999, "ADAM first-moment decay"),
         number("adam.beta2", &Settings::adam_beta2, 0.0, 0.999999999,
                "ADAM second-moment decay"),
-        number("adam.epsilon", &Settings::adam_epsilon, 1e-300, 1.0, "ADAM epsilon"),
+        number("adam.epsilon", &Settings::adam_epsilon, 1e-300, 1.0,
+               "ADAM epsilon, on the gradient times adam.step (scale-free)"),
         choice("adam.schedule", &Settings::adam_schedule, {"constant", "cosine"},
                "ADAM step schedule in each phase: constant, or cosine-annealed (SGDR)"),
         number("adam.final_step", &Settings::adam_final_step, 0.0, 1.0,

@@ -1,9 +1,9 @@
 // bench_indirect: what indirect light and the effects plan cost, on synthetic
 // rooms of about 100k vertices (walls subdivided, furniture boxes inside).
 //
-//   bench_indirect [--results docs/RESULTS.md] [--quick]
+//   build/bench/bench_indirect [--results docs/RESULTS.md] [--quick]
 //
-// Prints every figure and writes them as the "Indirect light" section of the
+// Prints every figure and writes them as the bench_indirect section of the
 // results file (replacing the section of an earlier run). Figures:
 //  1. the transport operator: build time, rays per second, entries and
 //     memory per vertex; one bounce forward and adjoint; a whole evaluation;
@@ -25,9 +25,9 @@
 
 #include <tbb/info.h>
 
-#include "io/atomic_file.h"
 #include "mesh_builder.h"
 #include "objective.h"
+#include "results_file.h"
 
 namespace lightopt {
 namespace {
@@ -46,15 +46,6 @@ double medianSeconds(int runs, const std::function<void()> &work) {
     for (int i = 0; i < runs; ++i) times.push_back(secondsOf(work));
     std::sort(times.begin(), times.end());
     return times[times.size() / 2];
-}
-
-// Resident memory of this process, from /proc (kB).
-long residentKilobytes(const char *field) {
-    std::ifstream status("/proc/self/status");
-    std::string line;
-    while (std::getline(status, line))
-        if (line.rfind(field, 0) == 0) return std::stol(line.substr(std::strlen(field)));
-    return -1;
 }
 
 // The 1, 5 and 15 minute load averages, as /proc/loadavg gives them.
@@ -114,10 +105,10 @@ std::string fixed(double value, int digits) {
 
 void benchTransport(Report &report, const Scene &scene, int runs) {
     const Settings settings;
-    const long rss_before = residentKilobytes("VmRSS:");
+    const size_t peak_before = bench::peakResidentBytes();
     std::shared_ptr<const Transport> transport;
     const double build = secondsOf([&] { transport = transportFor(scene, settings); });
-    const long rss_after = residentKilobytes("VmRSS:");
+    const size_t peak_after = bench::peakResidentBytes();
     const double v = double(scene.vertexCount());
     report.line("| transport build (", settings.indirect_samples, " + ", settings.indirect_bounce_samples,
                 " rays per vertex) | ",
@@ -125,8 +116,8 @@ void benchTransport(Report &report, const Scene &scene, int runs) {
                 fixed(double(transport->raysTraced()) / build / 1e6, 2), " Mrays/s |");
     report.line("| memory of both estimates, each with its transpose | ",
                 fixed(double(transport->memoryBytes()) / 1048576.0, 1), " MiB | ",
-                fixed(double(transport->memoryBytes()) / v, 0), " bytes per vertex | RSS grew ",
-                fixed(double(rss_after - rss_before) / 1024.0, 1), " MiB |");
+                fixed(double(transport->memoryBytes()) / v, 0), " bytes per vertex | peak memory grew ",
+                fixed(double(peak_after - peak_before) / 1048576.0, 1), " MiB while building |");
     std::vector<glm::dvec3> x(scene.vertexCount(), glm::dvec3(1.0)), y;
     for (const auto &[name, m] : {std::pair{"gather G", &transport->gather()},
                                   std::pair{"bounce C", &transport->bounce()}}) {
@@ -234,19 +225,12 @@ void benchDecision(Report &report, const char *what, const Scene &scene,
                 " s | ", std::abs(on.last.phi - planned.last.phi) / on.last.phi, " |");
 }
 
-std::string replaceSection(const std::string &old_text, const std::string &section) {
-    const std::string begin = "<!-- bench_indirect: begin -->", end = "<!-- bench_indirect: end -->";
-    const std::string block = begin + "\n" + section + end + "\n";
-    const size_t a = old_text.find(begin), b = old_text.find(end);
-    if (a == std::string::npos || b == std::string::npos) return old_text + (old_text.empty() ? "" : "\n") + block;
-    return old_text.substr(0, a) + block + old_text.substr(b + end.size() + 1);
-}
-
 int run(const std::string &results, bool quick) {
     Report report;
     const int runs = quick ? 1 : 7;
     report.line("## Indirect light and the effects plan (bench_indirect)\n");
-    report.line("Machine: ", tbb::info::default_concurrency(), " threads, load average at the start ",
+    report.line("`build/bench/bench_indirect` on ", bench::machineDescription(), ", ",
+                tbb::info::default_concurrency(), " threads, load average at the start ",
                 loadAverage(), " (the machine is shared: times grow with the load). Defaults: "
                 "indirect.samples ", Settings{}.indirect_samples, ", indirect.bounce_samples ",
                 Settings{}.indirect_bounce_samples, ", indirect.bounces ", Settings{}.indirect_bounces,
@@ -315,13 +299,7 @@ int run(const std::string &results, bool quick) {
                   {{"indirect", "on"}, {"indirect.bounces", "8"}}, runs);
     report.line("\nLoad average at the end: ", loadAverage(), ".\n");
 
-    std::string old_text;
-    if (std::ifstream in{results}) {
-        std::stringstream buffer;
-        buffer << in.rdbuf();
-        old_text = buffer.str();
-    }
-    writeTextAtomically(results, replaceSection(old_text, report.markdown.str()));
+    bench::writeResultsSection(results, "bench_indirect", report.markdown.str());
     std::printf("written: %s\n", results.c_str());
     return 0;
 }
