@@ -50,6 +50,27 @@ Options SolverFlags::build(const Library &library) const {
     return options;
 }
 
+CLI::App &SceneCommand::defineSceneCommand(CLI::App &app, const std::string &name, const std::string &description,
+                                           const std::string &scene_help) {
+    subcommand = app.add_subcommand(name, description);
+    subcommand->add_option("scene", scene_path_, scene_help)->required();
+    flags_.define(*subcommand);
+    return *subcommand;
+}
+
+SceneCommand::OpenedScene SceneCommand::openScene(const Library &library) {
+    OpenedScene opened{loadScene(library, scene_path_), nullptr};
+    flags_.setSceneDefaults(scene_path_);
+    opened.options = flags_.build(library);
+    library.check(lo_scene_counts(opened.scene.get(), &opened.vertex_count, &opened.triangle_count, nullptr));
+    return opened;
+}
+
+void SceneCommand::printScene(const OpenedScene &opened) const {
+    std::printf("scene: %s (%zu vertices, %zu triangles)\n", scene_path_.c_str(), opened.vertex_count,
+                opened.triangle_count);
+}
+
 namespace {
 
 class OptionsCommand : public Command {

@@ -43,4 +43,27 @@ private:
     std::map<std::string, std::string> defaults_;
 };
 
+// A subcommand on one scene file, with every solver flag.
+class SceneCommand : public Command {
+protected:
+    // Adds the subcommand, its scene argument and the solver flags; the
+    // caller adds its own arguments to what it returns.
+    CLI::App &defineSceneCommand(CLI::App &app, const std::string &name, const std::string &description,
+                                 const std::string &scene_help);
+
+    struct OpenedScene {
+        SceneHandle scene;
+        Options options;  // the flags given, over the scene file's defaults
+        size_t vertex_count = 0, triangle_count = 0;
+    };
+    OpenedScene openScene(const Library &library);
+    // "scene: PATH (N vertices, M triangles)".
+    void printScene(const OpenedScene &opened) const;
+
+    std::string scene_path_;
+
+private:
+    SolverFlags flags_;
+};
+
 }  // namespace lightopt::cli

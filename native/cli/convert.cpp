@@ -9,36 +9,30 @@ namespace lightopt::cli {
 
 namespace {
 
-class ConvertCommand : public Command {
+class ConvertCommand : public SceneCommand {
 public:
     void define(CLI::App &app) override {
-        subcommand = app.add_subcommand("convert", "write a scene file (.gltf, .glb or .bsp) as glTF");
-        subcommand->add_option("scene", scene_path_, "scene file (.gltf, .glb or .bsp)")->required();
-        subcommand->add_option("out", out_path_, "glTF to write (.gltf or .glb)")->required();
-        flags_.define(*subcommand);
+        defineSceneCommand(app, "convert", "write a scene file (.gltf, .glb or .bsp) as glTF",
+                           "scene file (.gltf, .glb or .bsp)")
+            .add_option("out", out_path_, "glTF to write (.gltf or .glb)")
+            ->required();
     }
 
     int run(const Library &library) override {
-        const SceneHandle scene = loadScene(library, scene_path_);
-        flags_.setSceneDefaults(scene_path_);
-        const Options options = flags_.build(library);
-        const std::vector<lo_light> lights = fileLights(library, scene.get());
-        size_t vertex_count = 0, triangle_count = 0;
-        library.check(lo_scene_counts(scene.get(), &vertex_count, &triangle_count, nullptr));
-        library.check(lo_scene_write_gltf(scene.get(), options.get(), lights.size(), lights.data(),
+        const OpenedScene opened = openScene(library);
+        const std::vector<lo_light> lights = fileLights(library, opened.scene.get());
+        library.check(lo_scene_write_gltf(opened.scene.get(), opened.options.get(), lights.size(), lights.data(),
                                           out_path_.c_str()));
         char up[8] = {};
-        library.check(lo_options_get(options.get(), "up", up, sizeof up));
-        std::printf("scene: %s (%zu vertices, %zu triangles)\n", scene_path_.c_str(), vertex_count,
-                    triangle_count);
+        library.check(lo_options_get(opened.options.get(), "up", up, sizeof up));
+        printScene(opened);
         std::printf("lights: %zu\n", lights.size());
         std::printf("wrote: %s (up axis %s)\n", out_path_.c_str(), up);
         return 0;
     }
 
 private:
-    std::string scene_path_, out_path_;
-    SolverFlags flags_;
+    std::string out_path_;
 };
 
 }  // namespace

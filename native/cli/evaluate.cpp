@@ -10,30 +10,25 @@ namespace lightopt::cli {
 
 namespace {
 
-class EvaluateCommand : public Command {
+class EvaluateCommand : public SceneCommand {
 public:
     void define(CLI::App &app) override {
-        subcommand = app.add_subcommand("evaluate", "radiance and objective of a scene's own lights");
-        subcommand->add_option("scene", scene_path_, "scene file (.gltf, .glb or .bsp)")->required();
-        subcommand->add_option("--out", csv_path_, "write vertex,r,g,b radiance rows to this CSV");
-        flags_.define(*subcommand);
+        defineSceneCommand(app, "evaluate", "radiance and objective of a scene's own lights",
+                           "scene file (.gltf, .glb or .bsp)")
+            .add_option("--out", csv_path_, "write vertex,r,g,b radiance rows to this CSV");
     }
 
     int run(const Library &library) override {
-        const SceneHandle scene = loadScene(library, scene_path_);
-        flags_.setSceneDefaults(scene_path_);
-        const Options options = flags_.build(library);
-        const std::vector<lo_light> lights = fileLights(library, scene.get());
-        size_t vertex_count = 0, triangle_count = 0;
-        library.check(lo_scene_counts(scene.get(), &vertex_count, &triangle_count, nullptr));
-        std::vector<float> radiance(csv_path_.empty() ? 0 : 3 * vertex_count);
+        const OpenedScene opened = openScene(library);
+        lo_scene *scene = opened.scene.get();
+        const std::vector<lo_light> lights = fileLights(library, scene);
+        std::vector<float> radiance(csv_path_.empty() ? 0 : 3 * opened.vertex_count);
         // First: planning traces what the evaluation then reuses.
-        const nlohmann::json plan = scenePlan(library, scene.get(), options.get());
+        const nlohmann::json plan = scenePlan(library, scene, opened.options.get());
         lo_evaluation result{};
-        library.check(lo_scene_evaluate(scene.get(), options.get(), lights.size(), lights.data(),
+        library.check(lo_scene_evaluate(scene, opened.options.get(), lights.size(), lights.data(),
                                         radiance.empty() ? nullptr : radiance.data(), &result, nullptr));
-        std::printf("scene: %s (%zu vertices, %zu triangles)\n", scene_path_.c_str(), vertex_count,
-                    triangle_count);
+        printScene(opened);
         std::printf("lights: %zu\n", lights.size());
         std::printf("effects plan:\n");
         for (const auto &line : plan["lines"]) std::printf("  %s\n", line.get<std::string>().c_str());
@@ -57,8 +52,7 @@ private:
         std::printf("radiance: %s\n", csv_path_.c_str());
     }
 
-    std::string scene_path_, csv_path_;
-    SolverFlags flags_;
+    std::string csv_path_;
 };
 
 }  // namespace

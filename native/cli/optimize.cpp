@@ -35,11 +35,11 @@ int reportProgress(const lo_progress *progress, void *user_data) {
     return 0;
 }
 
-class OptimizeCommand : public Command {
+class OptimizeCommand : public SceneCommand {
 public:
     void define(CLI::App &app) override {
-        subcommand = app.add_subcommand("optimize", "optimise the lights of a scene for its target");
-        subcommand->add_option("scene", scene_path_, "scene (.gltf or .glb with a COLOR_0 target, or .bsp)")->required();
+        defineSceneCommand(app, "optimize", "optimise the lights of a scene for its target",
+                           "scene (.gltf or .glb with a COLOR_0 target, or .bsp)");
         subcommand->add_option("--out", out_path_, "the scene with the optimised lights (.gltf or .glb)")->required();
         subcommand->add_option("--report", report_path_, "the run's report as JSON");
         subcommand->add_option("--log", log_path_, "every evaluation as CSV");
@@ -47,13 +47,12 @@ public:
         subcommand->add_option("--grid-power", grid_power_, "power of each grid light, W")->default_val(0.5);
         subcommand->add_flag("--dark", dark_, "start from no light at all instead of the scene's own");
         subcommand->add_flag("--keep-scene-lights", keep_, "never remove or merge the scene's own lights");
-        flags_.define(*subcommand);
     }
 
     int run(const Library &library) override {
-        const SceneHandle scene = loadScene(library, scene_path_);
-        flags_.setSceneDefaults(scene_path_);
-        const Options options = flags_.build(library);
+        const OpenedScene opened = openScene(library);
+        const SceneHandle &scene = opened.scene;
+        const Options &options = opened.options;
         const std::vector<lo_light> start = initialLights(library, scene.get(), options.get());
         lo_run *raw = nullptr;
         library.check(lo_run_create(scene.get(), options.get(), start.size(), start.data(), &raw));
@@ -110,10 +109,9 @@ private:
         if (!log_path_.empty()) std::printf("wrote %s\n", log_path_.c_str());
     }
 
-    std::string scene_path_, out_path_, report_path_, log_path_, grid_text_;
+    std::string out_path_, report_path_, log_path_, grid_text_;
     double grid_power_ = 0.5;
     bool dark_ = false, keep_ = false;
-    SolverFlags flags_;
 };
 
 }  // namespace

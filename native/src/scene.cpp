@@ -31,6 +31,19 @@ bool Bounds::contains(const glm::dvec3 &p, double margin) const {
     return true;
 }
 
+MeshArrays MeshVectors::arrays() const {
+    MeshArrays mesh;
+    mesh.vertex_count = positions.size() / 3;
+    mesh.positions = positions.data();
+    mesh.normals = normals.empty() ? nullptr : normals.data();
+    mesh.albedo = albedo.data();
+    mesh.target = target.data();
+    mesh.weight = weight.data();
+    mesh.triangle_count = triangles.size() / 3;
+    mesh.triangles = triangles.data();
+    return mesh;
+}
+
 Scene::Scene(const MeshArrays &mesh) {
     validateMeshArrays(mesh);
     const size_t n = mesh.vertex_count;

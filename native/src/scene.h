@@ -28,6 +28,14 @@ struct MeshArrays {
     const uint32_t *triangles = nullptr;  // vertex index triples
 };
 
+// Arrays of that layout owned in vectors, as a reader or a test builds them.
+struct MeshVectors {
+    std::vector<float> positions, normals, albedo, target, weight;  // normals may be empty
+    std::vector<uint32_t> triangles;
+
+    MeshArrays arrays() const;
+};
+
 // Throws Error naming the array, the element and the value of the first
 // problem found. Zero-area triangles and zero-length normals are allowed.
 void validateMeshArrays(const MeshArrays &mesh);

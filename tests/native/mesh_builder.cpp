@@ -8,19 +8,6 @@
 
 namespace lightopt::test {
 
-MeshArrays Mesh::arrays() const {
-    MeshArrays mesh;
-    mesh.vertex_count = vertexCount();
-    mesh.positions = positions.data();
-    mesh.normals = normals.empty() ? nullptr : normals.data();
-    mesh.albedo = albedo.data();
-    mesh.target = target.data();
-    mesh.weight = weight.data();
-    mesh.triangle_count = triangles.size() / 3;
-    mesh.triangles = triangles.data();
-    return mesh;
-}
-
 void Mesh::addGrid(glm::vec3 corner, glm::vec3 u, glm::vec3 v, int nx, int ny, glm::vec3 rho,
                    glm::vec3 t, float w) {
     const uint32_t first = uint32_t(vertexCount());

@@ -11,12 +11,8 @@
 
 namespace lightopt::test {
 
-struct Mesh {
-    std::vector<float> positions, normals, albedo, target, weight;
-    std::vector<uint32_t> triangles;
-
+struct Mesh : MeshVectors {
     size_t vertexCount() const { return positions.size() / 3; }
-    MeshArrays arrays() const;
     Scene scene() const { return Scene(arrays()); }
 
     // A grid of nx * ny quads spanning corner + [0,1] u + [0,1] v, facing

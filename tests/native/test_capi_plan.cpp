@@ -6,28 +6,14 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "lightopt.h"
+#include "capi_fixture.h"
 #include "scenes.h"
 
 namespace {
 
-class CapiPlan : public ::testing::Test {
+class CapiPlan : public lightopt::test::CapiSession {
 protected:
-    void SetUp() override {
-        ASSERT_EQ(lo_context_create(&ctx), LO_OK);
-        const lightopt::test::Mesh mesh = lightopt::test::roomWithOneTable();
-        ASSERT_EQ(lo_scene_create(ctx, mesh.vertexCount(), mesh.positions.data(), mesh.normals.data(),
-                                  mesh.albedo.data(), mesh.target.data(), mesh.weight.data(),
-                                  mesh.triangles.size() / 3, mesh.triangles.data(), &scene),
-                  LO_OK)
-            << lo_last_error(ctx);
-        ASSERT_EQ(lo_options_create(ctx, &options), LO_OK);
-    }
-    void TearDown() override {
-        lo_options_destroy(options);
-        lo_scene_destroy(scene);
-        lo_context_destroy(ctx);
-    }
+    void SetUp() override { open(lightopt::test::roomWithOneTable()); }
 
     nlohmann::json plan() {
         size_t needed = 0;
@@ -37,10 +23,6 @@ protected:
         EXPECT_EQ(text.back(), '\0');
         return nlohmann::json::parse(text.data());
     }
-
-    lo_context *ctx = nullptr;
-    lo_scene *scene = nullptr;
-    lo_options *options = nullptr;
 };
 
 TEST_F(CapiPlan, DescribesEveryEffectWithItsReason) {

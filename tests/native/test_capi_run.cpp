@@ -10,33 +10,21 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "lightopt.h"
+#include "capi_fixture.h"
 #include "scenes.h"
 
 namespace {
 
-class CapiRun : public ::testing::Test {
+class CapiRun : public lightopt::test::CapiSession {
 protected:
     void SetUp() override {
-        ASSERT_EQ(lo_context_create(&ctx), LO_OK);
-        const lightopt::test::Mesh mesh = lightopt::test::twoRoomsWithADoor();
-        ASSERT_EQ(lo_scene_create(ctx, mesh.vertexCount(), mesh.positions.data(), mesh.normals.data(),
-                                  mesh.albedo.data(), mesh.target.data(), mesh.weight.data(),
-                                  mesh.triangles.size() / 3, mesh.triangles.data(), &scene),
-                  LO_OK)
-            << lo_last_error(ctx);
-        ASSERT_EQ(lo_options_create(ctx, &options), LO_OK);
+        open(lightopt::test::twoRoomsWithADoor());
         set("up", "z");
         set("insert.threshold", "0.01");
     }
     void TearDown() override {
         lo_run_destroy(run);
-        lo_options_destroy(options);
-        lo_scene_destroy(scene);
-        lo_context_destroy(ctx);
-    }
-    void set(const char *name, const char *value) {
-        ASSERT_EQ(lo_options_set(options, name, value), LO_OK) << lo_last_error(ctx);
+        CapiSession::TearDown();
     }
 
     std::vector<lo_light> resultLights() {
@@ -47,9 +35,6 @@ protected:
         return lights;
     }
 
-    lo_context *ctx = nullptr;
-    lo_scene *scene = nullptr;
-    lo_options *options = nullptr;
     lo_run *run = nullptr;
 };
 

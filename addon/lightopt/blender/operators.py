@@ -12,16 +12,21 @@ from .session import UserError
 
 
 def _selected_meshes(context) -> list:
+    """The selected mesh objects, with Object Mode entered so that edits made
+    in Edit or Paint mode are in their meshes."""
     meshes = [o for o in context.selected_objects if o.type == "MESH"]
     if not meshes:
         raise UserError("Select one or more mesh objects first.")
+    _object_mode(context)
     return meshes
 
 
 def _active_mesh(context):
+    """The active mesh object, with Object Mode entered (see _selected_meshes)."""
     obj = context.active_object
     if obj is None or obj.type != "MESH":
         raise UserError("Make a mesh object active first.")
+    _object_mode(context)
     return obj
 
 
@@ -61,6 +66,11 @@ class _Operator(bpy.types.Operator):
         return {"FINISHED"}
 
 
+class _SceneOperator(_Operator):
+    """An _Operator that changes the scene: one undo step."""
+    bl_options = {"REGISTER", "UNDO"}
+
+
 class LIGHTOPT_OT_retry_library(_Operator):
     bl_idname = "lightopt.retry_library"
     bl_label = "Retry Loading liblightopt"
@@ -79,30 +89,26 @@ class LIGHTOPT_OT_retry_library(_Operator):
         return f"Loaded {library.path} (lightopt {library.version})"
 
 
-class LIGHTOPT_OT_target_create(_Operator):
+class LIGHTOPT_OT_target_create(_SceneOperator):
     bl_idname = "lightopt.target_create"
     bl_label = "Create Target"
     bl_description = (f"Give the selected meshes the colour attribute "
                       f"'{gather.TARGET_ATTRIBUTE}' (black: keep dark until painted)")
-    bl_options = {"REGISTER", "UNDO"}
 
     def run(self, context):
         meshes = _selected_meshes(context)
-        _object_mode(context)
         for obj in meshes:
             ensure_target(obj.data)
         return f"Target on {len(meshes)} mesh(es)"
 
 
-class LIGHTOPT_OT_target_paint(_Operator):
+class LIGHTOPT_OT_target_paint(_SceneOperator):
     bl_idname = "lightopt.target_paint"
     bl_label = "Paint Target"
     bl_description = "Vertex Paint the target of the active mesh with Blender's brushes"
-    bl_options = {"REGISTER", "UNDO"}
 
     def run(self, context):
         obj = _active_mesh(context)
-        _object_mode(context)
         ensure_target(obj.data)
         bpy.ops.object.mode_set(mode="VERTEX_PAINT")
         brush = context.tool_settings.vertex_paint.brush
@@ -111,15 +117,13 @@ class LIGHTOPT_OT_target_paint(_Operator):
         return None
 
 
-class LIGHTOPT_OT_target_clear(_Operator):
+class LIGHTOPT_OT_target_clear(_SceneOperator):
     bl_idname = "lightopt.target_clear"
     bl_label = "Clear Target"
     bl_description = "Remove the target attribute from the selected meshes"
-    bl_options = {"REGISTER", "UNDO"}
 
     def run(self, context):
         meshes = _selected_meshes(context)
-        _object_mode(context)
         cleared = 0
         for obj in meshes:
             attribute = obj.data.color_attributes.get(gather.TARGET_ATTRIBUTE)
@@ -129,16 +133,14 @@ class LIGHTOPT_OT_target_clear(_Operator):
         return f"Cleared the target of {cleared} mesh(es)"
 
 
-class LIGHTOPT_OT_target_from_lighting(_Operator):
+class LIGHTOPT_OT_target_from_lighting(_SceneOperator):
     bl_idname = "lightopt.target_from_lighting"
     bl_label = "Target From Lighting"
     bl_description = ("Set the target of the selected meshes to what the point lamps in the "
                       "scene give now (direct light, as the solver computes it)")
-    bl_options = {"REGISTER", "UNDO"}
 
     def run(self, context):
         meshes = _selected_meshes(context)
-        _object_mode(context)
         names = {o.name for o in meshes}
         library = session.library()
         gathered = solve.gather_scene(context, original_meshes=frozenset(names))
@@ -165,16 +167,14 @@ class LIGHTOPT_OT_target_from_lighting(_Operator):
         return f"Target set from {len(lights)} lamp(s) on {written} mesh(es)"
 
 
-class LIGHTOPT_OT_weight_show(_Operator):
+class LIGHTOPT_OT_weight_show(_SceneOperator):
     bl_idname = "lightopt.weight_show"
     bl_label = "Show Weight"
     bl_description = (f"Weight Paint the vertex group '{gather.WEIGHT_GROUP}' of the active "
                       "mesh (made at weight 1 where the mesh has a target)")
-    bl_options = {"REGISTER", "UNDO"}
 
     def run(self, context):
         obj = _active_mesh(context)
-        _object_mode(context)
         group = obj.vertex_groups.get(gather.WEIGHT_GROUP)
         if group is None:
             group = obj.vertex_groups.new(name=gather.WEIGHT_GROUP)
@@ -186,12 +186,11 @@ class LIGHTOPT_OT_weight_show(_Operator):
         return None
 
 
-class LIGHTOPT_OT_find_candidates(_Operator):
+class LIGHTOPT_OT_find_candidates(_SceneOperator):
     bl_idname = "lightopt.find_candidates"
     bl_label = "Find Candidates"
     bl_description = ("Show where lights would be inserted for the lamps in the scene now "
                       "(arrows from vertex to proposed light, red to green by difference)")
-    bl_options = {"REGISTER", "UNDO"}
 
     def run(self, context):
         prepared = solve.prepare(context)
@@ -321,11 +320,10 @@ class LIGHTOPT_OT_cancel(bpy.types.Operator):
         return {"FINISHED"}
 
 
-class LIGHTOPT_OT_checkpoint(_Operator):
+class LIGHTOPT_OT_checkpoint(_SceneOperator):
     bl_idname = "lightopt.checkpoint"
     bl_label = "Checkpoint"
     bl_description = "Put the lamps of another checkpoint of the last run into the scene"
-    bl_options = {"REGISTER", "UNDO"}
 
     step: EnumProperty(items=[("FIRST", "First", ""), ("PREVIOUS", "Previous", ""),
                               ("NEXT", "Next", ""), ("LAST", "Last", "")], default="NEXT")

@@ -26,14 +26,10 @@ struct GltfDocument;  // the parsed file, kept to write results into it
 // 683 lm/W: the luminous efficacy that ties watts to candela and lux.
 inline constexpr double kLumensPerWatt = 683.0;
 
-struct SceneFile {
-    std::vector<float> positions, normals, albedo, target, weight;
-    std::vector<uint32_t> triangles;
+struct SceneFile : MeshVectors {
     LightSet lights;
     std::vector<std::string> warnings;
     std::shared_ptr<const GltfDocument> document;  // null for BSP or arrays
-
-    MeshArrays arrays() const;
 };
 
 SceneFile readGltf(const std::string &path);

@@ -342,23 +342,6 @@ bool skipImage(tinygltf::Image *, const int, std::string *, std::string *, int, 
     return true;
 }
 
-}  // namespace
-
-MeshArrays SceneFile::arrays() const {
-    MeshArrays mesh;
-    mesh.vertex_count = positions.size() / 3;
-    mesh.positions = positions.data();
-    mesh.normals = normals.empty() ? nullptr : normals.data();
-    mesh.albedo = albedo.data();
-    mesh.target = target.data();
-    mesh.weight = weight.data();
-    mesh.triangle_count = triangles.size() / 3;
-    mesh.triangles = triangles.data();
-    return mesh;
-}
-
-namespace {
-
 bool noFile(const std::string &, void *) { return false; }
 
 bool refuseRead(std::vector<unsigned char> *, std::string *error, const std::string &path, void *) {
