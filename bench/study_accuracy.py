@@ -45,43 +45,40 @@ def one_option(option, values):
 def settings_to_measure(options, quick):
     """Each setting's values, one at a time over the defaults (so the
     default's own error shows), against one high-accuracy reference."""
-    out = []
-    if "accumulate" in options:
-        out.append(Setting("accumulate", one_option("accumulate", ["double", "float"]), options["accumulate"],
-                           "the shadow rays, not the sums, take the time, so float saves little; double keeps the "
-                           "gradient exact to the model, which L-BFGS's line search and the tests rely on"))
-    if "effects.tolerance" in options:
-        values = [0.0, 1e-3, 1e-2, 3e-2, 1e-1] if not quick else [0.0, 1e-3, 1e-1]
-        out.append(Setting("shadow-ray culling (effects.tolerance)", one_option("effects.tolerance", values),
-                           str(float(options["effects.tolerance"])), "set by branch indirect"))
-    if "indirect.bounces" in options:
-        bounces = [(f"on, {n}", {"indirect": "on", "indirect.bounces": n}) for n in (0, 1, 2, 4)]
-        out.append(Setting("indirect bounces", [("auto", {})] + bounces, "auto", "set by branch indirect"))
-    if "indirect.samples" in options:
-        samples = [16, 32, 64, 128, 256] if not quick else [16, 128]
-        out.append(Setting("indirect samples", one_option("indirect.samples", samples),
-                           options["indirect.samples"], "set by branch indirect"))
-    if "indirect.bounce_samples" in options:
-        out.append(Setting("indirect bounce samples", one_option("indirect.bounce_samples", [4, 16, 64]),
-                           options["indirect.bounce_samples"], "set by branch indirect"))
-    return out
+    tolerances = [0.0, 1e-3, 1e-2, 3e-2, 1e-1] if not quick else [0.0, 1e-3, 1e-1]
+    samples = [16, 32, 64, 128, 256] if not quick else [16, 128]
+    bounces = [(f"on, {n}", {"indirect": "on", "indirect.bounces": n}) for n in (0, 1, 2, 4)]
+    return [
+        Setting("accumulate", one_option("accumulate", ["double", "float"]), options["accumulate"],
+                "the shadow rays, not the sums, take the time, so float saves little; double keeps the "
+                "gradient exact to the model, which L-BFGS's line search and the tests rely on"),
+        Setting("shadow-ray culling (effects.tolerance)", one_option("effects.tolerance", tolerances),
+                str(float(options["effects.tolerance"])),
+                "a shadow ray is skipped only where the light it could block is below 1% of the brightest "
+                "target, finer than a painted target means; 0 traces every pair at 2-3x the time with no "
+                "better run, while 0.1 starts to bend the gradient"),
+        Setting("indirect bounces", [("auto", {})] + bounces, "auto",
+                "auto simulates bounces until the next one's energy bound is below effects.tolerance: "
+                "a fixed count below that leaves a large share of the light out (rows on, 0-2), and more "
+                "bounces add less than the tolerance"),
+        Setting("indirect samples", one_option("indirect.samples", samples), options["indirect.samples"],
+                "the sampling error falls as one over the square root of the samples while the "
+                "transport's time and memory grow with them; 128 keeps the radiance error near the "
+                "Cycles comparison's, and doubling it buys little"),
+        Setting("indirect bounce samples", one_option("indirect.bounce_samples", [4, 16, 64]),
+                options["indirect.bounce_samples"],
+                "the light of the earlier bounces is smooth, so few directions carry it: 16 gives about "
+                "the radiance of 64 at less time, 4 starts to show in the gradient"),
+    ]
 
 
 def reference_options(options):
     """The most accurate the solver can be: double sums, every shadow ray,
-    and (where the build has indirect light) many bounces and samples."""
-    ref = {"accumulate": "double"} if "accumulate" in options else {}
-    if "effects.tolerance" in options:
-        ref["effects.tolerance"] = 0.0
-    if "shadows" in options:
-        ref["shadows"] = "on"
-    if "indirect.bounces" in options:
-        # 32 bounces: what is left after them is below 0.8^32 ~ 1e-3 of the
-        # direct light even under the brightest (ceiling) albedo.
-        ref.update({"indirect": "on", "indirect.bounces": 32, "indirect.samples": 512})
-    if "indirect.bounce_samples" in options:
-        ref["indirect.bounce_samples"] = 128
-    return ref
+    many bounces and samples."""
+    # 32 bounces: what is left after them is below 0.8^32 ~ 1e-3 of the
+    # direct light even under the brightest (ceiling) albedo.
+    return {"accumulate": "double", "effects.tolerance": 0.0, "shadows": "on", "indirect": "on",
+            "indirect.bounces": 32, "indirect.samples": 512, "indirect.bounce_samples": 128}
 
 
 def timings(scene, option_sets, lights, repeats):
@@ -101,11 +98,22 @@ def timings(scene, option_sets, lights, repeats):
     return out
 
 
+def gradient_probe(lights):
+    """Where the gradient is compared: the result's lights at half their
+    power. At the optimum the gradient is near zero and its relative error
+    means nothing; at half power every lit vertex misses part of its light,
+    so the gradient is large, and the lights still stand where the scene is
+    lit (a grid can put them inside walls or outside a game level, where
+    only faint light reaches the target and the gradient is mostly noise)."""
+    probe = lights.copy()
+    probe["power"] *= 0.5
+    return probe
+
+
 def evaluation_error(scene, options, lights, probe, reference):
     """Relative RMS error of the weighted vertices' radiance at the result's
-    lights, and relative error of the gradient at the probe lights (a grid,
-    far from the optimum: at the optimum the gradient is near zero and its
-    relative error means nothing), against the reference evaluations."""
+    lights, and relative error of the gradient at the probe lights, against
+    the reference evaluations."""
     at_result = scene.evaluate(lights, options, radiance=True)
     at_probe = scene.evaluate(probe, options, gradient=True)
     w = scene.arrays()["weight"][:, None]
@@ -141,7 +149,7 @@ def measure_scene(context, scene, settings, ref, runner, quick):
     standard = runner.run(study_runs.Run(scene, "accuracy-standard", 1, [base]))
     handle = context.load_scene(scene.path)
     lights = context.load_scene(runner_result(runner, scene, base)).file_lights()
-    probe = handle.grid_lights(2, 2, 20.0)
+    probe = gradient_probe(lights)
     reference = (handle.evaluate(lights, context.options(ref), radiance=True),
                  handle.evaluate(probe, context.options(ref), gradient=True))
     repeats = 3 if quick else 7
@@ -192,7 +200,8 @@ def measure_resolution(context, scene, ref, runner, seeds):
                      "seconds_per_evaluation": statistics.median(r["wall"] / max(r["evaluations"], 1) for r in runs),
                      "peak_rss_kb": max(r["peak_rss_kb"] for r in runs),
                      "run_lights": statistics.median(r["lights"] for r in runs),
-                     "run_quality": statistics.median(qualities), "default": cell == 0.25})
+                     "run_quality": statistics.median(qualities), "run_qualities": qualities,
+                     "default": cell == 0.25})
     return rows
 
 
@@ -228,13 +237,7 @@ def measure(cli, scenes, folder, runner, quick):
     options = available_options(cli)
     settings = settings_to_measure(options, quick)
     ref = reference_options(options)
-    out = {"reference": ref, "settings": settings, "scenes": {}, "missing": []}
-    if "accumulate" not in options:
-        out["missing"].append("float against double accumulation (option accumulate) is not in this build")
-    if "effects.tolerance" not in options:
-        out["missing"].append("shadow-ray culling tolerance (effects.tolerance, branch indirect) is not in this build")
-    if "indirect.bounces" not in options:
-        out["missing"].append("indirect bounces and samples (branch indirect) are not in this build")
+    out = {"reference": ref, "settings": settings, "scenes": {}}
     for name in ("small_office", "multi_floor", "quake"):
         scene = scenes[name]
         if not scene.path:
@@ -244,6 +247,6 @@ def measure(cli, scenes, folder, runner, quick):
     multi = scenes["multi_floor"]
     if multi.path:
         print("study: accuracy / target resolution, memory", flush=True)
-        out["resolution"] = measure_resolution(context, multi, ref, runner, [1] if quick else [1, 2, 3])
+        out["resolution"] = measure_resolution(context, multi, ref, runner, [1] if quick else [1, 2, 3, 4, 5])
         out["memory"] = measure_memory(multi, runner, out["resolution"])
     return out

@@ -299,8 +299,8 @@ def accuracy_tables(accuracy):
     lines = []
     ref = ", ".join(f"{k}={v}" for k, v in accuracy.get("reference", {}).items())
     lines.append(f"Reference: {ref}. Error = relative RMS error of the weighted vertices' radiance at the "
-                 "result's lights and relative error of the gradient at a 2x2 grid of 20 W lights (far from "
-                 "the optimum, where the gradient is not near zero), both against the reference (itself a "
+                 "result's lights and relative error of the gradient at the result's lights at half power (far "
+                 "from the optimum, where the gradient is not near zero), both against the reference (itself a "
                  "Monte Carlo estimate: errors below its own sampling error, about 0.5% at 512 samples, are "
                  "not resolved); timings are medians of a few evaluations on a shared machine (+-20%); quality = normalised objective of the run's "
                  "lights under the reference settings. `*` marks the default.")
@@ -318,15 +318,16 @@ def accuracy_tables(accuracy):
     for r in accuracy.get("resolution", []):
         lines.append(f"| multi_floor | target resolution (cell, m) | {r['cell']}{'*' if r['default'] else ''} "
                      f"| - | - | {1e3 * r['seconds_per_evaluation']:.2f} ({r['vertices']} vertices) "
-                     f"| {r['run_seconds']:.3f} | {r['run_lights']:g} | {pct(r['run_quality'])} (on the finest mesh, "
+                     f"| {r['run_seconds']:.3f} | {r['run_lights']:g} | {pct(r['run_quality'])} "
+                     f"({pct(min(r['run_qualities']))}-{pct(max(r['run_qualities']))}; on the finest mesh, "
                      f"direct light; medians of {r['seeds']} seeds) |")
     lines.append("")
     for s in accuracy.get("settings", []):
         lines.append(f"- {s.name}: default {s.default}. " + measured_trade(accuracy, s) + f" Why: {s.why}.")
     lines.append("- target resolution: default 0.25 m cells for the generated office (the finest mesh is the "
-                 "reference; see the quality column for what a coarser target costs).")
-    for m in accuracy.get("missing", []):
-        lines.append(f"- MISSING: {m}.")
+                 "reference; see the quality column for what a coarser target costs). Which light the roulette "
+                 "puts where first depends on the seed more than on the mesh, so compare the ranges, not only "
+                 "the medians: where they overlap, the resolution is not what decides the result.")
     mem = accuracy.get("memory")
     if mem:
         pv = f"{mem['bytes_per_vertex']:.0f} B per vertex" if mem["bytes_per_vertex"] else "per vertex: n/a"

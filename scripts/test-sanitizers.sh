@@ -11,8 +11,9 @@ root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${LIGHTOPT_ASAN_BUILD_DIR:-$root/build-asan}"
 seconds="${1:-20}"
 
-# CXX picks clang for a fresh build directory (an existing one keeps its compiler).
-CXX=clang++ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+# clang for C too: the C ABI layout check is built with the same sanitizer flags.
+cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
   -DLIGHTOPT_SANITIZE=address,undefined -DLIGHTOPT_FUZZ=ON -DLIGHTOPT_BUILD_BENCHMARKS=OFF
 cmake --build "$build" -j2
 source "$root/tests/sanitizers/environment.sh"

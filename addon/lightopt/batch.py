@@ -113,6 +113,8 @@ def run(args: argparse.Namespace) -> None:
     for message in prepared.messages:
         print(f"{PROGRAM}: warning: {message}")
     print(f"{PROGRAM}: {text}")
+    for line in session.last_run.effects:
+        print(f"{PROGRAM}: effects: {line}")
     for lamp in lamps.lightopt_lamps(context.scene):
         x, y, z = lamp.matrix_world.translation
         print(f"{PROGRAM}:   {lamp.name}: ({x:.3f}, {y:.3f}, {z:.3f}) m, "

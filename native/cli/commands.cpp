@@ -71,6 +71,11 @@ void SceneCommand::printScene(const OpenedScene &opened) const {
                 opened.triangle_count);
 }
 
+void SceneCommand::printPlan(const nlohmann::json &plan) {
+    std::printf("effects plan:\n");
+    for (const auto &line : plan["lines"]) std::printf("  %s\n", line.get<std::string>().c_str());
+}
+
 namespace {
 
 class OptionsCommand : public Command {

@@ -59,6 +59,8 @@ protected:
     OpenedScene openScene(const Library &library);
     // "scene: PATH (N vertices, M triangles)".
     void printScene(const OpenedScene &opened) const;
+    // "effects plan:" and a line per effect.
+    static void printPlan(const nlohmann::json &plan);
 
     std::string scene_path_;
 

@@ -30,8 +30,7 @@ public:
                                         radiance.empty() ? nullptr : radiance.data(), &result, nullptr));
         printScene(opened);
         std::printf("lights: %zu\n", lights.size());
-        std::printf("effects plan:\n");
-        for (const auto &line : plan["lines"]) std::printf("  %s\n", line.get<std::string>().c_str());
+        printPlan(plan);
         std::printf("objective: %.9g\n", result.objective);
         std::printf("dark objective: %.9g\n", result.dark_objective);
         std::printf("normalized objective: %.9g (%.4f%%)\n", result.normalized_objective,

@@ -69,6 +69,8 @@ public:
         if (!report_path_.empty()) library.check(lo_run_write_report(run.get(), report_path_.c_str()));
         if (!log_path_.empty()) library.check(lo_run_write_log(run.get(), log_path_.c_str()));
         printSummary(summary, lights);
+        // The plan the run followed; its transport is the scene's by now.
+        printPlan(scenePlan(library, scene.get(), options.get()));
         return 0;
     }
 

@@ -76,6 +76,10 @@ def test_optimize_writes_the_lights_the_report_and_the_log(lightopt, tmp_path):
     rows = list(csv.DictReader(log.open()))
     assert len(rows) == summary["evaluations"]
     assert {row["phase"] for row in rows} >= {"start", "insert", "lbfgs", "adam"}
+    # The plan it followed, printed as the report states it.
+    lines = result.stdout.splitlines()
+    start = lines.index("effects plan:")
+    assert [line.strip() for line in lines[start + 1:start + 4]] == summary["effects_plan"]["lines"]
     # The result reads back: evaluating it gives the reported objective.
     again = lightopt("evaluate", out)
     assert again.returncode == 0, again.stderr

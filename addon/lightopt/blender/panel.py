@@ -74,6 +74,11 @@ class LIGHTOPT_PT_main(_Panel, bpy.types.Panel):
         last = session.last_run
         for message in last.messages if last is not None else ():
             _wrapped(box, message, icon="ERROR")
+        if last is not None:
+            effects = box.column(align=True)
+            effects.label(text="Effects simulated", icon="SHADING_RENDERED")
+            for line in last.effects:
+                _wrapped(effects, line)
         if last is not None and last.checkpoint_count > 1:
             row = box.row(align=True)
             shown = last.checkpoint if last.checkpoint >= 0 else last.checkpoint_count - 1

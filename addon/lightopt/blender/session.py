@@ -20,6 +20,7 @@ class LastRun:
     checkpoint_count: int
     checkpoint: int = -1  # the one applied; -1: the final result
     messages: list[str] = field(default_factory=list)
+    effects: list[str] = field(default_factory=list)  # the effects plan the run followed, a line each
 
 
 job = None  # core.job.Job of the modal run in progress

@@ -144,9 +144,11 @@ def apply_result(context, prepared: Prepared, run: native.Run) -> str:
             f"W/(m² sr), is below the Insertion Threshold {threshold:.4g}; lower the threshold.")
     created = apply_lights(context, lights, prepared.user_lamps, prepared.optimise_user_lamps)
     overlay.draw_candidates(context.scene, run.candidates())
+    # After the run: its transport is the scene's, so planning again is cheap.
+    effects = prepared.scene.plan(prepared.options)["lines"]
     session.last_run = session.LastRun(run, [o.name for o in prepared.user_lamps],
                                        prepared.optimise_user_lamps,
-                                       int(summary.checkpoint_count), -1, prepared.messages)
+                                       int(summary.checkpoint_count), -1, prepared.messages, effects)
     text = _describe(summary, len(created))
     context.scene.lightopt.result_text = text
     return text

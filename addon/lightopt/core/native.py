@@ -19,6 +19,7 @@ Where the library comes from (the first that exists wins):
 from __future__ import annotations
 
 import ctypes
+import json
 import os
 import threading
 import weakref
@@ -487,6 +488,19 @@ class Scene(_Handle):
             _pointer(radiance_out, c_float), ctypes.byref(evaluation),
             _pointer(gradient_out, c_double)))
         return Evaluation(evaluation, radiance_out, gradient_out)
+
+    def plan(self, options: Options | None = None) -> dict:
+        """The effects plan a run with these options follows: for "color",
+        "shadows" and "indirect" whether it is on and why, and "lines", one
+        sentence per effect for people. Cheap once a run (or an earlier plan)
+        has built the scene's indirect-light transport; else it builds it."""
+        needed = c_size_t()
+        self.context.check(self.library.lo_scene_plan(self.handle, _handle_of(options), None, 0,
+                                                      ctypes.byref(needed)))
+        buffer = ctypes.create_string_buffer(needed.value)
+        self.context.check(self.library.lo_scene_plan(self.handle, _handle_of(options), buffer,
+                                                      len(buffer), ctypes.byref(needed)))
+        return json.loads(buffer.value.decode())
 
     def find_candidates(self, lights=None, options: Options | None = None) -> "Candidates":
         lights = as_lights(lights)

@@ -35,6 +35,8 @@ def test_batch_writes_the_lit_scene_report_and_log(repo, tmp_path):
     assert result.returncode == 0, result.stdout + result.stderr
     assert "lightopt-batch: wrote the report" in result.stdout
     data = json.loads(report.read_text())
+    assert [line.split("effects: ", 1)[1] for line in result.stdout.splitlines()
+            if line.startswith("lightopt-batch: effects: ")] == data["effects_plan"]["lines"]
     assert data["method"] == "dynamic"
     assert data["settings"]["seed"] == "3" and data["settings"]["up"] == "z"
     assert float(data["settings"]["adam.step"]) == 0.2

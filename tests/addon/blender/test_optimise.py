@@ -46,6 +46,8 @@ def test_optimise_creates_the_lamps_the_report_states_and_leaves_user_lamps(tmp_
     assert lamp_state()["Desk Lamp"] == before and user.name in scene.objects
     assert result["normalized_objective"] < 0.1
     assert f"{len(made)} lamps" in scene.lightopt.result_text
+    # The panel shows the plan the run followed.
+    assert session.last_run.effects == report(tmp_path)["effects_plan"]["lines"]
 
 
 def test_a_second_run_replaces_only_lightopt_lamps():

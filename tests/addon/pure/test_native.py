@@ -120,6 +120,18 @@ def test_evaluate_gives_the_point_light_radiance(context):
     assert result.gradient[0, 3] > 0
 
 
+def test_the_plan_names_each_effect_and_follows_the_options(context):
+    # A grey target on one open plane: nothing to shadow it, nothing to
+    # reflect light back onto it, no colour to optimise.
+    scene = context.scene(plane(target=0.2))
+    plan = scene.plan()
+    assert [plan[e]["on"] for e in ("color", "shadows", "indirect")] == [False, False, False]
+    assert len(plan["lines"]) == 3 and all(plan[e]["reason"] for e in ("color", "shadows", "indirect"))
+    forced = scene.plan(context.options({"shadows": "on", "color": "on"}))
+    assert forced["shadows"]["on"] and forced["color"]["on"]
+    assert "forced on" in forced["shadows"]["reason"]
+
+
 def test_a_dark_scene_has_normalised_objective_one(context):
     result = context.scene(plane()).evaluate()
     assert result.normalized_objective == pytest.approx(1.0)
