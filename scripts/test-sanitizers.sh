@@ -3,7 +3,8 @@
 # a short fuzz run: builds build-asan/ (or $LIGHTOPT_ASAN_BUILD_DIR) with
 # clang, -DLIGHTOPT_SANITIZE=address,undefined -DLIGHTOPT_FUZZ=ON, runs every
 # ctest test there (native, C ABI and CLI tests, all instrumented), then
-# scripts/fuzz.sh for SECONDS_PER_TARGET (default 20) per fuzz target.
+# scripts/fuzz.sh for SECONDS_PER_TARGET (default 20) per fuzz target. The
+# add-on and study tests are not part of this build (tests/CMakeLists.txt).
 #
 #   scripts/test-sanitizers.sh [SECONDS_PER_TARGET]
 set -euo pipefail
@@ -11,9 +12,8 @@ root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${LIGHTOPT_ASAN_BUILD_DIR:-$root/build-asan}"
 seconds="${1:-20}"
 
-# clang for C too: the C ABI layout check is built with the same sanitizer flags.
-cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+# clang: libFuzzer comes with it.
+cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
   -DLIGHTOPT_SANITIZE=address,undefined -DLIGHTOPT_FUZZ=ON -DLIGHTOPT_BUILD_BENCHMARKS=OFF
 cmake --build "$build" -j2
 source "$root/tests/sanitizers/environment.sh"

@@ -1,9 +1,16 @@
 #!/usr/bin/env bash
 # Sets up everything and runs every test: the native tests (ctest), the
-# CLI tests and the add-on tests inside headless Blender.
+# CLI tests and the add-on tests inside headless Blender; then the native
+# tests again under AddressSanitizer and UndefinedBehaviorSanitizer and a
+# short fuzz run of each fuzz target (scripts/test-sanitizers.sh).
+#
+#   LIGHTOPT_SANITIZERS=off scripts/test.sh    skips the sanitizer build
+#   LIGHTOPT_FUZZ_SECONDS=N scripts/test.sh    fuzzes each target N s (default 20)
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 "$root/scripts/install-deps.sh"
 "$root/scripts/build.sh"
-cd "${LIGHTOPT_BUILD_DIR:-$root/build}"
-ctest --output-on-failure -j2
+(cd "${LIGHTOPT_BUILD_DIR:-$root/build}" && ctest --output-on-failure -j2)
+if [ "${LIGHTOPT_SANITIZERS:-on}" != off ]; then
+  "$root/scripts/test-sanitizers.sh" "${LIGHTOPT_FUZZ_SECONDS:-20}"
+fi

@@ -45,51 +45,56 @@ add_test(NAME cli_tests
   COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 set_tests_properties(cli_tests PROPERTIES ENVIRONMENT "LIGHTOPT_CLI=$<TARGET_FILE:lightopt_cli>")
 
-# The Blender add-on. Its Blender-independent part runs in the system
-# python (/usr/bin/python3, which has numpy and pytest; the python3 first on
-# PATH may not), the rest inside headless Blender. Both load the
-# liblightopt.so built here.
-find_program(LIGHTOPT_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
-find_program(LIGHTOPT_BLENDER blender)
-enable_language(C)
-# The struct layouts a C compiler makes of lightopt.h, for the ctypes mirror.
-add_executable(abi_layout addon/abi_layout.c)
-target_link_libraries(abi_layout PRIVATE lightopt)
-set(LIGHTOPT_ADDON_ENV
-  "LIGHTOPT_LIBRARY=$<TARGET_FILE:lightopt>"
-  "LIGHTOPT_ABI_LAYOUT=$<TARGET_FILE:abi_layout>"
-  "LIGHTOPT_CLI=$<TARGET_FILE:lightopt_cli>")
-if(LIGHTOPT_SYSTEM_PYTHON)
-  add_test(NAME addon_pure
-    COMMAND ${LIGHTOPT_SYSTEM_PYTHON} -m pytest -q -p no:cacheprovider
-            ${CMAKE_CURRENT_SOURCE_DIR}/addon/pure)
-  set_tests_properties(addon_pure PROPERTIES ENVIRONMENT "${LIGHTOPT_ADDON_ENV}")
-endif()
-if(LIGHTOPT_BLENDER)
-  # One ctest per file, so ctest -j2 runs two Blenders side by side.
-  file(GLOB LIGHTOPT_BLENDER_TESTS CONFIGURE_DEPENDS
-       ${CMAKE_CURRENT_SOURCE_DIR}/addon/blender/test_*.py)
-  foreach(test_file ${LIGHTOPT_BLENDER_TESTS})
-    get_filename_component(test_name ${test_file} NAME_WE)
-    add_test(NAME addon_blender_${test_name}
-      COMMAND ${LIGHTOPT_BLENDER} -b --factory-startup --python-exit-code 1
-              --python ${CMAKE_CURRENT_SOURCE_DIR}/addon/run_pytest.py -- -q ${test_file})
-    set_tests_properties(addon_blender_${test_name} PROPERTIES ENVIRONMENT "${LIGHTOPT_ADDON_ENV}")
-  endforeach()
-  # The interactive path (modal run, Esc, undo) in a real window under Xvfb.
-  find_program(LIGHTOPT_XVFB_RUN xvfb-run)
-  if(LIGHTOPT_XVFB_RUN)
-    add_test(NAME addon_gui_window
-      COMMAND ${LIGHTOPT_XVFB_RUN} -a -s "-screen 0 1600x900x24"
-              ${LIGHTOPT_BLENDER} --factory-startup --enable-event-simulate
-              --python ${CMAKE_CURRENT_SOURCE_DIR}/addon/gui/window_check.py)
-    set_tests_properties(addon_gui_window PROPERTIES ENVIRONMENT "${LIGHTOPT_ADDON_ENV}"
-                         TIMEOUT 600)
+# Python and Blender load liblightopt.so into a process that was not built
+# with the sanitizers, whose runtime must come first: a sanitizer build tests
+# the library through the native, C ABI and command-line tests only.
+if(NOT LIGHTOPT_SANITIZE)
+  # The Blender add-on. Its Blender-independent part runs in the system
+  # python (/usr/bin/python3, which has numpy and pytest; the python3 first on
+  # PATH may not), the rest inside headless Blender. Both load the
+  # liblightopt.so built here.
+  find_program(LIGHTOPT_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  find_program(LIGHTOPT_BLENDER blender)
+  enable_language(C)
+  # The struct layouts a C compiler makes of lightopt.h, for the ctypes mirror.
+  add_executable(abi_layout addon/abi_layout.c)
+  target_link_libraries(abi_layout PRIVATE lightopt)
+  set(LIGHTOPT_ADDON_ENV
+    "LIGHTOPT_LIBRARY=$<TARGET_FILE:lightopt>"
+    "LIGHTOPT_ABI_LAYOUT=$<TARGET_FILE:abi_layout>"
+    "LIGHTOPT_CLI=$<TARGET_FILE:lightopt_cli>")
+  if(LIGHTOPT_SYSTEM_PYTHON)
+    add_test(NAME addon_pure
+      COMMAND ${LIGHTOPT_SYSTEM_PYTHON} -m pytest -q -p no:cacheprovider
+              ${CMAKE_CURRENT_SOURCE_DIR}/addon/pure)
+    set_tests_properties(addon_pure PROPERTIES ENVIRONMENT "${LIGHTOPT_ADDON_ENV}")
   endif()
-endif()
+  if(LIGHTOPT_BLENDER)
+    # One ctest per file, so ctest -j2 runs two Blenders side by side.
+    file(GLOB LIGHTOPT_BLENDER_TESTS CONFIGURE_DEPENDS
+         ${CMAKE_CURRENT_SOURCE_DIR}/addon/blender/test_*.py)
+    foreach(test_file ${LIGHTOPT_BLENDER_TESTS})
+      get_filename_component(test_name ${test_file} NAME_WE)
+      add_test(NAME addon_blender_${test_name}
+        COMMAND ${LIGHTOPT_BLENDER} -b --factory-startup --python-exit-code 1
+                --python ${CMAKE_CURRENT_SOURCE_DIR}/addon/run_pytest.py -- -q ${test_file})
+      set_tests_properties(addon_blender_${test_name} PROPERTIES ENVIRONMENT "${LIGHTOPT_ADDON_ENV}")
+    endforeach()
+    # The interactive path (modal run, Esc, undo) in a real window under Xvfb.
+    find_program(LIGHTOPT_XVFB_RUN xvfb-run)
+    if(LIGHTOPT_XVFB_RUN)
+      add_test(NAME addon_gui_window
+        COMMAND ${LIGHTOPT_XVFB_RUN} -a -s "-screen 0 1600x900x24"
+                ${LIGHTOPT_BLENDER} --factory-startup --enable-event-simulate
+                --python ${CMAKE_CURRENT_SOURCE_DIR}/addon/gui/window_check.py)
+      set_tests_properties(addon_gui_window PROPERTIES ENVIRONMENT "${LIGHTOPT_ADDON_ENV}"
+                           TIMEOUT 600)
+    endif()
+  endif()
 
-# The benchmark study's scene script (real headless Blender) and its results
-# file handling, with pytest from Debian's python.
-add_test(NAME study_tests
-  COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/study)
-set_tests_properties(study_tests PROPERTIES ENVIRONMENT "LIGHTOPT_LIBRARY=$<TARGET_FILE:lightopt>")
+  # The benchmark study's scene script (real headless Blender) and its results
+  # file handling, with pytest from Debian's python.
+  add_test(NAME study_tests
+    COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/study)
+  set_tests_properties(study_tests PROPERTIES ENVIRONMENT "LIGHTOPT_LIBRARY=$<TARGET_FILE:lightopt>")
+endif()
