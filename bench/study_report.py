@@ -452,7 +452,9 @@ def write(results, accuracy, scenes, folder, results_md, elapsed, quick, stages=
         if s.path:
             flags = f" Every run on it adds `{' '.join(s.flags)}`." if s.flags else ""
             lines.append(f"- {s.title}: {s.vertices} vertices ({s.weighted} with a target, largest target "
-                         f"{s.target_max:.4f} W/(m^2 sr)); {s.note}.{flags}")
+                         f"{s.target_max:.4f} W/(m^2 sr)); {s.note}.{flags} Its effects plan at the default "
+                         "settings (`lightopt evaluate` prints the same):")
+            lines += [f"  - {line}" for line in s.effects]
         else:
             lines.append(f"- {s.title}: MISSING: {s.missing}.")
     lines += ["", "Set-up as in thesis 5.1: ADAM Dynamic from the dark scene, the baselines (ADAM, L-BFGS) from "
@@ -470,7 +472,10 @@ def write(results, accuracy, scenes, folder, results_md, elapsed, quick, stages=
               "office's only light had reached the ceiling (y = 3.0 m) the step before: ADAM's step carried it "
               "through, where the gradient, which treats visibility as constant, cannot see the occluder and "
               "gives no way back. ADAM hands back the best point it saw, so the results above are not hurt, but those "
-              "evaluations are ""wasted; keeping lights inside the scene's bounds during a phase would avoid it."]
+              "evaluations are wasted. Holding each light inside the scene's box during ADAM might avoid it; a "
+              "first try (ADAM projecting positions onto the box, as it does colours) also changed which lights "
+              "the clean-up removes (a light shut in a closed crate survived, and merging from 25 lights ended "
+              "above ADAM), so it is not in the solver."]
     lines += ["", "### Accuracy against time", ""] + accuracy_tables(accuracy)
     lines += ["", "### Figures", ""]
     for p in made:

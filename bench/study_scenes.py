@@ -1,9 +1,7 @@
 """The study's scenes: where each comes from, or why it is missing.
 
-- small office (thesis 5.1.1): scenes/small_office.glb from the add-on's
-  Blender script when it is in the tree; otherwise a stand-in of the same kind
-  (one 6 x 4 m room, two tables with a 500 lx target) built by
-  blender_scenes/multi_floor_office.py --layout small.
+- small office (thesis 5.1.1): scenes/small_office.glb, made by
+  blender_scenes/small_office.py (one room, two tables with a 500 lx target).
 - multi-floor office (thesis 3.5, Fig. 3.8): blender_scenes/multi_floor_office.py,
   generated into the work folder (not committed); also at several target
   resolutions for the accuracy study.
@@ -40,14 +38,15 @@ class Scene:
     variants: dict = field(default_factory=dict)  # cell size -> path (accuracy study)
     # Solver flags every run on this scene gets (said in the results).
     flags: list = field(default_factory=list)
+    effects: list = field(default_factory=list)  # the effects plan at the default settings, a line each
 
 
-def blender_scene(out, layout, cell=0.25, blend=None):
+def blender_scene(out, cell=0.25, blend=None):
     if out.exists():
         return out
     command = ["blender", "-b", "--factory-startup", "--python-exit-code", "1",
                "--python", str(ROOT / "blender_scenes" / "multi_floor_office.py"), "--",
-               "--gltf", str(out), "--layout", layout, "--cell", str(cell)]
+               "--gltf", str(out), "--cell", str(cell)]
     if blend:
         command += ["--blend", str(blend)]
     done = subprocess.run(command, capture_output=True, text=True)
@@ -58,8 +57,11 @@ def blender_scene(out, layout, cell=0.25, blend=None):
 
 
 def describe(scene):
-    """Target statistics from the file, through the library's own reader."""
-    arrays = native.load().context().load_scene(scene.path).arrays()
+    """Target statistics and the default effects plan, through the library's
+    own reader."""
+    handle = native.load().context().load_scene(scene.path)
+    arrays = handle.arrays()
+    scene.effects = handle.plan()["lines"]
     weighted = arrays["weight"] > 0
     scene.vertices = len(arrays["weight"])
     scene.weighted = int(np.count_nonzero(weighted))
@@ -67,33 +69,22 @@ def describe(scene):
     return scene
 
 
-def small_office(folder):
-    bundled = ROOT / "scenes" / "small_office.glb"
-    if bundled.exists():
-        return Scene("small_office", "Small office", bundled,
-                     note="scenes/small_office.glb (blender_scenes/small_office.py)")
-    path = blender_scene(folder / "small_office_standin.glb", "small", cell=0.1)
-    return Scene("small_office", "Small office (stand-in)", path,
-                 note="scenes/small_office.glb is not in this tree (branch addon not merged); "
-                      "stand-in: multi_floor_office.py --layout small, one 6x4x3 m room, two tables, 0.1 m cells")
+def small_office():
+    return Scene("small_office", "Small office", ROOT / "scenes" / "small_office.glb",
+                 note="scenes/small_office.glb (blender_scenes/small_office.py)")
 
 
 def multi_floor(folder, quick):
-    path = blender_scene(folder / "multi_floor_office.glb", "multi", 0.25, blend=folder / "multi_floor_office.blend")
+    path = blender_scene(folder / "multi_floor_office.glb", 0.25, blend=folder / "multi_floor_office.blend")
     # With indirect light a run here takes minutes (26k vertices, ~2000
     # evaluations): too long for the study's many runs.
     scene = Scene("multi_floor", "Multi-floor office", path, flags=["--indirect", "off"],
                   note="blender_scenes/multi_floor_office.py, 3 floors of 16x10 m, 0.25 m cells (generated); "
                        "direct light only, to keep its many runs within the study's time")
     cells = (0.5, 0.25) if quick else (1.0, 0.5, 0.25, 0.125)
-    scene.variants = {c: blender_scene(folder / f"multi_floor_office_cell{c}.glb", "multi", c)
+    scene.variants = {c: blender_scene(folder / f"multi_floor_office_cell{c}.glb", c)
                       if c != 0.25 else path for c in cells}
     return scene
-
-
-def has_convert(cli):
-    listing = subprocess.run([str(cli), "--help"], capture_output=True, text=True).stdout
-    return any(line.split()[:1] == ["convert"] for line in listing.splitlines())
 
 
 def install_quake_maps():
@@ -111,9 +102,6 @@ def install_quake_maps():
 
 def quake(cli, folder):
     scene = Scene("quake", f"Quake map {QUAKE_MAP}")
-    if not has_convert(cli):
-        scene.missing = "`lightopt convert` (the BSP reader, branch bsp) is not in this build"
-        return scene
     problem = install_quake_maps()
     if problem:
         scene.missing = problem
@@ -137,7 +125,7 @@ def quake(cli, folder):
 
 def prepare(cli, folder, quick):
     folder.mkdir(parents=True, exist_ok=True)
-    scenes = {"small_office": small_office(folder), "multi_floor": multi_floor(folder, quick),
+    scenes = {"small_office": small_office(), "multi_floor": multi_floor(folder, quick),
               "quake": quake(cli, folder)}
     for scene in scenes.values():
         if scene.path:

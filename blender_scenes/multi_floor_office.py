@@ -7,11 +7,10 @@ target = COLOR_0 linear RGB with alpha = weight, albedo = _ALBEDO.
 
   blender -b --factory-startup --python-exit-code 1 \
       --python blender_scenes/multi_floor_office.py -- \
-      --gltf OUT.glb [--blend OUT.blend] [--floors 3] [--cell 0.25] [--layout multi|small]
+      --gltf OUT.glb [--blend OUT.blend] [--floors 3] [--cell 0.25]
 
 --cell is the edge length (m) of the grid every face is cut into: the
-target's resolution. --layout small builds a single 6 x 4 m room with two
-tables, a stand-in for the small office of thesis 5.1.1.
+target's resolution.
 
 Blender is z-up; the file is written y-up (glTF's convention)."""
 import argparse
@@ -41,7 +40,6 @@ def parse_args():
     parser.add_argument("--blend")
     parser.add_argument("--floors", type=int, default=3)
     parser.add_argument("--cell", type=float, default=0.25)
-    parser.add_argument("--layout", choices=("multi", "small"), default="multi")
     return parser.parse_args(argv)
 
 
@@ -96,16 +94,11 @@ STOREY, ROOM_HEIGHT = 3.5, 3.0
 
 def build(args):
     b = Builder(args.cell)
-    if args.layout == "small":
-        b.box_room(0, 0, 0, 6.0, 4.0, 3.0)
-        b.desk(1.8, 2.0, 0, 1.6, 0.8)
-        b.desk(4.2, 2.0, 0, 1.6, 0.8)
-    else:
-        for floor in range(args.floors):
-            z0 = floor * STOREY
-            b.box_room(0, 0, z0, *FLOOR_SIZE, ROOM_HEIGHT)
-            for (cx, cy), (sx, sy) in FLOOR_LAYOUTS[floor % len(FLOOR_LAYOUTS)]:
-                b.desk(cx, cy, z0, sx, sy)
+    for floor in range(args.floors):
+        z0 = floor * STOREY
+        b.box_room(0, 0, z0, *FLOOR_SIZE, ROOM_HEIGHT)
+        for (cx, cy), (sx, sy) in FLOOR_LAYOUTS[floor % len(FLOOR_LAYOUTS)]:
+            b.desk(cx, cy, z0, sx, sy)
     return b
 
 
@@ -183,7 +176,7 @@ def main():
     scene = context.scene(packing.scene_arrays(**arrays))
     scene.write_gltf(Path(args.gltf).resolve(), options=context.options({"up": "z"}))
     weighted = int(np.count_nonzero(arrays["weight"]))
-    print(f"multi_floor_office: {args.layout}, {len(arrays['positions'])} vertices "
+    print(f"multi_floor_office: {args.floors} floors, {len(arrays['positions'])} vertices "
           f"({weighted} with a target of {DESK_TARGET:.4f} W/(m^2 sr)), "
           f"{len(arrays['triangles'])} triangles -> {args.gltf}")
 
