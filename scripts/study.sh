@@ -2,7 +2,8 @@
 # The benchmark study (issue 5): builds lightopt, then regenerates every
 # figure in docs/study/ and the study section of docs/RESULTS.md.
 #   scripts/study.sh [--quick] [other bench/study.py options]
-# A full study takes about 20 minutes on a 2-core machine, --quick a few.
+# A full study takes about 4 minutes on 2 otherwise idle cores (more under
+# load); --quick makes fewer, shorter runs.
 # Runs already made with the same command and scene are reused: delete
 # build/study for a fresh study.
 set -euo pipefail
