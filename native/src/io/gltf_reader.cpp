@@ -256,6 +256,13 @@ private:
         std::vector<uint32_t> indices;
         if (primitive.indices >= 0) {
             const auto raw = readAccessor<1>(primitive.indices, name + ".indices");
+            // The spec's index types; a float or signed value would not cast
+            // to a vertex index (the fuzzer sent -8.4e21 as a float index).
+            const int type = model_.accessors[size_t(primitive.indices)].componentType;
+            if (type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+                type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
+                failAt(name, ".indices: component type ", type,
+                       " is not an index type (5121, 5123 or 5125: unsigned byte, short or int)");
             indices.reserve(raw.size());
             for (size_t i = 0; i < raw.size(); ++i) {
                 if (raw[i][0] >= double(count))
