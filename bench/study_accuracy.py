@@ -72,7 +72,7 @@ def settings_to_measure(options, quick):
     ]
 
 
-def reference_options(options):
+def reference_options():
     """The most accurate the solver can be: double sums, every shadow ray,
     many bounces and samples."""
     # 32 bounces: what is left after them is below 0.8^32 ~ 1e-3 of the
@@ -133,11 +133,11 @@ def dynamic_run(scene):
                             insert_threshold=study_runs.office_threshold(scene), merge_enabled=False) + ["--dark"]
 
 
-def quality(context, scene_path, result_glb, reference_options):
+def quality(context, scene_path, result_glb, reference):
     """Normalised objective of a result's lights under the reference settings."""
     lights = context.load_scene(result_glb).file_lights()
     scene = context.load_scene(scene_path)
-    return scene.evaluate(lights, context.options(reference_options)).normalized_objective
+    return scene.evaluate(lights, context.options(reference)).normalized_objective
 
 
 def as_flag(option, value):
@@ -236,7 +236,7 @@ def measure(cli, scenes, folder, runner, quick):
     context = native.load().context()
     options = available_options(cli)
     settings = settings_to_measure(options, quick)
-    ref = reference_options(options)
+    ref = reference_options()
     out = {"reference": ref, "settings": settings, "scenes": {}}
     for name in ("small_office", "multi_floor", "quake"):
         scene = scenes[name]

@@ -33,6 +33,8 @@ class PanelOption:
     soft_max: float | None = None
 
 
+_AUTO_ON_OFF = (("auto", "Auto"), ("on", "On"), ("off", "Off"))
+
 PANEL_OPTIONS = (
     PanelOption("method", ENUM, "Method", (("dynamic", "ADAM Dynamic"), ("adam", "ADAM"),
                                            ("lbfgs", "L-BFGS")), group="Method"),
@@ -44,8 +46,6 @@ PANEL_OPTIONS = (
     PanelOption("adam.iterations", INT, "ADAM Iterations", group="Optimiser"),
     PanelOption("lbfgs.step", FLOAT, "L-BFGS Step Size", group="Optimiser", soft_max=2.0),
     PanelOption("lbfgs.iterations", INT, "L-BFGS Iterations", group="Optimiser"),
-    PanelOption("color", ENUM, "Colour", (("auto", "Auto"), ("on", "On"), ("off", "Off")),
-                group="Optimiser"),
     PanelOption("insert.threshold", FLOAT, "Insertion Threshold", group="Insertion",
                 soft_max=10.0),
     PanelOption("insert.power", FLOAT, "Inserted Power (W)", group="Insertion", soft_max=1000.0),
@@ -58,8 +58,14 @@ PANEL_OPTIONS = (
     PanelOption("merge.range", FLOAT, "Merge Range (m)", group="Clean-up", soft_max=100.0),
     PanelOption("penalty.height", FLOAT, "Height Penalty", group="Penalties", soft_max=1.0),
     PanelOption("penalty.power", FLOAT, "Power Penalty", group="Penalties", soft_max=1.0),
+    # What the effects plan decides (auto), or forced on or off.
+    PanelOption("color", ENUM, "Colour", _AUTO_ON_OFF, group="Effects"),
+    PanelOption("shadows", ENUM, "Shadows", _AUTO_ON_OFF, group="Effects"),
+    PanelOption("indirect", ENUM, "Indirect Light", _AUTO_ON_OFF, group="Effects"),
+    PanelOption("indirect.bounces", INT, "Most Bounces", group="Effects"),
+    PanelOption("effects.tolerance", FLOAT, "Tolerance", group="Effects", soft_max=0.1),
 )
-GROUPS = ("Method", "Optimiser", "Insertion", "Clean-up", "Penalties")
+GROUPS = ("Method", "Optimiser", "Insertion", "Clean-up", "Penalties", "Effects")
 
 
 @dataclass(frozen=True)
