@@ -8,6 +8,7 @@
 #   small_office_lit.blend  the lit scene: lamps, candidate arrows
 #   report.json, log.csv    the run's report and its log of every evaluation
 #   small_office_lit.png    a Cycles render of the result, with the arrows
+#                           of the last candidate search if it found any
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 out="${LIGHTOPT_DEMO_OUT:-$root/out/demo}"

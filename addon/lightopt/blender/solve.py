@@ -143,13 +143,17 @@ def apply_result(context, prepared: Prepared, run: native.Run) -> str:
             f"No light was inserted: the largest weighted target, {prepared.largest_target:.4g} "
             f"W/(m² sr), is below the Insertion Threshold {threshold:.4g}; lower the threshold.")
     created = apply_lights(context, lights, prepared.user_lamps, prepared.optimise_user_lamps)
-    overlay.draw_candidates(context.scene, run.candidates())
+    candidates = run.candidates()
+    overlay.draw_candidates(context.scene, candidates)
     # After the run: its transport is the scene's, so planning again is cheap.
     effects = prepared.scene.plan(prepared.options)["lines"]
     session.last_run = session.LastRun(run, [o.name for o in prepared.user_lamps],
                                        prepared.optimise_user_lamps,
                                        int(summary.checkpoint_count), -1, prepared.messages, effects)
     text = _describe(summary, len(created))
+    if len(candidates) == 0:
+        # The arrows show where the next light would go: here, nowhere.
+        text += "; no arrows: no vertex misses its target by more than the Insertion Threshold"
     context.scene.lightopt.result_text = text
     return text
 

@@ -125,3 +125,14 @@ def test_a_run_draws_its_last_candidates():
     check_arrows_match(candidates)
     greens = candidates["color"][:, 1]
     assert greens.min() < 0.5 < greens.max()  # the ramp from red to green is used
+
+
+def test_a_run_that_leaves_nothing_to_insert_says_why_it_draws_no_arrows():
+    from office import build
+    from lightopt.blender import session
+
+    scene = build()
+    bpy.ops.lightopt.optimize()  # default effects: the walls' bounce fills in the rest
+    assert len(session.last_run.run.candidates()) == 0
+    assert "no arrows: no vertex misses its target" in scene.lightopt.result_text
+    check_arrows_match(session.last_run.run.candidates())

@@ -8,8 +8,10 @@ Steps, driven by a timer: build the small office, open the lightopt tab,
 Optimise (modal: worker thread, progress, lights drawn while they move),
 check that one Undo removes the whole result and Redo brings it back, then a
 long run stopped with a simulated Esc, which keeps the best lamps so far.
-With --screenshots, the window is saved as panel.png (result with the
-candidate arrows) and running.png (a run in progress).
+Last, Find Candidates draws the arrows for the lamps the stopped run kept.
+With --screenshots, the window is saved as panel.png (a finished run with
+its effects plan), running.png (a run in progress) and candidates.png (the
+arrows).
 
 Blender's exit status does not follow exceptions raised in timers, so the
 script ends the process itself: 0 when every check held, 1 otherwise.
@@ -216,6 +218,13 @@ def steps():
     assert lightopt_lamp_names(), "a cancelled run keeps its best lamps"
     assert preview._handle is None
     log("Esc stopped the run:", bpy.context.scene.lightopt.result_text)
+
+    # 3. Where the next light would go, for the lamps the stopped run kept.
+    with override():
+        assert bpy.ops.lightopt.find_candidates() == {"FINISHED"}
+    assert bpy.context.scene.lightopt.has_selected_candidate, "no candidate was drawn"
+    yield 1.0
+    screenshot("candidates.png")
 
 
 def driver():
