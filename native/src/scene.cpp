@@ -33,7 +33,7 @@ bool Bounds::contains(const glm::dvec3 &p, double margin) const {
 
 MeshArrays MeshVectors::arrays() const {
     MeshArrays mesh;
-    mesh.vertex_count = positions.size() / 3;
+    mesh.vertex_count = vertexCount();
     mesh.positions = positions.data();
     mesh.normals = normals.empty() ? nullptr : normals.data();
     mesh.albedo = albedo.data();

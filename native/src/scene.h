@@ -33,6 +33,7 @@ struct MeshVectors {
     std::vector<float> positions, normals, albedo, target, weight;  // normals may be empty
     std::vector<uint32_t> triangles;
 
+    size_t vertexCount() const { return positions.size() / 3; }
     MeshArrays arrays() const;
 };
 

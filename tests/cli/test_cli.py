@@ -182,14 +182,24 @@ def test_an_unreadable_file_gets_an_error_naming_it(lightopt, tmp_path, name, co
     assert result.stderr.startswith("lightopt: error:")
 
 
-def test_a_truncated_copy_of_a_good_glb_is_refused_at_every_length(lightopt, tmp_path):
-    good = gltf_fixture.room(tmp_path / "good.glb", binary=True).read_bytes()
-    for length in (0, 11, 12, 20, len(good) // 2, len(good) - 1):
-        path = tmp_path / f"cut{length}.glb"
+# Where each format is cut, given the good file's length: for .glb the empty
+# file and the header's edges (12 bytes, then the first chunk's 8), for both
+# the middle and just short of the end.
+TRUNCATIONS = {
+    ".glb": lambda n: (0, 11, 12, 20, n // 2, n - 1),
+    ".gltf": lambda n: (1, 100, n // 3, n - 2),
+}
+
+
+@pytest.mark.parametrize("suffix", sorted(TRUNCATIONS))
+def test_a_truncated_copy_of_a_good_scene_file_is_refused_at_every_length(lightopt, tmp_path, suffix):
+    good = gltf_fixture.room(tmp_path / f"good{suffix}", binary=suffix == ".glb").read_bytes()
+    for length in TRUNCATIONS[suffix](len(good)):
+        path = tmp_path / f"cut{length}{suffix}"
         path.write_bytes(good[:length])
         result = lightopt("evaluate", path)
         assert result.returncode != 0, length
-        assert f"cut{length}.glb" in result.stderr
+        assert f"cut{length}{suffix}" in result.stderr
 
 
 @pytest.mark.parametrize("args, message", [
@@ -274,16 +284,6 @@ def test_a_file_that_is_no_scene_gets_an_error_naming_it(lightopt, tmp_path, nam
     assert result.returncode != 0
     assert message in result.stderr, result.stderr
     assert result.stderr.startswith("lightopt: error:")
-
-
-def test_a_truncated_copy_of_a_good_gltf_is_refused_at_every_length(lightopt, tmp_path):
-    good = gltf_fixture.room(tmp_path / "good.gltf").read_bytes()
-    for length in (1, 100, len(good) // 3, len(good) - 2):
-        path = tmp_path / f"cut{length}.gltf"
-        path.write_bytes(good[:length])
-        result = lightopt("evaluate", path)
-        assert result.returncode != 0, length
-        assert f"cut{length}.gltf" in result.stderr
 
 
 @pytest.mark.parametrize("args, message", [

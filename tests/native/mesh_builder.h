@@ -12,7 +12,6 @@
 namespace lightopt::test {
 
 struct Mesh : MeshVectors {
-    size_t vertexCount() const { return positions.size() / 3; }
     Scene scene() const { return Scene(arrays()); }
 
     // A grid of nx * ny quads spanning corner + [0,1] u + [0,1] v, facing

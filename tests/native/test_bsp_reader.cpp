@@ -48,7 +48,6 @@ glm::vec3 at(const std::vector<float> &array, size_t vertex) {
     return {array[3 * vertex], array[3 * vertex + 1], array[3 * vertex + 2]};
 }
 
-size_t vertexCount(const SceneFile &scene) { return scene.positions.size() / 3; }
 size_t triangleCount(const SceneFile &scene) { return scene.triangles.size() / 3; }
 
 // A unit-square floor at height z, seen from above, in Quake units.
@@ -78,15 +77,15 @@ BspBuilder oneOfEachFaceType() {
 
 TEST(BspReader, ReadsPolygonsMeshesAndPatchesAndDropsBillboards) {
     const SceneFile scene = read(oneOfEachFaceType());
-    EXPECT_EQ(vertexCount(scene), 4 + 3 + kPatchVertices);
+    EXPECT_EQ(scene.vertexCount(), 4 + 3 + kPatchVertices);
     EXPECT_EQ(triangleCount(scene), 2 + 1 + kPatchTriangles);
     EXPECT_EQ(scene.normals.size(), scene.positions.size());
     EXPECT_EQ(scene.target.size(), scene.positions.size());
-    EXPECT_EQ(scene.weight, std::vector<float>(vertexCount(scene), 1.0f));
+    EXPECT_EQ(scene.weight, std::vector<float>(scene.vertexCount(), 1.0f));
     EXPECT_EQ(scene.albedo, std::vector<float>(scene.positions.size(), kBspAlbedo));
     EXPECT_TRUE(scene.lights.empty());
     EXPECT_EQ(scene.document, nullptr);
-    for (const uint32_t index : scene.triangles) EXPECT_LT(index, vertexCount(scene));
+    for (const uint32_t index : scene.triangles) EXPECT_LT(index, scene.vertexCount());
 }
 
 TEST(BspReader, DropsSkyNoDrawAndFogSurfacesButKeepsFoggedLava) {
@@ -99,7 +98,7 @@ TEST(BspReader, DropsSkyNoDrawAndFogSurfacesButKeepsFoggedLava) {
     for (int32_t texture = 0; texture < 5; ++texture)
         map.addPolygon(floorLoop(float(texture)), {0, 0, 1}, test::kWhite, texture);
     const SceneFile scene = read(map);
-    ASSERT_EQ(vertexCount(scene), 8u);  // the wall and the lava
+    ASSERT_EQ(scene.vertexCount(), 8u);  // the wall and the lava
     EXPECT_FLOAT_EQ(at(scene.positions, 0).z, 0.0f);
     EXPECT_FLOAT_EQ(at(scene.positions, 4).z, float(4 * kBspMetresPerUnit));
 }
@@ -114,7 +113,7 @@ TEST(BspReader, ReadsOnlyTheWorldModelInsideItsBounds) {
     map.addPolygon(floorLoop(32.0f), {0, 0, 1});  // a mover: the second model
     map.world_face_count = 3;
     const SceneFile scene = read(map);
-    ASSERT_EQ(vertexCount(scene), 8u);
+    ASSERT_EQ(scene.vertexCount(), 8u);
     EXPECT_FLOAT_EQ(at(scene.positions, 4).z, float(64 * kBspMetresPerUnit));
 }
 
@@ -198,10 +197,10 @@ TEST(BspReader, AFlatPatchTessellatesToPointsOnItsPlane) {
     BspBuilder map;
     map.addPatch(5, 3, controls, n);
     const SceneFile scene = read(map);
-    ASSERT_EQ(vertexCount(scene), size_t(2 * L + 1) * (L + 1));
+    ASSERT_EQ(scene.vertexCount(), size_t(2 * L + 1) * (L + 1));
     ASSERT_EQ(triangleCount(scene), size_t(2 * 2 * L * L));
     float spread = 0.0f;
-    for (size_t v = 0; v < vertexCount(scene); ++v) {
+    for (size_t v = 0; v < scene.vertexCount(); ++v) {
         const glm::vec3 p = at(scene.positions, v);
         EXPECT_NEAR(glm::dot(n, p), d * kBspMetresPerUnit, 1e-5) << "grid point " << v;
         spread = std::max(spread, glm::length(p - at(scene.positions, 0)));
@@ -245,7 +244,7 @@ TEST(BspReader, NeighbouringPatchesShareTheirEdgePositionsExactly) {
     map.addPatch(3, 5, b, {0, 0, 1});
     const SceneFile scene = read(map);
     const size_t first_b = kPatchVertices, last_row_b = first_b + size_t(2 * L) * (L + 1);
-    ASSERT_EQ(vertexCount(scene), kPatchVertices + size_t(2 * L + 1) * (L + 1));
+    ASSERT_EQ(scene.vertexCount(), kPatchVertices + size_t(2 * L + 1) * (L + 1));
     for (int k = 0; k <= L; ++k) {
         const glm::vec3 on_a = at(scene.positions, size_t(k) * (L + 1) + L);  // A's last column
         const glm::vec3 on_b = at(scene.positions, last_row_b + size_t(L - k));  // B's last row, reversed

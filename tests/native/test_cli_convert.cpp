@@ -82,7 +82,7 @@ TEST_F(CliConvert, WritesAMapAsAYUpGltf) {
     EXPECT_EQ(gltf.target, map.target);
     EXPECT_EQ(gltf.albedo, map.albedo);
     EXPECT_EQ(gltf.weight, map.weight);
-    for (size_t v = 0; v < map.positions.size() / 3; ++v) {
+    for (size_t v = 0; v < map.vertexCount(); ++v) {
         const glm::vec3 p = at(map.positions, v), n = at(map.normals, v);
         EXPECT_EQ(at(gltf.positions, v), glm::vec3(p.x, p.z, -p.y)) << "vertex " << v;  // z-up to y-up
         const glm::vec3 m = at(gltf.normals, v);
@@ -91,7 +91,7 @@ TEST_F(CliConvert, WritesAMapAsAYUpGltf) {
         EXPECT_NEAR(m.z, -n.y, 1e-6f);
     }
     float top = 0.0f;
-    for (size_t v = 0; v < gltf.positions.size() / 3; ++v) top = std::max(top, at(gltf.positions, v).y);
+    for (size_t v = 0; v < gltf.vertexCount(); ++v) top = std::max(top, at(gltf.positions, v).y);
     EXPECT_FLOAT_EQ(top, float(100 * kBspMetresPerUnit));  // the wall stands up along glTF's y
 }
 

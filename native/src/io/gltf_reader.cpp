@@ -214,7 +214,7 @@ private:
         const auto albedos = optionalAttribute<3>(primitive, "_ALBEDO", name, count);
         const glm::dvec3 material_albedo = albedos.empty() ? materialAlbedo(primitive.material) : glm::dvec3(0.0);
 
-        const size_t first = out_.positions.size() / 3;
+        const size_t first = out_.vertexCount();
         if (first + count > UINT32_MAX) failAt(name, ": more than 4294967295 vertices in all");
         const glm::dmat3 normal_matrix = glm::inverseTranspose(glm::dmat3(world));
         for (size_t i = 0; i < count; ++i) {
