@@ -21,6 +21,8 @@ bl_info = {
 
 
 def register():
+    from .core import launch
+    launch.check_numpy()  # says why when Blender's Python came from elsewhere
     from . import blender
     blender.register()
 

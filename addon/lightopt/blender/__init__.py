@@ -1,10 +1,11 @@
 """The bpy side of the add-on: properties, panel, operators, lamps, overlay."""
 import bpy
 
-from . import operators, panel, properties, session
+from . import operators, panel, preferences, properties, session
 
 
 def register():
+    preferences.register()
     properties.register()
     for cls in operators.CLASSES + panel.CLASSES:
         bpy.utils.register_class(cls)
@@ -23,3 +24,4 @@ def unregister():
     for cls in reversed(operators.CLASSES + panel.CLASSES):
         bpy.utils.unregister_class(cls)
     properties.unregister()
+    preferences.unregister()

@@ -5,9 +5,10 @@ in the viewport and in renders; the panel's toggle hides or shows them.
 
 Grease Pencil changed in Blender 4.3 (v3: object type GREASEPENCIL, strokes
 in drawings with per-point position/radius/opacity); this module writes
-either, chosen by bpy.app.version. Only the 3.x path runs on the Blender
-3.4 the project tests with; the 4.3 path follows the 4.3 API reference and
-is untested here.
+either, chosen by bpy.app.version: legacy strokes on 3.x-4.2 (tested on
+Debian's 3.4), v3 drawings on 4.3+ (tested on the bpy wheels 4.5 and 5.0).
+The v3 datablocks are bpy.data.grease_pencils_v3 in 4.3-4.5 and
+bpy.data.grease_pencils from 5.0 on.
 """
 from __future__ import annotations
 
@@ -51,9 +52,11 @@ def _arrow_material():
     return material
 
 
-def _grease_pencil_data(name: str):
-    datablocks = getattr(bpy.data, "grease_pencils_v3", None) if GREASE_PENCIL_V3 else None
-    return (datablocks or bpy.data.grease_pencils).new(name)
+def grease_pencil_datablocks():
+    """Where this Blender keeps the overlay's kind of Grease Pencil."""
+    if GREASE_PENCIL_V3 and hasattr(bpy.data, "grease_pencils_v3"):
+        return bpy.data.grease_pencils_v3
+    return bpy.data.grease_pencils
 
 
 def _frame_number(scene) -> int:
@@ -94,9 +97,8 @@ def _free(data) -> None:
     """Removes a datablock nothing uses any more (a curve or grease pencil)."""
     if data is None or data.users:
         return
-    for datablocks in (bpy.data.curves, bpy.data.grease_pencils,
-                       getattr(bpy.data, "grease_pencils_v3", None)):
-        if datablocks is not None and datablocks.get(data.name) == data:
+    for datablocks in (bpy.data.curves, grease_pencil_datablocks()):
+        if datablocks.get(data.name) == data:
             datablocks.remove(data)
             return
 
@@ -151,7 +153,7 @@ def draw_candidates(scene, candidates) -> None:
     the selected one; replaces what the overlay showed before."""
     arrow_list = arrow_geometry.arrows_from_candidates(candidates)
     coll = overlay_collection(scene)
-    data = _grease_pencil_data(ARROWS)
+    data = grease_pencil_datablocks().new(ARROWS)
     data.materials.append(_arrow_material())
     (_write_strokes_v3 if GREASE_PENCIL_V3 else _write_strokes_v2)(data, arrow_list,
                                                                      _frame_number(scene))

@@ -9,12 +9,16 @@ not LO_OK becomes a LightoptError (a subclass per status) carrying the
 context's lo_last_error text. Handles are owned by small Python objects that
 free them when closed or collected.
 
-Where the library comes from (the first that exists wins):
-  1. the file named by the environment variable LIGHTOPT_LIBRARY;
-  2. lib/liblightopt.so inside the add-on (scripts/install-addon.sh puts it
-     there);
-  3. build/native/liblightopt.so of the repository the add-on lives in
-     (an add-on used straight from a checkout).
+Where the library comes from:
+  1. the file named by the environment variable LIGHTOPT_LIBRARY, else
+  2. the file named by the add-on preferences' Library Path
+     (`configured_path`); a named file that is missing or does not load is
+     an error saying so, and no other copy is tried;
+  3. with neither, the first that exists of lib/LIBRARY_NAME inside the
+     add-on (scripts/install-addon.sh and the extension zip put it there) and
+     build/native/LIBRARY_NAME of the repository the add-on lives in (an
+     add-on used straight from a checkout).
+LIBRARY_NAME is the platform's file name (core/platforms.py).
 """
 from __future__ import annotations
 
@@ -29,9 +33,12 @@ from pathlib import Path
 
 import numpy as np
 
+from .platforms import library_file_name
+
 ABI_VERSION = 1  # LO_ABI_VERSION of the header this file follows
-LIBRARY_NAME = "liblightopt.so"
+LIBRARY_NAME = library_file_name()
 ENV_LIBRARY = "LIGHTOPT_LIBRARY"
+configured_path = ""  # the add-on preferences' Library Path; "" when not set
 
 LO_OK = 0
 LIGHT_FREE_POSITION = 1
@@ -195,22 +202,31 @@ def addon_directory() -> Path:
     return Path(__file__).resolve().parent.parent
 
 
-def candidate_paths() -> list[Path]:
-    """Where the library is looked for, in order (see the module docstring)."""
-    paths = []
+def named_library() -> tuple[str, Path] | None:
+    """(who named it, the file) when the environment or the preferences name
+    the library; None when neither does."""
     explicit = os.environ.get(ENV_LIBRARY)
     if explicit:
-        paths.append(Path(explicit))
+        return f"the environment variable {ENV_LIBRARY}", Path(explicit)
+    if configured_path:
+        return "the add-on preferences' Library Path", Path(configured_path)
+    return None
+
+
+def candidate_paths() -> list[Path]:
+    """Where the library is looked for, in order (see the module docstring)."""
+    named = named_library()
+    if named is not None:
+        return [named[1]]
     addon = addon_directory()
-    paths.append(addon / "lib" / LIBRARY_NAME)
     # realpath: an add-on linked into Blender's scripts folder still finds
     # the checkout it was linked from.
-    paths.append(addon.parent.parent / "build" / "native" / LIBRARY_NAME)
-    return paths
+    return [addon / "lib" / LIBRARY_NAME, addon.parent.parent / "build" / "native" / LIBRARY_NAME]
 
 
 FIX_HINT = ("Build and install it with scripts/install-addon.sh, or point the environment "
-            "variable LIGHTOPT_LIBRARY at a liblightopt.so, then restart Blender.")
+            f"variable {ENV_LIBRARY} or the add-on preferences' Library Path at a "
+            f"{LIBRARY_NAME}, then press Retry in the lightopt panel.")
 
 
 class Library:
@@ -282,8 +298,13 @@ def load(reload: bool = False) -> Library:
                     _load_error = error
                     raise
             tried.append(str(path))
-        _load_error = LibraryNotFound(f"{LIBRARY_NAME} not found (looked at: "
-                                      f"{'; '.join(tried)}). {FIX_HINT}")
+        named = named_library()
+        if named is not None:
+            _load_error = LibraryNotFound(f"{named[0]} names {named[1]}, which does not exist "
+                                          f"(no other copy is tried). {FIX_HINT}")
+        else:
+            _load_error = LibraryNotFound(f"{LIBRARY_NAME} not found (looked at: "
+                                          f"{'; '.join(tried)}). {FIX_HINT}")
         raise _load_error
 
 

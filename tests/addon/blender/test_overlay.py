@@ -1,5 +1,7 @@
 """Candidate arrows: one grease-pencil arrow per candidate, endpoints and
-colours as the candidates say, the selected one opaque and thick."""
+colours as the candidates say, the selected one opaque and thick. On
+legacy Grease Pencil (3.x-4.2) and on Grease Pencil v3 (4.3+), whichever
+the Blender running the tests has."""
 import bpy
 import numpy as np
 import pytest
@@ -19,9 +21,32 @@ def synthetic_candidates(count=12, selected=5):
     return c
 
 
+V3 = bpy.app.version >= (4, 3, 0)
+
+
 def strokes():
-    data = bpy.data.objects[overlay.ARROWS].data
-    return list(data.layers["arrows"].frames[0].strokes)
+    obj = bpy.data.objects[overlay.ARROWS]
+    assert obj.type == ("GREASEPENCIL" if V3 else "GPENCIL")
+    frame = obj.data.layers["arrows"].frames[0]
+    return list(frame.drawing.strokes if V3 else frame.strokes)
+
+
+def position(point):
+    return tuple(point.position if V3 else point.co)
+
+
+def opacity(point):
+    return point.opacity if V3 else point.strength
+
+
+def check_width(stroke, selected):
+    width = arrows.SELECTED_WIDTH if selected else arrows.OTHER_WIDTH
+    if V3:  # a radius in metres per point
+        for point in stroke.points:
+            assert point.radius == pytest.approx(width * overlay.RADIUS_PER_WIDTH)
+    else:
+        assert stroke.line_width == width
+        assert stroke.display_mode == "3DSPACE"
 
 
 def arrow_pairs():
@@ -38,18 +63,16 @@ def check_arrows_match(candidates):
     assert len(pairs) == len(candidates)
     for (shaft, head), index in zip(pairs, order):
         c = candidates[index]
-        points = [tuple(p.co) for p in shaft.points]
+        points = [position(p) for p in shaft.points]
         np.testing.assert_allclose(points, [c["vertex_position"], c["light_position"]], atol=1e-5)
-        np.testing.assert_allclose(head.points[1].co, c["light_position"], atol=1e-5)
+        np.testing.assert_allclose(position(head.points[1]), c["light_position"], atol=1e-5)
         for stroke in (shaft, head):
             for point in stroke.points:
                 np.testing.assert_allclose(point.vertex_color[:3], c["color"][:3], atol=1e-6)
                 assert point.vertex_color[3] == 1.0
                 expected = arrows.SELECTED_OPACITY if c["selected"] else arrows.OTHER_OPACITY
-                assert point.strength == pytest.approx(expected)
-            assert stroke.line_width == (arrows.SELECTED_WIDTH if c["selected"]
-                                         else arrows.OTHER_WIDTH)
-            assert stroke.display_mode == "3DSPACE"
+                assert opacity(point) == pytest.approx(expected)
+            check_width(stroke, c["selected"])
 
 
 def test_arrows_match_the_candidates():
@@ -70,7 +93,7 @@ def test_drawing_again_replaces_the_arrows_and_frees_the_old_data():
     overlay.draw_candidates(scene, synthetic_candidates(12))
     overlay.draw_candidates(scene, synthetic_candidates(4, selected=0))
     assert len(arrow_pairs()) == 4
-    assert [g.name for g in bpy.data.grease_pencils] == [overlay.ARROWS]
+    assert [g.name for g in overlay.grease_pencil_datablocks()] == [overlay.ARROWS]
     assert len([c for c in bpy.data.curves if c.name.startswith(overlay.LABEL)]) == 1
 
 

@@ -1,0 +1,63 @@
+"""Debian's Blender and the Python that launches it.
+
+Debian's `blender` links the system libpython and takes its Python prefix
+from the first `python3` on PATH. Started from a virtual environment or a
+pyenv Python, Blender's `sys.prefix` points there, and `import numpy` fails
+inside the add-on when that prefix has no numpy. `explain_missing_numpy`
+says so and how to fix it; `blender_environment` is the environment in
+which a launcher (a pipeline, a test) starts `blender` to avoid it.
+
+No bpy, no numpy here: this runs where numpy is the thing missing.
+"""
+from __future__ import annotations
+
+import os
+import shutil
+import sys
+from pathlib import Path
+
+SYSTEM_PYTHON = Path("/usr/bin/python3")
+SYSTEM_PREFIX = "/usr"
+
+
+def explain_missing_numpy(error: ImportError, prefix: str = sys.prefix,
+                          python3: str | None = None) -> str:
+    """What a failed `import numpy` inside Blender means, and its fix."""
+    python3 = python3 if python3 is not None else shutil.which("python3") or "none"
+    text = f"numpy cannot be imported into Blender's Python ({error})."
+    if prefix != SYSTEM_PREFIX:
+        return (f"{text} Blender's Python runs from {prefix}, not {SYSTEM_PREFIX}: Debian's "
+                f"Blender takes its Python prefix from the first python3 on PATH ({python3}), "
+                "here a virtual environment or another Python without numpy. Start Blender "
+                f"with {SYSTEM_PYTHON} first on PATH (deactivate the environment, or run "
+                "env PATH=/usr/bin:$PATH blender ...), or start it through "
+                "lightopt.core.launch.blender_environment().")
+    return f"{text} Install numpy for it (Debian: apt-get install python3-numpy)."
+
+
+def check_numpy() -> None:
+    """Raises ImportError with explain_missing_numpy's text when numpy is missing."""
+    try:
+        import numpy  # noqa: F401
+    except ImportError as error:
+        raise ImportError(explain_missing_numpy(error)) from error
+
+
+def _foreign_python(folder: str) -> bool:
+    """Whether folder holds a python3 that is not Debian's."""
+    candidate = Path(folder or ".") / "python3"
+    if not candidate.exists():
+        return False
+    return not (SYSTEM_PYTHON.exists() and candidate.resolve() == SYSTEM_PYTHON.resolve()
+                and not (candidate.parent.parent / "pyvenv.cfg").exists())
+
+
+def blender_environment(environ: dict[str, str] | None = None) -> dict[str, str]:
+    """A copy of environ (default os.environ) whose PATH has no folder with a
+    python3 other than Debian's before it, so that Debian's Blender runs on
+    its own Python (PYTHONHOME is dropped for the same reason)."""
+    env = dict(os.environ if environ is None else environ)
+    folders = env.get("PATH", "").split(os.pathsep)
+    env["PATH"] = os.pathsep.join(f for f in folders if not _foreign_python(f))
+    env.pop("PYTHONHOME", None)
+    return env
