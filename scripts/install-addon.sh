@@ -6,8 +6,8 @@
 #
 #   scripts/install-addon.sh
 #
-# Environment: BLENDER (the blender to install into; default: blender on
-# PATH), LIGHTOPT_BUILD_DIR (default build/), LIGHTOPT_LIBRARY (install this
+# Environment: BLENDER (the blender to install into, or a Python with the
+# bpy wheel; default: blender on PATH), LIGHTOPT_BUILD_DIR (default build/), LIGHTOPT_LIBRARY (install this
 # liblightopt.so instead of building one), and Blender's own
 # BLENDER_USER_SCRIPTS / BLENDER_USER_CONFIG to install elsewhere.
 set -euo pipefail
@@ -22,5 +22,10 @@ fi
 [ -f "$library" ] || { echo "install-addon: no library at $library" >&2; exit 1; }
 # Not --factory-startup: the user's preferences are loaded, the add-on is
 # enabled in them and they are saved back.
-env -u LIGHTOPT_LIBRARY "$blender" -b --python-exit-code 1 \
-  --python "$root/scripts/install_addon.py" -- "$root/addon/lightopt" "$library"
+if "$blender" --version 2>&1 | grep -q '^Python'; then  # a Python with the bpy wheel
+  env -u LIGHTOPT_LIBRARY "$blender" "$root/scripts/install_addon.py" -- \
+    "$root/addon/lightopt" "$library"
+else
+  env -u LIGHTOPT_LIBRARY "$blender" -b --python-exit-code 1 \
+    --python "$root/scripts/install_addon.py" -- "$root/addon/lightopt" "$library"
+fi

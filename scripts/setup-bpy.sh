@@ -35,3 +35,4 @@ PY
   "$python" -m venv "$venv"
   "$venv/bin/python" -m pip install -q "$pin" "${extras[@]}"
 done
+echo "setup-bpy: every environment of $requirements is installed"

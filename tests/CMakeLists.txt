@@ -75,6 +75,10 @@ if(NOT LIGHTOPT_SANITIZE)
          ${CMAKE_CURRENT_SOURCE_DIR}/addon/blender/test_*.py)
     foreach(test_file ${LIGHTOPT_BLENDER_TESTS})
       get_filename_component(test_name ${test_file} NAME_WE)
+      # -b has no GPU: the Xvfb window test below draws the preview on 3.4.
+      if(test_name STREQUAL "test_preview")
+        continue()
+      endif()
       add_test(NAME addon_blender_${test_name}
         COMMAND ${LIGHTOPT_BLENDER} -b --factory-startup --python-exit-code 1
                 --python ${CMAKE_CURRENT_SOURCE_DIR}/addon/run_pytest.py -- -q ${test_file})
@@ -91,6 +95,40 @@ if(NOT LIGHTOPT_SANITIZE)
                            TIMEOUT 600)
     endif()
   endif()
+
+  # The same files on each bpy wheel of requirements/bpy.txt (Blender as a
+  # Python module, in BUILD/venv-bpy-X.Y made by scripts/setup-bpy.sh):
+  # addon_bpy45_*, addon_bpy50_*. On the newest, addon_bpy50_extension_* run
+  # them again on the extension zip installed through Blender's extension
+  # machinery; addon_extension_zip builds and validates that zip first.
+  file(GLOB LIGHTOPT_BPY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/addon/blender/test_*.py)
+  file(STRINGS ${PROJECT_SOURCE_DIR}/requirements/bpy.txt LIGHTOPT_BPY_PINS REGEX "^bpy==")
+  set(LIGHTOPT_EXTENSION_ZIP ${CMAKE_BINARY_DIR}/lightopt-extension.zip)
+  add_test(NAME addon_extension_zip
+    COMMAND ${PROJECT_SOURCE_DIR}/scripts/build-extension.sh ${LIGHTOPT_EXTENSION_ZIP})
+  set_tests_properties(addon_extension_zip PROPERTIES FIXTURES_SETUP lightopt_extension
+    ENVIRONMENT "LIGHTOPT_LIBRARY=$<TARGET_FILE:lightopt>;LIGHTOPT_BUILD_DIR=${CMAKE_BINARY_DIR}")
+  foreach(pin ${LIGHTOPT_BPY_PINS})
+    string(REGEX REPLACE "^bpy==([0-9]+)\\.([0-9]+).*" "\\1.\\2" version ${pin})
+    string(REPLACE "." "" tag ${version})
+    set(LIGHTOPT_BPY_NEWEST ${tag})
+    set(venv ${CMAKE_BINARY_DIR}/venv-bpy-${version})
+    foreach(test_file ${LIGHTOPT_BPY_TESTS})
+      get_filename_component(test_name ${test_file} NAME_WE)
+      add_test(NAME addon_bpy${tag}_${test_name}
+        COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/addon/run_bpy_pytest.sh ${venv} ${test_file})
+      set_tests_properties(addon_bpy${tag}_${test_name} PROPERTIES
+        ENVIRONMENT "${LIGHTOPT_ADDON_ENV}" SKIP_RETURN_CODE 77)
+    endforeach()
+  endforeach()
+  foreach(test_file ${LIGHTOPT_BPY_TESTS})
+    get_filename_component(test_name ${test_file} NAME_WE)
+    set(name addon_bpy${LIGHTOPT_BPY_NEWEST}_extension_${test_name})
+    add_test(NAME ${name} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/addon/run_bpy_pytest.sh ${venv}
+                                  ${test_file} ${LIGHTOPT_EXTENSION_ZIP})
+    set_tests_properties(${name} PROPERTIES ENVIRONMENT "${LIGHTOPT_ADDON_ENV}"
+                         SKIP_RETURN_CODE 77 FIXTURES_REQUIRED lightopt_extension)
+  endforeach()
 
   # The benchmark study's scene script (real headless Blender) and its results
   # file handling, with pytest from Debian's python.

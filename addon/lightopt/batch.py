@@ -1,11 +1,16 @@
 """lightopt batch: optimise the lighting of a .blend without a window.
 
     blender -b SCENE.blend --factory-startup --python-exit-code 1 \\
-        --python addon/lightopt/batch.py -- \\
-        [--method dynamic|adam|lbfgs] [--seed N] [--set NAME=VALUE ...] \\
+        --python addon/lightopt/batch.py -- OPTIONS
+    python -m lightopt.batch SCENE.blend OPTIONS     (the bpy wheel, addon/ on
+                                                      PYTHONPATH or the cwd)
+    OPTIONS: [--method dynamic|adam|lbfgs] [--seed N] [--set NAME=VALUE ...] \\
         [--user-lamps fixed|optimise] [--continue] [--grid NXxNY [--grid-power W]] \\
         [--out LIT.blend] [--report REPORT.json] [--log LOG.csv] \\
         [--render RENDER.png [--samples N] [--resolution W H]]
+
+Both take the same options and print the same lines; the scene is Blender's
+command line's .blend, or the SCENE.blend given first (which python -m needs).
 
 It runs the same synchronous path as the Optimise button in `blender -b`
 (timers and modal operators never run there): the panel's settings saved in
@@ -15,24 +20,31 @@ report JSON (lo_run_write_report), the log CSV (lo_run_write_log), the lit
 .blend and a Cycles render are written where asked.
 
 Exit status: 0 on success; 1 with a message naming the problem (no target,
-no mesh, a bad setting, a native error); 2 for a bad command line. Pass
---python-exit-code 1 so that an unexpected Python error also exits 1.
+no mesh, a bad setting, a native error, a Blender whose Python cannot import
+numpy); 2 for a bad command line. Pass --python-exit-code 1 to Blender so
+that an unexpected Python error also exits 1 (python -m does that anyway).
 
-The add-on is imported from the folder this script lives in, so it works
-from a checkout and from an installed copy alike.
+As a script, the add-on is imported from the folder this script lives in, so
+it works from a checkout and from an installed copy alike.
 """
 from __future__ import annotations
 
 import argparse
+import importlib
 import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+if not __package__:  # blender --python batch.py: the add-on is this file's folder
+    sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+import bpy  # noqa: E402  (first: the bpy wheel puts addon_utils on sys.path)
 
 import addon_utils  # noqa: E402
-import bpy  # noqa: E402
 
 PROGRAM = "lightopt-batch"
+ADDON = __package__ or "lightopt"
+# The bpy wheel has no Blender binary: python -m passes the options directly.
+BPY_MODULE = not bpy.app.binary_path
 
 
 def grid_size(text: str) -> tuple[int, int]:
@@ -44,8 +56,11 @@ def grid_size(text: str) -> tuple[int, int]:
 
 
 def parse_arguments(argv: list[str]) -> argparse.Namespace:
-    parser = argparse.ArgumentParser(prog=PROGRAM, description="Optimise the lighting of the "
-                                     "open .blend (run inside blender -b).")
+    parser = argparse.ArgumentParser(prog=PROGRAM, description="Optimize the lighting of a "
+                                     ".blend (inside blender -b, or python -m with the bpy wheel).")
+    parser.add_argument("scene", nargs="?", type=Path,
+                        help="the .blend to open (needed with python -m; blender -b opens "
+                        "the one on its own command line)")
     parser.add_argument("--method", choices=("dynamic", "adam", "lbfgs"))
     parser.add_argument("--seed", type=int)
     parser.add_argument("--set", dest="settings", action="append", default=[],
@@ -64,6 +79,8 @@ def parse_arguments(argv: list[str]) -> argparse.Namespace:
     parser.add_argument("--samples", type=int, default=16)
     parser.add_argument("--resolution", type=int, nargs=2, default=(960, 540), metavar=("W", "H"))
     args = parser.parse_args(argv)
+    if BPY_MODULE and args.scene is None:
+        parser.error("name the .blend to optimize: python -m lightopt.batch SCENE.blend ...")
     overrides = {}
     for item in args.settings:
         name, equals, value = item.partition("=")
@@ -95,8 +112,10 @@ def render(scene, path: Path, samples: int, resolution) -> None:
 
 
 def run(args: argparse.Namespace) -> None:
-    from lightopt.blender import lamps, session, solve
-
+    lamps, session, solve = (importlib.import_module(f"{ADDON}.blender.{name}")
+                             for name in ("lamps", "session", "solve"))
+    if args.scene is not None:
+        bpy.ops.wm.open_mainfile(filepath=str(args.scene))
     context = bpy.context
     props = context.scene.lightopt
     if args.user_lamps:
@@ -118,7 +137,7 @@ def run(args: argparse.Namespace) -> None:
     for lamp in lamps.lightopt_lamps(context.scene):
         x, y, z = lamp.matrix_world.translation
         print(f"{PROGRAM}:   {lamp.name}: ({x:.3f}, {y:.3f}, {z:.3f}) m, "
-              f"{lamp.data.energy:.3f} W, colour ({', '.join(f'{c:.3f}' for c in lamp.data.color)})")
+              f"{lamp.data.energy:.3f} W, color ({', '.join(f'{c:.3f}' for c in lamp.data.color)})")
     last = session.last_run.run
     for path, write, what in ((args.report, last.write_report, "report"),
                               (args.log, last.write_log, "log")):
@@ -136,21 +155,37 @@ def run(args: argparse.Namespace) -> None:
         print(f"{PROGRAM}: rendered {args.render}")
 
 
+def fail(error) -> int:
+    print(f"{PROGRAM}: error: {error}", file=sys.stderr, flush=True)
+    return 1
+
+
 def main(argv: list[str]) -> int:
     args = parse_arguments(argv)
-    if not addon_utils.check("lightopt")[1]:
-        addon_utils.enable("lightopt", default_set=False, handle_error=None)
-    from lightopt.blender.session import UserError
-    from lightopt.core.native import LightoptError
+    launch = importlib.import_module(f"{ADDON}.core.launch")
+    try:
+        launch.check_numpy()  # Debian's Blender started from another Python
+    except ImportError as error:
+        return fail(error)
+    if not addon_utils.check(ADDON)[1]:
+        addon_utils.enable(ADDON, default_set=False, handle_error=None)
+    user_error = importlib.import_module(f"{ADDON}.blender.session").UserError
+    native_error = importlib.import_module(f"{ADDON}.core.native").LightoptError
     try:
         run(args)
-    except (UserError, LightoptError, RuntimeError, OSError) as error:
-        print(f"{PROGRAM}: error: {error}", file=sys.stderr, flush=True)
-        return 1
+    except (user_error, native_error, RuntimeError, OSError) as error:
+        return fail(error)
     return 0
 
 
+def command_line() -> list[str]:
+    """The batch's own arguments: after Blender's `--`, or python -m's."""
+    if "--" in sys.argv:
+        return sys.argv[sys.argv.index("--") + 1:]
+    return sys.argv[1:] if BPY_MODULE else []
+
+
 if __name__ == "__main__":
-    status = main(sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else [])
+    status = main(command_line())
     if status:
         raise SystemExit(status)

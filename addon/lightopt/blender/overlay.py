@@ -83,6 +83,8 @@ def _write_strokes_v2(data, arrow_list, frame_number: int) -> None:
 def _write_strokes_v3(data, arrow_list, frame_number: int) -> None:
     drawing = data.layers.new("arrows").frames.new(frame_number).drawing
     pieces = [(arrow, points) for arrow in arrow_list for points in (arrow.shaft, arrow.head)]
+    if not pieces:
+        return  # add_strokes([]) crashes Blender 4.5
     drawing.add_strokes([len(points) for _, points in pieces])
     for stroke, (arrow, points) in zip(drawing.strokes, pieces):
         stroke.material_index = 0

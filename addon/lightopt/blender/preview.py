@@ -4,7 +4,10 @@ The modal operator hands over lo_run_current_lights a few times a second;
 drawing them with the gpu module (a dot per light in its colour, a circle
 whose size follows its power) changes nothing in the scene, so the result
 still lands as one undo step and a failed run leaves the scene as it was.
-Only used in a window (never in blender -b).
+Only used in a window (never in blender -b); the tests draw it in a window
+under Xvfb on 3.4 and into a gpu.types.GPUOffScreen on the bpy wheels.
+Built-in shader names lost their 2D_/3D_ prefix in Blender 4.0; only the gpu
+module is used (no bgl, which 5.0 removed).
 """
 from __future__ import annotations
 
@@ -20,6 +23,9 @@ _points: np.ndarray = np.zeros((0, 3), np.float32)
 _colors: np.ndarray = np.zeros((0, 4), np.float32)
 _rings: list = []
 RING_SEGMENTS = 24
+# (points, lines): 4.x deprecates points drawn with FLAT_COLOR
+SHADERS = (("POINT_FLAT_COLOR", "FLAT_COLOR") if bpy.app.version >= (4, 0, 0)
+           else ("3D_FLAT_COLOR", "3D_FLAT_COLOR"))
 
 
 def set_lights(lights) -> None:
@@ -48,10 +54,10 @@ def _redraw() -> None:
 def _draw() -> None:
     if not len(_points):
         return
-    shader = gpu.shader.from_builtin("3D_FLAT_COLOR")
+    point_shader, shader = (gpu.shader.from_builtin(name) for name in SHADERS)
     gpu.state.point_size_set(10.0)
     gpu.state.blend_set("ALPHA")
-    batch_for_shader(shader, "POINTS", {"pos": _points, "color": _colors}).draw(shader)
+    batch_for_shader(point_shader, "POINTS", {"pos": _points, "color": _colors}).draw(point_shader)
     for ring, color in zip(_rings, _colors):
         edges = np.roll(np.repeat(ring, 2, axis=0), -1, axis=0)
         batch_for_shader(shader, "LINES", {"pos": edges,

@@ -1,4 +1,6 @@
-"""The batch script, as a pipeline runs it: blender -b scene.blend --python batch.py."""
+"""The batch, as a pipeline runs it: blender -b scene.blend --python
+batch.py -- ARGS with a Blender binary, python -m lightopt.batch scene.blend
+ARGS on the bpy wheel; the same assertions hold for both."""
 import csv
 import json
 import subprocess
@@ -6,16 +8,14 @@ import subprocess
 import bpy
 import numpy as np
 from helpers import without_targets
+from launch import BPY_WHEEL, run_batch
 from office import build
 
 BATCH_TIMEOUT = 300
 
 
 def batch(repo, blend, *arguments):
-    return subprocess.run([bpy.app.binary_path, "-b", "--factory-startup", str(blend),
-                           "--python-exit-code", "1", "--python",
-                           str(repo / "addon" / "lightopt" / "batch.py"), "--", *map(str, arguments)],
-                          capture_output=True, text=True, timeout=BATCH_TIMEOUT)
+    return run_batch(repo, blend, arguments, BATCH_TIMEOUT)
 
 
 def saved_office(tmp_path, remove_targets=False):
@@ -79,3 +79,42 @@ def test_batch_runs_a_baseline_from_a_grid(repo, tmp_path):
     data = json.loads(report.read_text())
     assert data["method"] == "lbfgs" and len(data["result"]["lights"]) == 4
     assert data["checkpoints"][0]["lights"][0]["power_watts"] == 20.0
+
+
+def test_batch_says_which_scene_it_cannot_open(repo, tmp_path):
+    missing = tmp_path / "nowhere.blend"
+    result = batch(repo, None, missing, "--report", tmp_path / "report.json")
+    assert result.returncode == 1
+    assert "lightopt-batch: error:" in result.stderr and str(missing) in result.stderr
+    assert not (tmp_path / "report.json").exists()
+
+
+if BPY_WHEEL:
+    def test_python_m_needs_the_scene(repo):
+        result = batch(repo, None, "--method", "dynamic")
+        assert result.returncode == 2 and "name the .blend to optimize" in result.stderr
+else:
+    def test_a_blender_started_from_a_virtual_environment_says_why_numpy_is_missing(
+            repo, tmp_path):
+        """Debian's Blender takes its Python prefix from the first python3 on
+        PATH: from a venv without numpy the batch says so and how to fix it;
+        started in blender_environment() the same command works."""
+        from lightopt.core.launch import blender_environment
+        import os
+
+        blend = saved_office(tmp_path)
+        venv = tmp_path / "venv"
+        subprocess.run(["/usr/bin/python3", "-m", "venv", "--without-pip", str(venv)], check=True)
+        command = [bpy.app.binary_path, "-b", "--factory-startup", str(blend),
+                   "--python-exit-code", "1", "--python", str(repo / "addon/lightopt/batch.py"),
+                   "--", "--set", "iterations=1"]
+        env = dict(os.environ, PATH=f"{venv / 'bin'}{os.pathsep}{os.environ['PATH']}")
+        broken = subprocess.run(command, env=env, capture_output=True, text=True,
+                                timeout=BATCH_TIMEOUT)
+        assert broken.returncode == 1, broken.stdout + broken.stderr
+        assert "lightopt-batch: error: numpy cannot be imported" in broken.stderr
+        assert f"Blender's Python runs from {venv}" in broken.stderr
+        assert "first python3 on PATH" in broken.stderr and "PATH=/usr/bin:$PATH" in broken.stderr
+        fixed = subprocess.run(command, env=blender_environment(env), capture_output=True,
+                               text=True, timeout=BATCH_TIMEOUT)
+        assert fixed.returncode == 0, fixed.stdout + fixed.stderr

@@ -3,8 +3,10 @@ enabled, with its own copy of the library."""
 import json
 import os
 import subprocess
+import sys
 
 import bpy
+from launch import run_blender
 
 PROBE = r"""
 import addon_utils, json
@@ -18,7 +20,7 @@ print("PROBE " + json.dumps({"enabled": addon_utils.check("lightopt"),
 
 def test_install_script_leaves_an_enabled_add_on_with_its_library(repo, tmp_path):
     env = {k: v for k, v in os.environ.items() if not k.startswith("BLENDER_USER")}
-    env.update(BLENDER=bpy.app.binary_path, BLENDER_USER_SCRIPTS=str(tmp_path / "scripts"),
+    env.update(BLENDER=bpy.app.binary_path or sys.executable, BLENDER_USER_SCRIPTS=str(tmp_path / "scripts"),
                BLENDER_USER_CONFIG=str(tmp_path / "config"),
                LIGHTOPT_LIBRARY=os.environ.get("LIGHTOPT_LIBRARY",
                                                str(repo / "build/native/liblightopt.so")))
@@ -34,9 +36,7 @@ def test_install_script_leaves_an_enabled_add_on_with_its_library(repo, tmp_path
     # LIGHTOPT_LIBRARY, no checkout on the path.
     (tmp_path / "probe.py").write_text(PROBE)
     del env["LIGHTOPT_LIBRARY"]
-    opened = subprocess.run([bpy.app.binary_path, "-b", "--python-exit-code", "1", "--python",
-                             str(tmp_path / "probe.py")], env=env, capture_output=True,
-                            text=True, timeout=120, cwd=tmp_path)
+    opened = run_blender(tmp_path / "probe.py", env=env, cwd=tmp_path, factory_startup=False)
     assert opened.returncode == 0, opened.stdout + opened.stderr
     line = next(l for l in opened.stdout.splitlines() if l.startswith("PROBE "))
     probe = json.loads(line[len("PROBE "):])

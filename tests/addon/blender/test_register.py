@@ -2,10 +2,11 @@
 import json
 import os
 import shutil
-import subprocess
 
 import addon_utils
 import bpy
+import pytest
+from launch import run_blender
 
 from lightopt.blender import operators, panel, properties
 
@@ -69,10 +70,7 @@ def test_a_missing_library_leaves_a_working_add_on_that_says_how_to_fix_it(repo,
     (tmp_path / "probe.py").write_text(PROBE)
     env = {k: v for k, v in os.environ.items() if k != "LIGHTOPT_LIBRARY"}
     env["BLENDER_USER_SCRIPTS"] = str(scripts)
-    result = subprocess.run([bpy.app.binary_path, "-b", "--factory-startup",
-                             "--python-exit-code", "1", "--addons", "lightopt",
-                             "--python", str(tmp_path / "probe.py")],
-                            env=env, capture_output=True, text=True, timeout=120)
+    result = run_blender(tmp_path / "probe.py", addons=["lightopt"], env=env)
     assert result.returncode == 0, result.stdout + result.stderr
     line = next(l for l in result.stdout.splitlines() if l.startswith("PROBE "))
     out = json.loads(line[len("PROBE "):])
@@ -82,3 +80,36 @@ def test_a_missing_library_leaves_a_working_add_on_that_says_how_to_fix_it(repo,
     assert "liblightopt.so not found" in out["message"] and expected_path in out["message"]
     assert "scripts/install-addon.sh" in out["message"]
     assert "liblightopt.so not found" in out["optimize"]
+
+
+def test_the_preferences_name_the_library_and_a_named_library_that_fails_is_an_error(
+        monkeypatch, tmp_path):
+    from lightopt.blender import preferences
+    from lightopt.core import native
+
+    good = native.load().path
+    prefs = bpy.context.preferences.addons[preferences.ADDON].preferences
+    monkeypatch.delenv(native.ENV_LIBRARY, raising=False)
+    try:
+        missing = tmp_path / "missing" / native.LIBRARY_NAME
+        prefs.library_path = str(missing)
+        message = native.load_error()
+        assert message.startswith(f"the add-on preferences' Library Path names {missing}, "
+                                  "which does not exist (no other copy is tried)")
+        bogus = tmp_path / native.LIBRARY_NAME
+        bogus.write_text("not a shared object")
+        prefs.library_path = str(bogus)
+        assert native.load_error().startswith(f"cannot load {bogus}")
+        prefs.library_path = str(good)
+        assert native.load_error() is None and native.load().path == good
+        # The environment variable wins over the preferences, even when it
+        # names a file that is not there.
+        monkeypatch.setenv(native.ENV_LIBRARY, str(missing))
+        with pytest.raises(native.LibraryNotFound) as error:
+            native.load(reload=True)
+        assert str(error.value).startswith(f"the environment variable {native.ENV_LIBRARY} "
+                                           f"names {missing}, which does not exist")
+    finally:
+        monkeypatch.undo()
+        prefs.library_path = ""
+        native.load(reload=True)
