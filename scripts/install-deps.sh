@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs, from Debian 12's own packages, everything lightopt's build, tests
-# and benchmarks need. Safe to run again: apt-get skips what is there.
+# and benchmarks need (the bpy wheels come after, from scripts/setup-bpy.sh).
+# Safe to run again: apt-get skips what is there.
 set -euo pipefail
 
 packages=(
@@ -11,6 +12,10 @@ packages=(
   clang libclang-rt-14-dev
   blender python3 python3-numpy python3-pytest python3-matplotlib
   xvfb xauth libgl1-mesa-dri imagemagick
+  # the bpy wheels' virtual environments (scripts/setup-bpy.sh) and the X, GL
+  # and EGL client libraries bpy loads
+  python3-venv python3-pip libegl1 libgl1 libx11-6 libxext6 libxfixes3 libxi6 libxrender1
+  libxkbcommon0 libsm6 libwayland-client0
 )
 
 missing=()

@@ -5,7 +5,7 @@
     python -m lightopt.batch SCENE.blend OPTIONS     (the bpy wheel, addon/ on
                                                       PYTHONPATH or the cwd)
     OPTIONS: [--method dynamic|adam|lbfgs] [--seed N] [--set NAME=VALUE ...] \\
-        [--user-lamps fixed|optimise] [--continue] [--grid NXxNY [--grid-power W]] \\
+        [--user-lamps fixed|optimize] [--continue] [--grid NXxNY [--grid-power W]] \\
         [--out LIT.blend] [--report REPORT.json] [--log LOG.csv] \\
         [--render RENDER.png [--samples N] [--resolution W H]]
 
@@ -65,8 +65,9 @@ def parse_arguments(argv: list[str]) -> argparse.Namespace:
     parser.add_argument("--seed", type=int)
     parser.add_argument("--set", dest="settings", action="append", default=[],
                         metavar="NAME=VALUE", help="any solver option, e.g. adam.step=0.2")
-    parser.add_argument("--user-lamps", choices=("fixed", "optimise"),
-                        help="your point lamps: light the scene unchanged, or be optimised")
+    parser.add_argument("--user-lamps", choices=("fixed", "optimize", "optimise"),
+                        help="your point lamps: light the scene unchanged, or be optimized "
+                        "(optimise: the same, as earlier releases spelled it)")
     parser.add_argument("--continue", dest="continue_previous", action="store_true",
                         help="start from the lamps lightopt made before")
     parser.add_argument("--grid", type=grid_size, metavar="NXxNY",
@@ -119,14 +120,14 @@ def run(args: argparse.Namespace) -> None:
     context = bpy.context
     props = context.scene.lightopt
     if args.user_lamps:
-        props.user_lamps = "OPTIMISE" if args.user_lamps == "optimise" else "FIXED"
+        props.user_lamps = "FIXED" if args.user_lamps == "fixed" else "OPTIMISE"
     if args.continue_previous:
         props.continue_previous = True
     if args.grid:
         props.start_grid = args.grid
     if args.grid_power is not None:
         props.start_power = args.grid_power
-    print(f"{PROGRAM}: optimising {bpy.data.filepath or 'the open scene'}", flush=True)
+    print(f"{PROGRAM}: optimizing {bpy.data.filepath or 'the open scene'}", flush=True)
     text, prepared = solve.optimise_synchronously(
         context, args.overrides, report=lambda p: print(f"{PROGRAM}: {p.describe()}", flush=True))
     for message in prepared.messages:

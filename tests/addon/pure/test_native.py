@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from scenes import plane
 
-from lightopt.core import native, packing
+from lightopt.core import native, packing, platforms
 
 REPO = Path(__file__).resolve().parents[3]
 
@@ -44,11 +44,37 @@ def test_every_function_of_the_header_is_declared():
 
 
 def test_the_library_is_looked_up_in_the_documented_order(monkeypatch, tmp_path):
-    monkeypatch.setenv(native.ENV_LIBRARY, str(tmp_path / "explicit.so"))
-    paths = native.candidate_paths()
     addon = native.addon_directory()
-    assert paths == [tmp_path / "explicit.so", addon / "lib" / native.LIBRARY_NAME,
-                     addon.parent.parent / "build" / "native" / native.LIBRARY_NAME]
+    monkeypatch.delenv(native.ENV_LIBRARY, raising=False)
+    monkeypatch.setattr(native, "configured_path", "")
+    assert native.candidate_paths() == [addon / "lib" / native.LIBRARY_NAME,
+                                        addon.parent.parent / "build" / "native" / native.LIBRARY_NAME]
+    # A named library is the only one tried: the preferences' path, and the
+    # environment variable over it.
+    monkeypatch.setattr(native, "configured_path", str(tmp_path / "preferred.so"))
+    assert native.candidate_paths() == [tmp_path / "preferred.so"]
+    monkeypatch.setenv(native.ENV_LIBRARY, str(tmp_path / "explicit.so"))
+    assert native.candidate_paths() == [tmp_path / "explicit.so"]
+
+
+def test_a_named_library_that_is_missing_is_an_error_not_a_fallback(monkeypatch, tmp_path,
+                                                                    restore_library):
+    missing = tmp_path / "nowhere" / native.LIBRARY_NAME
+    monkeypatch.setenv(native.ENV_LIBRARY, str(missing))
+    with pytest.raises(native.LibraryNotFound) as error:
+        native.load(reload=True)
+    assert str(error.value).startswith(f"the environment variable {native.ENV_LIBRARY} names "
+                                       f"{missing}, which does not exist (no other copy is tried)")
+
+
+def test_the_library_file_name_follows_the_platform():
+    assert native.LIBRARY_NAME == "liblightopt.so"  # Linux, the platform built here
+    assert [platforms.library_file_name(s) for s in ("linux", "darwin", "win32")] == [
+        "liblightopt.so", "liblightopt.dylib", "lightopt.dll"]
+    assert platforms.extension_platform("linux", "x86_64") == "linux-x64"
+    assert platforms.extension_platform("darwin", "arm64") == "macos-arm64"
+    with pytest.raises(OSError, match="no library name for the platform 'plan9'"):
+        platforms.library_file_name("plan9")
 
 
 @pytest.fixture
