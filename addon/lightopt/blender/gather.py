@@ -21,6 +21,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import bpy
 import numpy as np
 
 from ..core import packing, units
@@ -86,7 +87,9 @@ def material_albedo(material) -> tuple[float, float, float]:
     rendered as the solver sees them use the Diffuse BSDF."""
     if material is None:
         return DEFAULT_ALBEDO
-    if material.use_nodes and material.node_tree is not None:
+    # 5.0 renders every material's node tree (use_nodes goes away in 6.0).
+    uses_nodes = bpy.app.version >= (5, 0, 0) or material.use_nodes
+    if uses_nodes and material.node_tree is not None:
         node = _surface_node(material.node_tree)
         if node is not None:
             colour = node.inputs[DIFFUSE_COLOUR_INPUT[node.type]].default_value

@@ -108,7 +108,10 @@ def test_albedo_fallbacks():
     grid_object("NoMaterial", cells=1)
     no_nodes = grid_object("NoNodes", cells=1, location=(0, 0, 1))
     material = bpy.data.materials.new("Flat")
-    material.use_nodes = False
+    if bpy.app.version >= (5, 0, 0):  # every material renders its node tree: one without a BSDF
+        material.node_tree.nodes.clear()
+    else:
+        material.use_nodes = False
     material.diffuse_color = (0.1, 0.2, 0.3, 1.0)
     no_nodes.data.materials.append(material)
     bright = grid_object("Bright", cells=1, location=(0, 0, 2))
