@@ -14,13 +14,7 @@
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${LIGHTOPT_BUILD_DIR:-$root/build}"
-if [ -n "${LIGHTOPT_LIBRARY:-}" ]; then
-  library="$LIGHTOPT_LIBRARY"
-else
-  "$root/scripts/build.sh" >/dev/null
-  library="$build/native/liblightopt.so"
-fi
-[ -f "$library" ] || { echo "build-extension: no library at $library" >&2; exit 1; }
+library="$("$root/scripts/library.sh")"
 zip="${1:-$build/lightopt-extension.zip}"
 /usr/bin/python3 "$root/scripts/build_extension.py" "$root/addon/lightopt" "$library" "$zip"
 newest="$(ls -d "$build"/venv-bpy-*/ 2>/dev/null | sort -V | tail -n 1)"

@@ -13,13 +13,7 @@
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 blender="${BLENDER:-blender}"
-if [ -n "${LIGHTOPT_LIBRARY:-}" ]; then
-  library="$LIGHTOPT_LIBRARY"
-else
-  "$root/scripts/build.sh"
-  library="${LIGHTOPT_BUILD_DIR:-$root/build}/native/liblightopt.so"
-fi
-[ -f "$library" ] || { echo "install-addon: no library at $library" >&2; exit 1; }
+library="$("$root/scripts/library.sh")"
 # Not --factory-startup: the user's preferences are loaded, the add-on is
 # enabled in them and they are saved back.
 if "$blender" --version 2>&1 | grep -q '^Python'; then  # a Python with the bpy wheel
