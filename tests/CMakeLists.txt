@@ -59,6 +59,10 @@ if(NOT LIGHTOPT_SANITIZE)
   # The struct layouts a C compiler makes of lightopt.h, for the ctypes mirror.
   add_executable(abi_layout addon/abi_layout.c)
   target_link_libraries(abi_layout PRIVATE lightopt)
+  # Every test that starts Debian's Blender starts through launch.py, which
+  # drops other Pythons' folders from PATH (Blender would take its Python
+  # from them: a pyenv shim of ctest puts one first).
+  set(LIGHTOPT_LAUNCH ${LIGHTOPT_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/addon/lightopt/core/launch.py)
   set(LIGHTOPT_ADDON_ENV
     "LIGHTOPT_LIBRARY=$<TARGET_FILE:lightopt>"
     "LIGHTOPT_ABI_LAYOUT=$<TARGET_FILE:abi_layout>"
@@ -80,7 +84,7 @@ if(NOT LIGHTOPT_SANITIZE)
         continue()
       endif()
       add_test(NAME addon_blender_${test_name}
-        COMMAND ${LIGHTOPT_BLENDER} -b --factory-startup --python-exit-code 1
+        COMMAND ${LIGHTOPT_LAUNCH} ${LIGHTOPT_BLENDER} -b --factory-startup --python-exit-code 1
                 --python ${CMAKE_CURRENT_SOURCE_DIR}/addon/run_pytest.py -- -q ${test_file})
       set_tests_properties(addon_blender_${test_name} PROPERTIES ENVIRONMENT "${LIGHTOPT_ADDON_ENV}")
     endforeach()
@@ -88,7 +92,7 @@ if(NOT LIGHTOPT_SANITIZE)
     find_program(LIGHTOPT_XVFB_RUN xvfb-run)
     if(LIGHTOPT_XVFB_RUN)
       add_test(NAME addon_gui_window
-        COMMAND ${LIGHTOPT_XVFB_RUN} -a -s "-screen 0 1600x900x24"
+        COMMAND ${LIGHTOPT_LAUNCH} ${LIGHTOPT_XVFB_RUN} -a -s "-screen 0 1600x900x24"
                 ${LIGHTOPT_BLENDER} --factory-startup --enable-event-simulate
                 --python ${CMAKE_CURRENT_SOURCE_DIR}/addon/gui/window_check.py)
       set_tests_properties(addon_gui_window PROPERTIES ENVIRONMENT "${LIGHTOPT_ADDON_ENV}"
@@ -133,6 +137,7 @@ if(NOT LIGHTOPT_SANITIZE)
   # The benchmark study's scene script (real headless Blender) and its results
   # file handling, with pytest from Debian's python.
   add_test(NAME study_tests
-    COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/study)
+    COMMAND ${LIGHTOPT_LAUNCH} /usr/bin/python3 -m pytest -q -p no:cacheprovider
+            ${CMAKE_CURRENT_SOURCE_DIR}/study)
   set_tests_properties(study_tests PROPERTIES ENVIRONMENT "LIGHTOPT_LIBRARY=$<TARGET_FILE:lightopt>")
 endif()

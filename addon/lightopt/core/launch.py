@@ -5,7 +5,10 @@ from the first `python3` on PATH. Started from a virtual environment or a
 pyenv Python, Blender's `sys.prefix` points there, and `import numpy` fails
 inside the add-on when that prefix has no numpy. `explain_missing_numpy`
 says so and how to fix it; `blender_environment` is the environment in
-which a launcher (a pipeline, a test) starts `blender` to avoid it.
+which a launcher (a pipeline, a test) starts `blender` to avoid it, and
+`python3 launch.py COMMAND ARGS...` runs a command in it (ctest does, for
+every test that starts Blender: a pyenv shim of ctest puts pyenv's Python
+first on PATH).
 
 No bpy, no numpy here: this runs where numpy is the thing missing.
 """
@@ -61,3 +64,11 @@ def blender_environment(environ: dict[str, str] | None = None) -> dict[str, str]
     env["PATH"] = os.pathsep.join(f for f in folders if not _foreign_python(f))
     env.pop("PYTHONHOME", None)
     return env
+
+
+if __name__ == "__main__":
+    # python3 launch.py COMMAND ARGS...: runs COMMAND (blender, or anything
+    # that starts it) in blender_environment(), e.g. from a pyenv shim's PATH.
+    if len(sys.argv) < 2:
+        raise SystemExit("usage: python3 launch.py COMMAND [ARGS...]")
+    os.execvpe(sys.argv[1], sys.argv[1:], blender_environment())

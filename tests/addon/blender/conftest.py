@@ -45,13 +45,20 @@ def _install_extension(zip_path: str) -> None:
     installed = Path(sys.modules[ADDON].__file__).parent
     library = native.load().path
     assert library == installed / "lib" / native.LIBRARY_NAME, library
-    print(f"lightopt extension: {ADDON} installed at {installed}, library {library}")
     os.environ[native.ENV_LIBRARY] = str(library)  # for the Blenders the tests start
 
 
 if EXTENSION_ZIP:
     _install_extension(EXTENSION_ZIP)
 enable_addon()  # before the test files import lightopt, so that both see the same modules
+
+
+def pytest_terminal_summary(terminalreporter):
+    """Which Blender, which copy of the add-on and which library the tests ran on."""
+    from lightopt.core import native
+    terminalreporter.write_line(
+        f"lightopt: Blender {bpy.app.version_string} ({'bpy wheel' if not bpy.app.binary_path else bpy.app.binary_path}), "
+        f"add-on {ADDON} at {Path(sys.modules[ADDON].__file__).parent}, library {native.load().path}")
 
 
 @pytest.fixture(autouse=True)

@@ -87,10 +87,12 @@ def restore_library(monkeypatch):
 def test_a_missing_library_says_where_it_looked_and_how_to_fix_it(monkeypatch, tmp_path,
                                                                    restore_library):
     missing = tmp_path / "nowhere" / native.LIBRARY_NAME
+    monkeypatch.delenv(native.ENV_LIBRARY, raising=False)  # no named library: the search
     monkeypatch.setattr(native, "candidate_paths", lambda: [missing])
     with pytest.raises(native.LibraryNotFound) as error:
         native.load(reload=True)
     message = str(error.value)
+    assert message.startswith(f"{native.LIBRARY_NAME} not found (looked at: {missing})")
     assert str(missing) in message
     assert "scripts/install-addon.sh" in message and native.ENV_LIBRARY in message
     assert native.load_error() == message  # the panel shows the same text
