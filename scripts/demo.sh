@@ -13,6 +13,9 @@ set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 out="${LIGHTOPT_DEMO_OUT:-$root/out/demo}"
 blender="${BLENDER:-blender}"
+# Debian's Blender takes its Python from the first python3 on PATH: start it
+# without a virtual environment's or pyenv's (addon/lightopt/core/launch.py).
+launch=(/usr/bin/python3 "$root/addon/lightopt/core/launch.py")
 
 "$root/scripts/install-deps.sh"
 "$root/scripts/build.sh"
@@ -20,12 +23,12 @@ export LIGHTOPT_LIBRARY="${LIGHTOPT_BUILD_DIR:-$root/build}/native/liblightopt.s
 mkdir -p "$out"
 
 echo "demo: building the small office"
-"$blender" -b --factory-startup --python-exit-code 1 \
+"${launch[@]}" "$blender" -b --factory-startup --python-exit-code 1 \
   --python "$root/blender_scenes/small_office.py" -- \
   --blend "$out/small_office.blend" --glb "$out/small_office.glb" 2>&1 | grep '^small_office:'
 
 echo "demo: optimising it with ADAM Dynamic and rendering the result"
-"$blender" -b --factory-startup "$out/small_office.blend" --python-exit-code 1 \
+"${launch[@]}" "$blender" -b --factory-startup "$out/small_office.blend" --python-exit-code 1 \
   --python "$root/addon/lightopt/batch.py" -- \
   --method dynamic --seed 1 \
   --out "$out/small_office_lit.blend" --report "$out/report.json" --log "$out/log.csv" \

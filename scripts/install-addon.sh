@@ -20,6 +20,8 @@ if "$blender" --version 2>&1 | grep -q '^Python'; then  # a Python with the bpy 
   env -u LIGHTOPT_LIBRARY "$blender" "$root/scripts/install_addon.py" -- \
     "$root/addon/lightopt" "$library"
 else
-  env -u LIGHTOPT_LIBRARY "$blender" -b --python-exit-code 1 \
+  # launch.py: Debian's Blender on its own Python, whatever python3 is first on PATH
+  env -u LIGHTOPT_LIBRARY /usr/bin/python3 "$root/addon/lightopt/core/launch.py" \
+    "$blender" -b --python-exit-code 1 \
     --python "$root/scripts/install_addon.py" -- "$root/addon/lightopt" "$library"
 fi
