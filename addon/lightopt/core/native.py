@@ -226,7 +226,8 @@ def candidate_paths() -> list[Path]:
 
 FIX_HINT = ("Build and install it with scripts/install-addon.sh, or point the environment "
             f"variable {ENV_LIBRARY} or the add-on preferences' Library Path at a "
-            f"{LIBRARY_NAME}, then press Retry in the lightopt panel.")
+            f"{LIBRARY_NAME}, then press Retry in the lightopt panel (restart Blender after "
+            "setting the variable).")
 
 
 class Library:
