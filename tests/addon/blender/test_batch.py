@@ -99,8 +99,9 @@ else:
         """Debian's Blender takes its Python prefix from the first python3 on
         PATH: from a venv without numpy the batch says so and how to fix it;
         started in blender_environment() the same command works."""
-        from lightopt.core.launch import blender_environment
         import os
+
+        from lightopt.core.launch import blender_environment
 
         blend = saved_office(tmp_path)
         venv = tmp_path / "venv"
@@ -118,3 +119,10 @@ else:
         fixed = subprocess.run(command, env=blender_environment(env), capture_output=True,
                                text=True, timeout=BATCH_TIMEOUT)
         assert fixed.returncode == 0, fixed.stdout + fixed.stderr
+        # The add-on itself, enabled there, says the same.
+        enable = (f"import sys; sys.path.insert(0, {str(repo / 'addon')!r}); import addon_utils; "
+                  "addon_utils.enable('lightopt', handle_error=None)")
+        enabled = subprocess.run([bpy.app.binary_path, "-b", "--factory-startup",
+                                  "--python-exit-code", "1", "--python-expr", enable], env=env,
+                                 capture_output=True, text=True, timeout=BATCH_TIMEOUT)
+        assert f"Blender's Python runs from {venv}" in enabled.stdout + enabled.stderr
