@@ -9,7 +9,9 @@ if [ -n "${LIGHTOPT_LIBRARY:-}" ]; then
   library="$LIGHTOPT_LIBRARY"
 else
   "$root/scripts/build.sh" >&2
-  library="${LIGHTOPT_BUILD_DIR:-$root/build}/native/liblightopt.so"
+  name="$(cd "$root/addon/lightopt/core" && /usr/bin/python3 -c \
+    'from platforms import library_file_name; print(library_file_name())')"
+  library="${LIGHTOPT_BUILD_DIR:-$root/build}/native/$name"
 fi
 [ -f "$library" ] || { echo "no library at $library" >&2; exit 1; }
 echo "$library"

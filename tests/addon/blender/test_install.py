@@ -8,6 +8,8 @@ import sys
 import bpy
 from launch import run_blender
 
+from lightopt.core.native import LIBRARY_NAME
+
 PROBE = r"""
 import addon_utils, json
 from lightopt.core import native
@@ -20,16 +22,18 @@ print("PROBE " + json.dumps({"enabled": addon_utils.check("lightopt"),
 
 def test_install_script_leaves_an_enabled_add_on_with_its_library(repo, tmp_path):
     env = {k: v for k, v in os.environ.items() if not k.startswith("BLENDER_USER")}
-    env.update(BLENDER=bpy.app.binary_path or sys.executable, BLENDER_USER_SCRIPTS=str(tmp_path / "scripts"),
+    # BLENDER: the Blender binary, or this Python with the bpy wheel
+    env.update(BLENDER=bpy.app.binary_path or sys.executable,
+               BLENDER_USER_SCRIPTS=str(tmp_path / "scripts"),
                BLENDER_USER_CONFIG=str(tmp_path / "config"),
                LIGHTOPT_LIBRARY=os.environ.get("LIGHTOPT_LIBRARY",
-                                               str(repo / "build/native/liblightopt.so")))
+                                               str(repo / "build/native" / LIBRARY_NAME)))
     installed = subprocess.run([str(repo / "scripts" / "install-addon.sh")], env=env,
                                capture_output=True, text=True, timeout=300)
     assert installed.returncode == 0, installed.stdout + installed.stderr
     assert "install-addon: installed" in installed.stdout
     target = tmp_path / "scripts" / "addons" / "lightopt"
-    assert (target / "lib" / "liblightopt.so").is_file()
+    assert (target / "lib" / LIBRARY_NAME).is_file()
     assert (target / "blender_manifest.toml").is_file() and not (target / "__pycache__").exists()
 
     # A new Blender session, as the artist starts it: user preferences, no
@@ -41,5 +45,5 @@ def test_install_script_leaves_an_enabled_add_on_with_its_library(repo, tmp_path
     line = next(l for l in opened.stdout.splitlines() if l.startswith("PROBE "))
     probe = json.loads(line[len("PROBE "):])
     assert probe["enabled"] == [True, True]
-    assert probe["library"] == str(target / "lib" / "liblightopt.so")
+    assert probe["library"] == str(target / "lib" / LIBRARY_NAME)
     assert probe["solver"]

@@ -76,10 +76,11 @@ def test_a_missing_library_leaves_a_working_add_on_that_says_how_to_fix_it(repo,
     out = json.loads(line[len("PROBE "):])
     assert out["panel"] and out["operator"] and out["target"]
     assert not out["solver"]
-    expected_path = str(scripts / "addons" / "lightopt" / "lib" / "liblightopt.so")
-    assert "liblightopt.so not found" in out["message"] and expected_path in out["message"]
+    from lightopt.core.native import LIBRARY_NAME
+    expected_path = str(scripts / "addons" / "lightopt" / "lib" / LIBRARY_NAME)
+    assert f"{LIBRARY_NAME} not found" in out["message"] and expected_path in out["message"]
     assert "scripts/install-addon.sh" in out["message"]
-    assert "liblightopt.so not found" in out["optimize"]
+    assert f"{LIBRARY_NAME} not found" in out["optimize"]
 
 
 def test_the_preferences_name_the_library_and_a_named_library_that_fails_is_an_error(
