@@ -1,0 +1,149 @@
+"""What a worker does with one job: run it as a separate process.
+
+A .glb, .gltf or .bsp runs through `lightopt optimize`, a .blend through
+`blender -b` and the add-on's batch script (Blender is not thread-safe: one
+process per job). The process's output goes to the job's own log, job.log in
+its folder, after a header per attempt; the result (the report's objective
+and lights, or the error) is written to result.json last, so a folder with a
+result.json of the job's hash holds a finished job.
+
+The process gets SIGKILL when the worker dies (setpriv --pdeathsig), so a
+job rerun elsewhere after a worker was killed never races an orphan.
+"""
+from __future__ import annotations
+
+import json
+import os
+import shlex
+import shutil
+import socket
+import subprocess
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+from .manifest import RUN_OPTIONS, Job
+
+ROOT = Path(__file__).resolve().parents[2]
+RESULT = "result.json"
+LOG = "job.log"
+ATTEMPT = "== attempt"
+
+
+@dataclass(frozen=True)
+class Tools:
+    lightopt: str
+    blender: str
+    batch: str
+
+    @classmethod
+    def resolve(cls, overrides: dict[str, str]) -> "Tools":
+        """The manifest's [tools], else $LIGHTOPT_CLI / $LIGHTOPT_BLENDER,
+        else this checkout's build and Blender on PATH."""
+        defaults = {"lightopt": os.environ.get("LIGHTOPT_CLI", str(ROOT / "build/native/lightopt")),
+                    "blender": os.environ.get("LIGHTOPT_BLENDER", "blender"),
+                    "batch": str(ROOT / "addon/lightopt/batch.py")}
+        return cls(**(defaults | overrides))
+
+
+def outputs(job: Job) -> dict[str, Path]:
+    lit = "lit.blend" if job.runner == "blender" else "lit.glb"
+    return {"out": job.folder / lit, "report": job.folder / "report.json", "log": job.folder / "log.csv"}
+
+
+def command(job: Job, tools: Tools) -> list[str]:
+    """The job's command line: the CLI's or Blender's."""
+    files = outputs(job)
+    run_flags = [flag for name, value in job.settings if name in RUN_OPTIONS
+                 for flag in (RUN_OPTIONS[name], value)]
+    solver = [(name, value) for name, value in job.settings if name not in RUN_OPTIONS]
+    written = [flag for name, path in files.items() for flag in (f"--{name}", str(path))]
+    if job.runner == "cli":
+        options = [flag for name, value in solver
+                   for flag in ("--" + name.replace(".", "-").replace("_", "-"), value)]
+        return [tools.lightopt, "optimize", str(job.scene), *written, "--seed", str(job.seed),
+                *run_flags, *options]
+    options = [flag for name, value in solver for flag in ("--set", f"{name}={value}")]
+    return [tools.blender, "-b", str(job.scene), "--factory-startup", "--python-exit-code", "1",
+            "--python", tools.batch, "--", *written, "--seed", str(job.seed), *run_flags, *options]
+
+
+def clean_environment(environment: dict[str, str]) -> dict[str, str]:
+    """The worker's environment without a Python of its own: no
+    PYTHONHOME/PYTHONPATH/VIRTUAL_ENV and no virtual environment's bin on
+    PATH. Debian's Blender takes its Python prefix from the first python3 on
+    PATH and fails (No module named numpy) under a venv's."""
+    clean = {k: v for k, v in environment.items()
+             if k not in ("PYTHONHOME", "PYTHONPATH", "VIRTUAL_ENV", "PYTHONEXECUTABLE")}
+    entries = clean.get("PATH", os.defpath).split(os.pathsep)
+    clean["PATH"] = os.pathsep.join(e for e in entries if not (Path(e).parent / "pyvenv.cfg").exists())
+    return clean
+
+
+def _dies_with_worker(argv: list[str]) -> list[str]:
+    setpriv = shutil.which("setpriv")
+    return [setpriv, "--pdeathsig", "KILL", "--", *argv] if setpriv else argv
+
+
+def _attempts(log: Path) -> int:
+    if not log.exists():
+        return 0
+    return sum(line.startswith(ATTEMPT) for line in log.read_text(errors="replace").splitlines())
+
+
+def _last_line(text: str) -> str:
+    lines = [line.strip() for line in text.splitlines() if line.strip()]
+    errors = [line for line in lines if "error" in line.lower()]
+    return (errors or lines or ["no output"])[-1]
+
+
+def _from_report(path: Path) -> dict:
+    result = json.loads(path.read_text())["result"]
+    return {"objective": result["objective"], "normalized_objective": result["normalized_objective"],
+            "lights": result["light_count"]}
+
+
+def read_result(folder: Path) -> dict | None:
+    try:
+        return json.loads((folder / RESULT).read_text())
+    except (OSError, ValueError):
+        return None
+
+
+def _run_logged(argv: list[str], log: Path, attempt: int) -> tuple[int | None, float, str]:
+    """Runs argv with its output appended to log after a header; returns the
+    exit code (None when it could not start), the seconds and its output."""
+    with open(log, "ab") as stream:
+        stream.write(f"{ATTEMPT} {attempt} on {socket.gethostname()} (worker pid {os.getpid()}) "
+                     f"at {time.strftime('%Y-%m-%d %H:%M:%S')}\n$ {shlex.join(argv)}\n".encode())
+        stream.flush()
+        offset = stream.tell()
+        start = time.perf_counter()
+        try:
+            code = subprocess.run(_dies_with_worker(argv), stdout=stream, stderr=subprocess.STDOUT,
+                                  env=clean_environment(dict(os.environ)), cwd=log.parent).returncode
+        except OSError as error:
+            code = None
+            stream.write(f"error: cannot start {argv[0]}: {error.strerror or error}\n".encode())
+        seconds = time.perf_counter() - start
+        stream.flush()
+        output = log.read_bytes()[offset:].decode(errors="replace")
+        stream.write(f"== exit {code} after {seconds:.2f} s\n".encode())
+    return code, seconds, output
+
+
+def run_job(job: Job, digest: str, tools: Tools) -> dict:
+    """Runs the job in a process of its own; returns (and writes) its result."""
+    job.folder.mkdir(parents=True, exist_ok=True)
+    attempt = _attempts(job.folder / LOG) + 1
+    code, seconds, output = _run_logged(command(job, tools), job.folder / LOG, attempt)
+    result = {"job": job.name, "hash": digest, "seconds": seconds, "attempts": attempt}
+    report = outputs(job)["report"]
+    if code == 0 and report.exists():
+        result |= {"status": "ok", "message": ""} | _from_report(report)
+    else:
+        result |= {"status": "failed", "message": f"exit {code}: {_last_line(output)}"}
+    temporary = job.folder / (RESULT + ".tmp")
+    temporary.write_text(json.dumps(result, indent=1) + "\n")
+    os.replace(temporary, job.folder / RESULT)
+    return result
