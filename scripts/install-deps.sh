@@ -9,7 +9,7 @@ packages=(
   libtinygltf-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libbenchmark-dev
   clang libclang-rt-14-dev
-  blender python3 python3-numpy python3-pytest python3-matplotlib
+  blender python3 python3-numpy python3-pytest python3-matplotlib python3-venv
   xvfb xauth libgl1-mesa-dri imagemagick
 )
 

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Sets up everything and runs every test: the native tests (ctest), the
-# CLI tests and the add-on tests inside headless Blender; then the native
+# CLI tests, the add-on tests inside headless Blender and the batch pipeline's
+# tests on a local Dask cluster; then the native
 # tests again under AddressSanitizer and UndefinedBehaviorSanitizer and a
 # short fuzz run of each fuzz target (scripts/test-sanitizers.sh).
 #
@@ -9,6 +10,7 @@
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 "$root/scripts/install-deps.sh"
+"$root/scripts/install-pipeline.sh"
 "$root/scripts/build.sh"
 (cd "${LIGHTOPT_BUILD_DIR:-$root/build}" && ctest --output-on-failure -j2)
 if [ "${LIGHTOPT_SANITIZERS:-on}" != off ]; then
