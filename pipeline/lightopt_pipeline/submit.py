@@ -20,7 +20,8 @@ import sys
 from pathlib import Path
 
 import dask
-from distributed import Client, LocalCluster, progress, wait
+from distributed import Client, LocalCluster, as_completed
+from tqdm import tqdm
 
 from . import hashing, runner, summary
 from .manifest import RUN_OPTIONS, Manifest, ManifestError
@@ -71,20 +72,21 @@ def connect(scheduler: str | None, workers: int | None, allowed_failures: int):
 
 def run(client: Client, todo: list[tuple], tools: runner.Tools, show_progress: bool) -> dict:
     """Runs the jobs on the cluster; their results by job name."""
-    futures = {}
+    names = {}
     for job, digest, _ in todo:
         shutil.rmtree(job.folder, ignore_errors=True)  # an older run's outputs
-        futures[job.name] = client.submit(runner.run_job, job, digest, tools,
-                                          key=f"lightopt-{job.name}-{digest[:16]}")
-    if show_progress:
-        progress(list(futures.values()), interval="1s")
-    wait(list(futures.values()))
+        future = client.submit(runner.run_job, job, digest, tools, key=f"lightopt-{job.name}-{digest[:16]}")
+        names[future] = job.name
     results = {}
-    for name, future in futures.items():
+    bar = tqdm(total=len(names), unit="job", disable=not show_progress)
+    for future in as_completed(names):
         try:
-            results[name] = future.result()
+            results[names[future]] = future.result()
         except Exception as error:  # the scheduler gave the job up (e.g. KilledWorker)
-            results[name] = {"status": "lost", "message": f"{type(error).__name__}: {error}"}
+            results[names[future]] = {"status": "lost", "message": f"{type(error).__name__}: {error}"}
+        bar.write(f"{names[future]}: {results[names[future]]['status']}")
+        bar.update()
+    bar.close()
     return results
 
 

@@ -15,7 +15,8 @@ def row(job: Job, result: dict, base: Path) -> dict[str, str]:
     """A job's row; result is run_job's (status ok or failed), a stored one
     (shown as cached) or {'status': 'lost', 'message': ...}."""
     number = lambda key, form: format(result[key], form) if key in result else ""
-    return {"job": job.name, "scene": os.path.relpath(job.scene, base),
+    scene = os.path.relpath(job.scene, base)
+    return {"job": job.name, "scene": str(job.scene) if scene.startswith("..") else scene,
             "settings": job.describe_settings(), "seed": str(job.seed),
             "objective": number("objective", ".6g"),
             "normalized_objective": number("normalized_objective", ".6g"),
