@@ -92,6 +92,26 @@ if(NOT LIGHTOPT_SANITIZE)
     endif()
   endif()
 
+  # The batch pipeline: its Blender- and Dask-free logic with Debian's pytest;
+  # then one ctest per scenario on a real local Dask cluster (glTF jobs through
+  # the CLI, .blend jobs through Blender), in the venv that
+  # scripts/install-pipeline.sh makes: without it they fail (not run).
+  add_test(NAME pipeline_pure
+    COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/pure)
+  if(LIGHTOPT_BLENDER)
+    file(GLOB LIGHTOPT_PIPELINE_TESTS CONFIGURE_DEPENDS
+         ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/cluster/test_*.py)
+    foreach(test_file ${LIGHTOPT_PIPELINE_TESTS})
+      get_filename_component(test_name ${test_file} NAME_WE)
+      string(REGEX REPLACE "^test_" "pipeline_" test_name ${test_name})
+      add_test(NAME ${test_name}
+        COMMAND ${CMAKE_BINARY_DIR}/venv-pipeline/bin/python -m pytest -q -p no:cacheprovider ${test_file})
+      # One cluster at a time: each starts two worker processes on 2 cores.
+      set_tests_properties(${test_name} PROPERTIES ENVIRONMENT "${LIGHTOPT_ADDON_ENV}"
+                           RESOURCE_LOCK dask_cluster TIMEOUT 600)
+    endforeach()
+  endif()
+
   # The benchmark study's scene script (real headless Blender) and its results
   # file handling, with pytest from Debian's python.
   add_test(NAME study_tests

@@ -68,15 +68,24 @@ def command(job: Job, tools: Tools) -> list[str]:
             "--python", tools.batch, "--", *written, "--seed", str(job.seed), *run_flags, *options]
 
 
+def _python_of_its_own(entry: str) -> bool:
+    """A PATH entry that is a virtual environment's, conda's or pyenv's bin."""
+    folder = Path(entry)
+    return ((folder.parent / "pyvenv.cfg").exists() or (folder.parent / "conda-meta").exists()
+            or (folder.parent.parent.name == "versions" and (folder / "python3").exists()))
+
+
 def clean_environment(environment: dict[str, str]) -> dict[str, str]:
     """The worker's environment without a Python of its own: no
-    PYTHONHOME/PYTHONPATH/VIRTUAL_ENV and no virtual environment's bin on
-    PATH. Debian's Blender takes its Python prefix from the first python3 on
-    PATH and fails (No module named numpy) under a venv's."""
+    PYTHONHOME/PYTHONPATH/VIRTUAL_ENV and no virtual environment's (nor
+    conda's, nor pyenv's) bin on PATH. Debian's Blender takes its Python
+    prefix from the first python3 on PATH and fails (No module named numpy)
+    under another; `pyenv exec`, as its ctest shim runs, puts its version's
+    bin first."""
     clean = {k: v for k, v in environment.items()
              if k not in ("PYTHONHOME", "PYTHONPATH", "VIRTUAL_ENV", "PYTHONEXECUTABLE")}
     entries = clean.get("PATH", os.defpath).split(os.pathsep)
-    clean["PATH"] = os.pathsep.join(e for e in entries if not (Path(e).parent / "pyvenv.cfg").exists())
+    clean["PATH"] = os.pathsep.join(e for e in entries if not _python_of_its_own(e))
     return clean
 
 

@@ -23,9 +23,10 @@ QUICK = {"insert.threshold": 0.02, "dynamic.iterations": 2, "adam.iterations": 2
 def office_blend(tmp_path_factory) -> Path:
     """The small office as a .blend, built by blender_scenes/small_office.py."""
     path = tmp_path_factory.mktemp("scenes") / "small_office.blend"
-    subprocess.run(["blender", "-b", "--factory-startup", "--python-exit-code", "1", "--python",
-                    str(ROOT / "blender_scenes/small_office.py"), "--", "--blend", str(path)],
-                   check=True, capture_output=True, env=clean_environment(dict(os.environ)))
+    done = subprocess.run(["blender", "-b", "--factory-startup", "--python-exit-code", "1", "--python",
+                           str(ROOT / "blender_scenes/small_office.py"), "--", "--blend", str(path)],
+                          capture_output=True, text=True, env=clean_environment(dict(os.environ)))
+    assert done.returncode == 0, done.stdout + done.stderr
     return path
 
 
@@ -84,5 +85,6 @@ def one_by_one(scene: Path, settings: dict, seed: int, folder: Path) -> dict:
                 "--seed", str(seed)]
         argv += [flag for name, value in settings.items()
                  for flag in ("--" + name.replace(".", "-").replace("_", "-"), str(value))]
-    subprocess.run(argv, check=True, capture_output=True, env=clean_environment(dict(os.environ)))
+    done = subprocess.run(argv, capture_output=True, text=True, env=clean_environment(dict(os.environ)))
+    assert done.returncode == 0, done.stdout + done.stderr
     return result_of(report)

@@ -29,11 +29,14 @@ def test_a_blend_runs_through_blender_and_the_batch_script():
         "--set", "candidates.distance_factor=3", "--set", "max_lights=4"]
 
 
-def test_the_environment_loses_the_virtual_environment_and_python_variables(tmp_path):
+def test_the_environment_loses_venv_and_pyenv_pythons_and_python_variables(tmp_path):
     venv = tmp_path / "venv"
     (venv / "bin").mkdir(parents=True)
     (venv / "pyvenv.cfg").write_text("home = /usr/bin\n")
-    path = os.pathsep.join([str(venv / "bin"), "/usr/local/bin", "/usr/bin"])
+    pyenv = tmp_path / "pyenv/versions/3.11.7/bin"
+    pyenv.mkdir(parents=True)
+    (pyenv / "python3").write_text("")
+    path = os.pathsep.join([str(pyenv), str(venv / "bin"), "/usr/local/bin", "/usr/bin"])
     clean = clean_environment({"PATH": path, "PYTHONHOME": "/x", "PYTHONPATH": "/y",
                                "VIRTUAL_ENV": str(venv), "HOME": "/root"})
     assert clean == {"PATH": os.pathsep.join(["/usr/local/bin", "/usr/bin"]), "HOME": "/root"}
