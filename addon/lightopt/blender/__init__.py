@@ -1,12 +1,12 @@
 """The bpy side of the add-on: properties, panel, operators, lamps, overlay."""
 import bpy
 
-from . import operators, panel, properties, session
+from . import export_job, operators, panel, properties, session
 
 
 def register():
     properties.register()
-    for cls in operators.CLASSES + panel.CLASSES:
+    for cls in operators.CLASSES + export_job.CLASSES + panel.CLASSES:
         bpy.utils.register_class(cls)
     # Load the library now: the solver settings are made from its option
     # registry. When it is missing the add-on still registers and the panel
@@ -20,6 +20,6 @@ def register():
 
 def unregister():
     session.clear()
-    for cls in reversed(operators.CLASSES + panel.CLASSES):
+    for cls in reversed(operators.CLASSES + export_job.CLASSES + panel.CLASSES):
         bpy.utils.unregister_class(cls)
     properties.unregister()

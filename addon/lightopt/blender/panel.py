@@ -69,6 +69,7 @@ class LIGHTOPT_PT_main(_Panel, bpy.types.Panel):
             row = box.row(align=True)
             row.operator("lightopt.find_candidates", icon="VIEWZOOM")
             row.operator("lightopt.optimize", icon="PLAY")
+            box.operator("lightopt.export_job", icon="EXPORT")
         if props.result_text:
             _wrapped(box, props.result_text, icon="INFO")
         last = session.last_run

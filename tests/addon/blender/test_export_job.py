@@ -1,0 +1,37 @@
+"""Export as Job: the open scene becomes a job of the batch pipeline's
+manifest, which the pipeline reads and runs through the batch script with
+the panel's settings and seed."""
+import json
+import sys
+
+import bpy
+from conftest import REPO
+from office import build
+
+sys.path.insert(0, str(REPO / "pipeline"))
+from lightopt_pipeline import hashing, manifest, runner  # noqa: E402
+
+
+def panel_option(scene, name, value):
+    group = scene.lightopt_solver
+    setattr(group, next(o.identifier for o in group.bound if o.spec.name == name), value)
+
+
+def test_the_scene_exported_as_a_job_runs_with_the_panels_settings(tmp_path):
+    scene = build()
+    panel_option(scene, "seed", 4)
+    panel_option(scene, "dynamic.iterations", 2)
+    path = tmp_path / "jobs" / "farm.toml"
+    assert bpy.ops.lightopt.export_job(filepath=str(path)) == {"FINISHED"}
+    assert bpy.ops.lightopt.export_job(filepath=str(path)) == {"FINISHED"}  # no second table
+    jobs = manifest.load(path)
+    assert jobs.output == tmp_path / "jobs" / "farm-results"
+    [job] = jobs.jobs
+    assert job.runner == "blender" and job.seed == 4 and job.scene.is_file()
+    assert job.scene.parent == path.parent
+    tools = runner.Tools.resolve({"blender": bpy.app.binary_path})
+    result = runner.run_job(job, hashing.job_hash(job), tools)
+    assert result["status"] == "ok", (job.folder / runner.LOG).read_text()
+    report = json.loads((job.folder / "report.json").read_text())
+    assert report["settings"]["seed"] == "4" and report["settings"]["dynamic.iterations"] == "2"
+    assert result["lights"] == report["result"]["light_count"] > 0
