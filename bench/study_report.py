@@ -11,6 +11,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from results_md import machine, write_section  # noqa: E402
 
 BEGIN, END = "<!-- study:begin -->", "<!-- study:end -->"
 ROOT = Path(__file__).resolve().parent.parent
@@ -253,11 +254,6 @@ def accuracy_figures(accuracy, folder, tag):
     return made
 
 
-def machine():
-    cpu = next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")), "?")
-    return f"{cpu}, {os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f} at the end"
-
-
 def git_revision():
     done = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"], capture_output=True, text=True)
     # docs/ holds what the study writes (this file's figures and table).
@@ -484,10 +480,4 @@ def write(results, accuracy, scenes, folder, results_md, elapsed, quick, stages=
         lines += [caption, "",
                   f"![{p.stem}]({rel(p)})", ""]
     lines += ["", END]
-    section = "\n".join(lines) + "\n"
-    text = results_md.read_text() if results_md.exists() else "# lightopt results\n\n"
-    if BEGIN in text and END in text:
-        text = text[:text.index(BEGIN)] + section + text[text.index(END) + len(END):].lstrip("\n")
-    else:
-        text = text.rstrip("\n") + "\n\n" + section
-    results_md.write_text(text)
+    write_section(results_md, BEGIN, END, "\n".join(lines) + "\n")

@@ -84,7 +84,8 @@ def run(client: Client, todo: list[tuple], tools: runner.Tools, show_progress: b
             results[names[future]] = future.result()
         except Exception as error:  # the scheduler gave the job up (e.g. KilledWorker)
             results[names[future]] = {"status": "lost", "message": f"{type(error).__name__}: {error}"}
-        bar.write(f"{names[future]}: {results[names[future]]['status']}")
+        if show_progress:
+            bar.write(f"{names[future]}: {results[names[future]]['status']}")
         bar.update()
     bar.close()
     return results
