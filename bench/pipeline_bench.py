@@ -92,8 +92,12 @@ def section(figures: dict[str, dict], count: int, repeats: int, elapsed: float) 
     for label, f in figures.items():
         lines.append(f"| {label} | {f['wall']:.2f} | {f['wall'] / serial:.2f} | {f['job_seconds']:.2f} | "
                      f"{1000 * f['overhead']:.0f} | {f['setup']:.2f} |")
-    lines += ["", "With 2 workers on 2 cores two solvers, each multithreaded, share the cores: the "
-              "column of job process time shows what that costs each job.", "", END]
+    drift = figures["Dask, 1 worker"]["job_seconds"] / figures["one after another (no Dask)"]["job_seconds"]
+    lines += ["", f"On 1 worker the same job processes took {drift:.2f} times as long as one after "
+              "another: on a loaded machine the wall-time ratios follow its load as much as Dask; the "
+              "overhead per job is Dask's own figure. With 2 workers on 2 cores two solvers, each "
+              "multithreaded, share the cores: the column of job process time shows what that costs each "
+              "job.", "", END]
     return "\n".join(lines) + "\n"
 
 

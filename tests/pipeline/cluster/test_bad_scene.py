@@ -21,3 +21,11 @@ def test_a_bad_scene_is_reported_and_the_other_jobs_finish(tmp_path, office_blen
     assert bad_blend["status"] == "failed" and "File format is not supported" in bad_blend["message"]
     again = submit(manifest, "--workers", "2")
     assert again.returncode == 1 and "4 jobs, 2 finished before, 2 to run" in again.stdout
+
+
+def test_an_unknown_option_stops_the_submission_before_anything_runs(tmp_path):
+    manifest = write_manifest(tmp_path, [{"scene": str(OFFICE_GLB), "sweep": {"adam.stpe": [0.1]}}])
+    done = submit(manifest, "--workers", "2")
+    assert done.returncode == 2 and not (tmp_path / "out").exists()
+    assert done.stderr.strip() == (f"lightopt-pipeline: error: {manifest}: adam.stpe: not a lightopt option "
+                                   "(in small_office-adam.stpe=0.1-seed1); `lightopt options` lists them")
