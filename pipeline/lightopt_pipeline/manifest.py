@@ -132,6 +132,16 @@ class _Reader:
             self.fail(key, "must be a path")
         return (self.file.parent / value).resolve()
 
+    def scene(self, value, key: str) -> Path:
+        if value is None:
+            self.fail(key, "missing")
+        scene = self.path(value, key)
+        if not scene.is_file():
+            self.fail(key, f"{scene}: no such file")
+        if scene.suffix.lower() not in CLI_SCENES + BLENDER_SCENES:
+            self.fail(key, f"{scene.name}: not a scene lightopt reads ({', '.join(CLI_SCENES + BLENDER_SCENES)})")
+        return scene
+
 
 def _folder_name(text: str) -> str:
     return re.sub(r"[^A-Za-z0-9._=+-]", "_", text)
@@ -140,14 +150,7 @@ def _folder_name(text: str) -> str:
 def _expand(reader: _Reader, index: int, table: dict, defaults, output: Path) -> list[Job]:
     key = f"jobs[{index}]."
     reader.table(table, f"jobs[{index}]", JOB_KEYS)
-    if "scene" not in table:
-        reader.fail(f"jobs[{index}].scene", "missing")
-    scene = reader.path(table["scene"], f"{key}scene")
-    if not scene.is_file():
-        reader.fail(f"{key}scene", f"{scene}: no such file")
-    if scene.suffix.lower() not in CLI_SCENES + BLENDER_SCENES:
-        reader.fail(f"{key}scene", f"{scene.name}: not a scene lightopt reads "
-                    f"({', '.join(CLI_SCENES + BLENDER_SCENES)})")
+    scene = reader.scene(table.get("scene"), f"{key}scene")
     name = table.get("name", scene.stem)
     if not isinstance(name, str) or not name:
         reader.fail(f"{key}name", "must be a non-empty string")

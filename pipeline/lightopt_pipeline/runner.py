@@ -101,6 +101,7 @@ def _attempts(log: Path) -> int:
 
 
 def _last_line(text: str) -> str:
+    """The last line that says error, else the last line."""
     lines = [line.strip() for line in text.splitlines() if line.strip()]
     errors = [line for line in lines if "error" in line.lower()]
     return (errors or lines or ["no output"])[-1]
