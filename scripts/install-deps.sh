@@ -10,11 +10,11 @@ packages=(
   libtinygltf-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libbenchmark-dev
   clang libclang-rt-14-dev
-  blender python3 python3-numpy python3-pytest python3-matplotlib
+  blender python3 python3-numpy python3-pytest python3-matplotlib python3-venv
   xvfb xauth libgl1-mesa-dri imagemagick
-  # the bpy wheels' virtual environments (scripts/setup-bpy.sh) and the X, GL
+  # pip for the bpy wheels' virtual environments (scripts/setup-bpy.sh) and the X, GL
   # and EGL client libraries bpy loads
-  python3-venv python3-pip libegl1 libgl1 libx11-6 libxext6 libxfixes3 libxi6 libxrender1
+  python3-pip libegl1 libgl1 libx11-6 libxext6 libxfixes3 libxi6 libxrender1
   libxkbcommon0 libsm6 libwayland-client0
 )
 
