@@ -105,7 +105,11 @@ if(NOT LIGHTOPT_SANITIZE)
   # addon_bpy45_*, addon_bpy50_*. On the newest, addon_bpy50_extension_* run
   # them again on the extension zip installed through Blender's extension
   # machinery; addon_extension_zip builds and validates that zip first.
+  # test_export_job runs its job through the pipeline's blender runner, which
+  # starts a Blender binary: the wheels have none (and 3.4 cannot open their
+  # .blend files), so it runs on 3.4 only.
   file(GLOB LIGHTOPT_BPY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/addon/blender/test_*.py)
+  list(FILTER LIGHTOPT_BPY_TESTS EXCLUDE REGEX "/test_export_job\\.py$")
   file(STRINGS ${PROJECT_SOURCE_DIR}/requirements/bpy.txt LIGHTOPT_BPY_PINS REGEX "^bpy==")
   set(LIGHTOPT_EXTENSION_ZIP ${CMAKE_BINARY_DIR}/lightopt-extension.zip)
   add_test(NAME addon_extension_zip
