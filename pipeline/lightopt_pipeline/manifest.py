@@ -7,12 +7,20 @@
     [tools]                                  # optional: where the programs are
     lightopt = "build/native/lightopt"
     blender = "blender"
+    bpy_python = "build/venv-bpy-5.0/bin/python"   # for runner = "bpy"
     [[jobs]]
     scene = "scenes/small_office.glb"        # .glb, .gltf, .bsp or .blend
     name = "office"                          # optional: the scene's stem
     settings = { "adam.iterations" = 20 }
     seeds = [1, 2]
     sweep = { "adam.step" = [0.1, 0.2] }     # every combination of values
+    [[jobs]]
+    scene = "levels/level1.blend"
+    runner = "bpy"                           # optional, also in [defaults]
+
+A .blend job's runner is "blender" (`blender -b` with the batch script, the
+default) or "bpy" (`python -m lightopt.batch` on tools.bpy_python, a Python
+with the bpy wheel); a glTF or BSP job runs through the lightopt CLI.
 
 A job's settings are its defaults' settings and sweep, then its own on top;
 one run per combination of the sweep's values and seed. Relative paths are
@@ -32,9 +40,10 @@ BLENDER_SCENES = (".blend",)
 # the batch script take as flags.
 RUN_OPTIONS = {"grid": "--grid", "grid_power": "--grid-power"}
 TOP_KEYS = {"output", "defaults", "tools", "jobs"}
-JOB_KEYS = {"scene", "name", "settings", "seeds", "sweep"}
-DEFAULT_KEYS = {"settings", "seeds", "sweep"}
-TOOL_KEYS = {"lightopt", "blender", "batch"}
+JOB_KEYS = {"scene", "name", "settings", "seeds", "sweep", "runner"}
+DEFAULT_KEYS = {"settings", "seeds", "sweep", "runner"}
+TOOL_KEYS = {"lightopt", "blender", "batch", "bpy_python"}
+BLEND_RUNNERS = ("blender", "bpy")
 
 
 class ManifestError(ValueError):
@@ -44,16 +53,14 @@ class ManifestError(ValueError):
 
 @dataclass(frozen=True)
 class Job:
-    """One run: a scene, its settings (name -> text, sorted) and seed."""
+    """One run: a scene, its settings (name -> text, sorted) and seed, and
+    what runs it: "cli", or for a .blend "blender" or "bpy"."""
     name: str
     scene: Path
     settings: tuple[tuple[str, str], ...]
     seed: int
     folder: Path
-
-    @property
-    def runner(self) -> str:
-        return "blender" if self.scene.suffix.lower() in BLENDER_SCENES else "cli"
+    runner: str
 
     def describe_settings(self) -> str:
         return " ".join(f"{name}={value}" for name, value in self.settings)
@@ -116,7 +123,30 @@ class _Reader:
             self.fail(key, "must be a non-empty list of integers")
         return value
 
-    def level(self, table: dict, key: str) -> tuple[dict, dict, list[int] | None]:
+    def runner(self, table: dict, key: str) -> str | None:
+        if "runner" in table and table["runner"] not in BLEND_RUNNERS:
+            self.fail(f"{key}runner", 'must be "blender" (blender -b and the batch script) or '
+                      '"bpy" (python -m lightopt.batch on tools.bpy_python)')
+        return table.get("runner")
+
+    def job_runner(self, scene: Path, key: str, runners: tuple[str | None, str | None],
+                   tools: dict) -> str:
+        """The job's runner: "cli" for a glTF or BSP, else its own, its
+        defaults' or "blender"; "bpy" needs tools.bpy_python."""
+        own, default = runners
+        if scene.suffix.lower() not in BLENDER_SCENES:
+            if own:
+                self.fail(f"{key}runner", f"only a .blend job has a runner to choose: {scene.name} "
+                          "runs through the lightopt CLI")
+            return "cli"
+        runner = own or default or "blender"
+        if runner == "bpy" and "bpy_python" not in tools:
+            self.fail(f"{key if own else 'defaults.'}runner", '"bpy" needs tools.bpy_python, a '
+                      'Python with the bpy wheel (e.g. bpy_python = '
+                      '"build/venv-bpy-5.0/bin/python", made by scripts/setup-bpy.sh)')
+        return runner
+
+    def level(self, table: dict, key: str) -> tuple[dict, dict, list[int] | None, str | None]:
         settings = self.settings(table.get("settings", {}), f"{key}settings")
         sweep = self.sweep(table.get("sweep", {}), f"{key}sweep")
         if "seed" in settings or "seed" in sweep:
@@ -125,7 +155,7 @@ class _Reader:
         for name in settings.keys() & sweep.keys():
             self.fail(f"{key}sweep.{name}", "is in both settings and sweep")
         seeds = self.seeds(table["seeds"], f"{key}seeds") if "seeds" in table else None
-        return settings, sweep, seeds
+        return settings, sweep, seeds, self.runner(table, key)
 
     def path(self, value, key: str) -> Path:
         if not isinstance(value, str) or not value:
@@ -147,15 +177,17 @@ def _folder_name(text: str) -> str:
     return re.sub(r"[^A-Za-z0-9._=+-]", "_", text)
 
 
-def _expand(reader: _Reader, index: int, table: dict, defaults, output: Path) -> list[Job]:
+def _expand(reader: _Reader, index: int, table: dict, defaults, output: Path,
+            tools: dict) -> list[Job]:
     key = f"jobs[{index}]."
     reader.table(table, f"jobs[{index}]", JOB_KEYS)
     scene = reader.scene(table.get("scene"), f"{key}scene")
     name = table.get("name", scene.stem)
     if not isinstance(name, str) or not name:
         reader.fail(f"{key}name", "must be a non-empty string")
-    settings, sweep, seeds = reader.level(table, key)
-    base_settings, base_sweep, base_seeds = defaults
+    settings, sweep, seeds, runner = reader.level(table, key)
+    base_settings, base_sweep, base_seeds, base_runner = defaults
+    runner = reader.job_runner(scene, key, (runner, base_runner), tools)
     fixed = {k: v for k, v in base_settings.items() if k not in sweep} | settings
     sweep = {k: v for k, v in base_sweep.items() if k not in settings} | sweep
     jobs = []
@@ -164,7 +196,7 @@ def _expand(reader: _Reader, index: int, table: dict, defaults, output: Path) ->
         for seed in seeds or base_seeds or [1]:
             label = "-".join([name, *(f"{k}={v}" for k, v in swept.items()), f"seed{seed}"])
             jobs.append(Job(name=label, scene=scene, settings=tuple(sorted((fixed | swept).items())),
-                            seed=seed, folder=output / _folder_name(label)))
+                            seed=seed, folder=output / _folder_name(label), runner=runner))
     return jobs
 
 
@@ -189,7 +221,7 @@ def parse(text: str, path: Path) -> Manifest:
     if not isinstance(jobs_table, list) or not jobs_table:
         reader.fail("jobs", "missing: at least one [[jobs]] table with a scene")
     jobs = [job for index, table in enumerate(jobs_table)
-            for job in _expand(reader, index, table, defaults, output)]
+            for job in _expand(reader, index, table, defaults, output, tools)]
     seen = {}
     for job in jobs:
         if job.folder in seen:

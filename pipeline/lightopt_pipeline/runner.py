@@ -1,8 +1,10 @@
 """What a worker does with one job: run it as a separate process.
 
 A .glb, .gltf or .bsp runs through `lightopt optimize`, a .blend through
-`blender -b` and the add-on's batch script (Blender is not thread-safe: one
-process per job). The process's output goes to the job's own log, job.log in
+`blender -b` and the add-on's batch script, or with runner = "bpy" through
+`python -m lightopt.batch` on a Python with the bpy wheel (Blender is not
+thread-safe: one process per job), in the add-on's blender_environment
+(Debian's Blender must not start on another Python). The process's output goes to the job's own log, job.log in
 its folder, after a header per attempt; the result (the report's objective
 and lights, or the error) is written to result.json last, so a folder with a
 result.json of the job's hash holds a finished job.
@@ -18,6 +20,7 @@ import shlex
 import shutil
 import socket
 import subprocess
+import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -25,6 +28,9 @@ from pathlib import Path
 from .manifest import RUN_OPTIONS, Job
 
 ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "addon"))  # lightopt.core.launch: neither bpy nor numpy
+from lightopt.core.launch import batch_module_environment, blender_environment  # noqa: E402
+
 RESULT = "result.json"
 LOG = "job.log"
 ATTEMPT = "== attempt"
@@ -35,6 +41,7 @@ class Tools:
     lightopt: str
     blender: str
     batch: str
+    bpy_python: str = ""
 
     @classmethod
     def resolve(cls, overrides: dict[str, str]) -> "Tools":
@@ -47,12 +54,12 @@ class Tools:
 
 
 def outputs(job: Job) -> dict[str, Path]:
-    lit = "lit.blend" if job.runner == "blender" else "lit.glb"
+    lit = "lit.glb" if job.runner == "cli" else "lit.blend"
     return {"out": job.folder / lit, "report": job.folder / "report.json", "log": job.folder / "log.csv"}
 
 
 def command(job: Job, tools: Tools) -> list[str]:
-    """The job's command line: the CLI's or Blender's."""
+    """The job's command line: the CLI's, Blender's or the bpy wheel's."""
     files = outputs(job)
     run_flags = [flag for name, value in job.settings if name in RUN_OPTIONS
                  for flag in (RUN_OPTIONS[name], value)]
@@ -64,29 +71,21 @@ def command(job: Job, tools: Tools) -> list[str]:
         return [tools.lightopt, "optimize", str(job.scene), *written, "--seed", str(job.seed),
                 *run_flags, *options]
     options = [flag for name, value in solver for flag in ("--set", f"{name}={value}")]
+    batch = [*written, "--seed", str(job.seed), *run_flags, *options]
+    if job.runner == "bpy":
+        script = Path(tools.batch)
+        return [tools.bpy_python, "-m", f"{script.parent.name}.{script.stem}", str(job.scene), *batch]
     return [tools.blender, "-b", str(job.scene), "--factory-startup", "--python-exit-code", "1",
-            "--python", tools.batch, "--", *written, "--seed", str(job.seed), *run_flags, *options]
+            "--python", tools.batch, "--", *batch]
 
 
-def _python_of_its_own(entry: str) -> bool:
-    """A PATH entry that is a virtual environment's, conda's or pyenv's bin."""
-    folder = Path(entry)
-    return ((folder.parent / "pyvenv.cfg").exists() or (folder.parent / "conda-meta").exists()
-            or (folder.parent.parent.name == "versions" and (folder / "python3").exists()))
-
-
-def clean_environment(environment: dict[str, str]) -> dict[str, str]:
-    """The worker's environment without a Python of its own: no
-    PYTHONHOME/PYTHONPATH/VIRTUAL_ENV and no virtual environment's (nor
-    conda's, nor pyenv's) bin on PATH. Debian's Blender takes its Python
-    prefix from the first python3 on PATH and fails (No module named numpy)
-    under another; `pyenv exec`, as its ctest shim runs, puts its version's
-    bin first."""
-    clean = {k: v for k, v in environment.items()
-             if k not in ("PYTHONHOME", "PYTHONPATH", "VIRTUAL_ENV", "PYTHONEXECUTABLE")}
-    entries = clean.get("PATH", os.defpath).split(os.pathsep)
-    clean["PATH"] = os.pathsep.join(e for e in entries if not _python_of_its_own(e))
-    return clean
+def environment(job: Job, tools: Tools) -> dict[str, str]:
+    """The worker's environment without another Python (Debian's Blender
+    takes its Python prefix from the first python3 on PATH); on the bpy
+    wheel with the batch script's add-on folder as PYTHONPATH."""
+    if job.runner == "bpy":
+        return batch_module_environment(Path(tools.batch).parents[1])
+    return blender_environment()
 
 
 def _dies_with_worker(argv: list[str]) -> list[str]:
@@ -120,7 +119,8 @@ def read_result(folder: Path) -> dict | None:
         return None
 
 
-def _run_logged(argv: list[str], log: Path, attempt: int) -> tuple[int | None, float, str]:
+def _run_logged(argv: list[str], env: dict[str, str], log: Path,
+                attempt: int) -> tuple[int | None, float, str]:
     """Runs argv with its output appended to log after a header; returns the
     exit code (None when it could not start), the seconds and its output."""
     with open(log, "ab") as stream:
@@ -131,7 +131,7 @@ def _run_logged(argv: list[str], log: Path, attempt: int) -> tuple[int | None, f
         start = time.perf_counter()
         try:
             code = subprocess.run(_dies_with_worker(argv), stdout=stream, stderr=subprocess.STDOUT,
-                                  env=clean_environment(dict(os.environ)), cwd=log.parent).returncode
+                                  env=env, cwd=log.parent).returncode
         except OSError as error:
             code = None
             stream.write(f"error: cannot start {argv[0]}: {error.strerror or error}\n".encode())
@@ -146,7 +146,8 @@ def run_job(job: Job, digest: str, tools: Tools) -> dict:
     """Runs the job in a process of its own; returns (and writes) its result."""
     job.folder.mkdir(parents=True, exist_ok=True)
     attempt = _attempts(job.folder / LOG) + 1
-    code, seconds, output = _run_logged(command(job, tools), job.folder / LOG, attempt)
+    code, seconds, output = _run_logged(command(job, tools), environment(job, tools),
+                                        job.folder / LOG, attempt)
     result = {"job": job.name, "hash": digest, "seconds": seconds, "attempts": attempt}
     report = outputs(job)["report"]
     if code == 0 and report.exists():

@@ -46,24 +46,39 @@ def check_numpy() -> None:
         raise ImportError(explain_missing_numpy(error)) from error
 
 
+# Variables that point a Python at another installation's prefix or modules.
+PYTHON_VARIABLES = ("PYTHONHOME", "PYTHONPATH", "VIRTUAL_ENV", "PYTHONEXECUTABLE")
+
+
 def _foreign_python(folder: str) -> bool:
-    """Whether folder holds a python3 that is not Debian's."""
-    candidate = Path(folder or ".") / "python3"
-    if not candidate.exists():
-        return False
-    return not (SYSTEM_PYTHON.exists() and candidate.resolve() == SYSTEM_PYTHON.resolve()
-                and not (candidate.parent.parent / "pyvenv.cfg").exists())
+    """Whether folder is another Python's: a virtual environment's or conda's
+    bin, or one whose python3 is not Debian's (pyenv's versions and shims,
+    /usr/local/bin)."""
+    path = Path(folder or ".")
+    if (path.parent / "pyvenv.cfg").exists() or (path.parent / "conda-meta").exists():
+        return True
+    candidate = path / "python3"
+    return candidate.exists() and not (SYSTEM_PYTHON.exists()
+                                       and candidate.resolve() == SYSTEM_PYTHON.resolve())
 
 
 def blender_environment(environ: dict[str, str] | None = None) -> dict[str, str]:
-    """A copy of environ (default os.environ) whose PATH has no folder with a
-    python3 other than Debian's before it, so that Debian's Blender runs on
-    its own Python (PYTHONHOME is dropped for the same reason)."""
-    env = dict(os.environ if environ is None else environ)
+    """A copy of environ (default os.environ) without another Python: no
+    PYTHONHOME, PYTHONPATH, VIRTUAL_ENV or PYTHONEXECUTABLE, and no folder of
+    another Python on PATH, so that Debian's Blender runs on its own Python."""
+    env = {k: v for k, v in (os.environ if environ is None else environ).items()
+           if k not in PYTHON_VARIABLES}
     folders = env.get("PATH", "").split(os.pathsep)
     env["PATH"] = os.pathsep.join(f for f in folders if not _foreign_python(f))
-    env.pop("PYTHONHOME", None)
     return env
+
+
+def batch_module_environment(addon: str | Path, environ: dict[str, str] | None = None
+                             ) -> dict[str, str]:
+    """blender_environment(environ) with addon, the folder holding the
+    lightopt package, as PYTHONPATH: where `python -m lightopt.batch` runs on
+    a bpy wheel's Python (started by its path, so PATH does not matter)."""
+    return blender_environment(environ) | {"PYTHONPATH": str(addon)}
 
 
 if __name__ == "__main__":

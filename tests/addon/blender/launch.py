@@ -3,14 +3,13 @@ binary (`blender -b [--factory-startup] [SCENE] [--addons A] --python SCRIPT
 -- ARGS`), or, on the bpy wheel, this Python running SCRIPT through
 wheel_runner.py, which does what those options of Blender's do. Either way in
 lightopt's blender_environment (no foreign python3 first on PATH)."""
-import os
 import subprocess
 import sys
 from pathlib import Path
 
 import bpy
 
-from lightopt.core.launch import blender_environment
+from lightopt.core.launch import batch_module_environment, blender_environment
 
 WHEEL_RUNNER = Path(__file__).with_name("wheel_runner.py")
 BPY_WHEEL = not bpy.app.binary_path
@@ -24,13 +23,14 @@ def blender_command(script, arguments=(), blend=None, addons=(), factory_startup
             *map(str, arguments)]
 
 
-def run(command, env=None, timeout=120, cwd=None):
-    return subprocess.run(command, env=blender_environment(env), capture_output=True, text=True,
+def run(command, environment, timeout=120, cwd=None):
+    return subprocess.run(command, env=environment, capture_output=True, text=True,
                           timeout=timeout, cwd=cwd)
 
 
 def run_blender(script, arguments=(), *, env=None, timeout=120, cwd=None, **options):
-    return run(blender_command(script, arguments, **options), env, timeout, cwd)
+    return run(blender_command(script, arguments, **options), blender_environment(env), timeout,
+               cwd)
 
 
 def run_batch(repo, blend, arguments, timeout):
@@ -40,7 +40,6 @@ def run_batch(repo, blend, arguments, timeout):
     if not BPY_WHEEL:
         return run_blender(repo / "addon" / "lightopt" / "batch.py", arguments, blend=blend,
                            timeout=timeout)
-    env = dict(os.environ, PYTHONPATH=str(repo / "addon"))
     scene = [str(blend)] if blend else []
-    return run([sys.executable, "-m", "lightopt.batch", *scene, *map(str, arguments)], env,
-               timeout)
+    return run([sys.executable, "-m", "lightopt.batch", *scene, *map(str, arguments)],
+               batch_module_environment(repo / "addon"), timeout)

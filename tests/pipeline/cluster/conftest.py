@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from lightopt_pipeline.runner import clean_environment
+from lightopt_pipeline.runner import blender_environment
 
 ROOT = Path(__file__).resolve().parents[3]
 CLI = os.environ.get("LIGHTOPT_CLI", str(ROOT / "build/native/lightopt"))
@@ -25,7 +25,7 @@ def office_blend(tmp_path_factory) -> Path:
     path = tmp_path_factory.mktemp("scenes") / "small_office.blend"
     done = subprocess.run(["blender", "-b", "--factory-startup", "--python-exit-code", "1", "--python",
                            str(ROOT / "blender_scenes/small_office.py"), "--", "--blend", str(path)],
-                          capture_output=True, text=True, env=clean_environment(dict(os.environ)))
+                          capture_output=True, text=True, env=blender_environment())
     assert done.returncode == 0, done.stdout + done.stderr
     return path
 
@@ -85,6 +85,6 @@ def one_by_one(scene: Path, settings: dict, seed: int, folder: Path) -> dict:
                 "--seed", str(seed)]
         argv += [flag for name, value in settings.items()
                  for flag in ("--" + name.replace(".", "-").replace("_", "-"), str(value))]
-    done = subprocess.run(argv, capture_output=True, text=True, env=clean_environment(dict(os.environ)))
+    done = subprocess.run(argv, capture_output=True, text=True, env=blender_environment())
     assert done.returncode == 0, done.stdout + done.stderr
     return result_of(report)

@@ -1,5 +1,6 @@
 """A job's hash changes with its inputs' contents and settings, and only then."""
 import json
+from dataclasses import replace
 from pathlib import Path
 
 from lightopt_pipeline.hashing import input_files, job_hash
@@ -7,7 +8,8 @@ from lightopt_pipeline.manifest import Job
 
 
 def job(scene: Path, settings=(("adam.step", "0.1"),), seed=1, name="a") -> Job:
-    return Job(name=name, scene=scene, settings=settings, seed=seed, folder=scene.parent / name)
+    return Job(name=name, scene=scene, settings=settings, seed=seed, folder=scene.parent / name,
+               runner="cli")
 
 
 def test_the_hash_follows_contents_settings_and_seed(tmp_path):
@@ -17,6 +19,7 @@ def test_the_hash_follows_contents_settings_and_seed(tmp_path):
     assert job_hash(job(scene, name="other")) == first  # the name and folder are not inputs
     assert job_hash(job(scene, seed=2)) != first
     assert job_hash(job(scene, settings=(("adam.step", "0.2"),))) != first
+    assert job_hash(replace(job(scene), runner="bpy")) != first  # another program's run
     scene.write_bytes(b"two")
     assert job_hash(job(scene)) != first
     scene.write_bytes(b"one")

@@ -72,6 +72,11 @@ def test_a_job_setting_overrides_a_default_sweep(tmp_path):
     ('output = "o"\n[tools]\ncycles = "x"\n[[jobs]]\nscene = "room.glb"\n', "tools.cycles"),
     ('output = "o"\n[[jobs]]\nscene = "room.glb"\n[[jobs]]\nscene = "room.glb"\n', "jobs"),
     ('output = "o"\n[[jobs]\n', "(syntax)"),
+    ('output = "o"\n[[jobs]]\nscene = "room.blend"\nrunner = "cycles"\n', "jobs[0].runner"),
+    ('output = "o"\n[tools]\nbpy_python = "py"\n[[jobs]]\nscene = "room.glb"\nrunner = "bpy"\n',
+     "jobs[0].runner"),
+    ('output = "o"\n[[jobs]]\nscene = "room.blend"\nrunner = "bpy"\n', "jobs[0].runner"),
+    ('output = "o"\n[defaults]\nrunner = "bpy"\n[[jobs]]\nscene = "room.blend"\n', "defaults.runner"),
 ])
 def test_a_bad_manifest_names_the_file_and_key(tmp_path, text, key):
     path = scenes(tmp_path)
@@ -90,3 +95,23 @@ def test_tools_paths_are_relative_to_the_manifest_and_names_stay_names(tmp_path)
     manifest = parse('output = "o"\n[tools]\nlightopt = "bin/lightopt"\nblender = "blender-4.5"\n'
                      '[[jobs]]\nscene = "room.glb"\n', scenes(tmp_path))
     assert manifest.tools == {"lightopt": str(tmp_path / "bin/lightopt"), "blender": "blender-4.5"}
+
+
+def test_a_blend_job_runs_on_blender_unless_it_or_its_defaults_say_bpy(tmp_path):
+    manifest = parse('output = "o"\n[tools]\nbpy_python = "venv/bin/python"\n[defaults]\n'
+                     'runner = "bpy"\n[[jobs]]\nscene = "room.blend"\nname = "wheel"\n'
+                     '[[jobs]]\nscene = "room.blend"\nname = "binary"\nrunner = "blender"\n'
+                     '[[jobs]]\nscene = "room.glb"\n', scenes(tmp_path))
+    assert [job.runner for job in manifest.jobs] == ["bpy", "blender", "cli"]
+    assert manifest.tools == {"bpy_python": str(tmp_path / "venv/bin/python")}
+
+
+def test_the_bpy_runner_s_errors_say_what_to_write(tmp_path):
+    path = scenes(tmp_path)
+    with pytest.raises(ManifestError, match='needs tools.bpy_python, a Python with the bpy wheel '
+                       r'\(e.g. bpy_python = "build/venv-bpy-5.0/bin/python"'):
+        parse('output = "o"\n[[jobs]]\nscene = "room.blend"\nrunner = "bpy"\n', path)
+    with pytest.raises(ManifestError, match='must be "blender" .* or "bpy"'):
+        parse('output = "o"\n[[jobs]]\nscene = "room.blend"\nrunner = "wheel"\n', path)
+    with pytest.raises(ManifestError, match="only a .blend job has a runner to choose: room.glb"):
+        parse('output = "o"\n[[jobs]]\nscene = "room.glb"\nrunner = "blender"\n', path)

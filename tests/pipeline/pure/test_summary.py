@@ -9,7 +9,7 @@ from lightopt_pipeline.summary import COLUMNS, markdown, row, write
 def test_rows_of_every_status_in_csv_and_markdown(tmp_path):
     scene = tmp_path / "scenes" / "room.glb"
     job = Job(name="room-seed1", scene=scene, settings=(("adam.step", "0.1"), ("method", "adam")),
-              seed=1, folder=tmp_path / "out" / "room-seed1")
+              seed=1, folder=tmp_path / "out" / "room-seed1", runner="cli")
     ok = row(job, {"status": "ok", "objective": 0.00123456789, "normalized_objective": 0.5,
                    "lights": 3, "seconds": 1.234, "attempts": 2, "message": ""}, tmp_path)
     lost = row(job, {"status": "lost", "message": "KilledWorker: a | b"}, tmp_path)
