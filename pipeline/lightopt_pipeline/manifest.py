@@ -29,6 +29,7 @@ relative to the manifest's folder. A mistake names the file and the key.
 from __future__ import annotations
 
 import itertools
+import os
 import re
 import tomllib
 from dataclasses import dataclass
@@ -162,6 +163,13 @@ class _Reader:
             self.fail(key, "must be a path")
         return (self.file.parent / value).resolve()
 
+    def tool(self, value, key: str) -> str:
+        """A program: a name, or a path relative to the manifest, its links
+        kept (a venv's bin/python is a link out of the venv)."""
+        if not isinstance(value, str) or not value:
+            self.fail(key, "must be a path or a program name")
+        return os.path.normpath(self.file.parent / value) if "/" in value else value
+
     def scene(self, value, key: str) -> Path:
         if value is None:
             self.fail(key, "missing")
@@ -213,10 +221,7 @@ def parse(text: str, path: Path) -> Manifest:
     output = reader.path(data["output"], "output")
     defaults = reader.level(reader.table(data.get("defaults", {}), "defaults", DEFAULT_KEYS), "defaults.")
     tools = reader.table(data.get("tools", {}), "tools", TOOL_KEYS)
-    for name, value in tools.items():
-        if not isinstance(value, str) or not value:
-            reader.fail(f"tools.{name}", "must be a path or a program name")
-    tools = {name: str(reader.path(v, f"tools.{name}")) if "/" in v else v for name, v in tools.items()}
+    tools = {name: reader.tool(value, f"tools.{name}") for name, value in tools.items()}
     jobs_table = data.get("jobs")
     if not isinstance(jobs_table, list) or not jobs_table:
         reader.fail("jobs", "missing: at least one [[jobs]] table with a scene")

@@ -40,9 +40,10 @@ def toml_value(value) -> str:
     return json.dumps(value) if isinstance(value, (str, Path)) else str(value)
 
 
-def write_manifest(folder: Path, jobs: list[dict], defaults=None) -> Path:
-    """A manifest of these [[jobs]] tables, output in folder/out."""
+def write_manifest(folder: Path, jobs: list[dict], defaults=None, tools=None) -> Path:
+    """A manifest of these [[jobs]] tables (and [tools]), output in folder/out."""
     lines = ['output = "out"', "[defaults]", f"settings = {toml_value(defaults or QUICK)}"]
+    lines += ["[tools]"] + [f"{key} = {toml_value(value)}" for key, value in (tools or {}).items()]
     for job in jobs:
         lines += ["[[jobs]]"] + [f"{key} = {toml_value(value)}" for key, value in job.items()]
     path = folder / "jobs.toml"

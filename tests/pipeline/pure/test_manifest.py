@@ -98,6 +98,8 @@ def test_tools_paths_are_relative_to_the_manifest_and_names_stay_names(tmp_path)
 
 
 def test_a_blend_job_runs_on_blender_unless_it_or_its_defaults_say_bpy(tmp_path):
+    (tmp_path / "venv/bin").mkdir(parents=True)
+    (tmp_path / "venv/bin/python").symlink_to("/usr/bin/python3")  # as in a venv: kept, not resolved
     manifest = parse('output = "o"\n[tools]\nbpy_python = "venv/bin/python"\n[defaults]\n'
                      'runner = "bpy"\n[[jobs]]\nscene = "room.blend"\nname = "wheel"\n'
                      '[[jobs]]\nscene = "room.blend"\nname = "binary"\nrunner = "blender"\n'
