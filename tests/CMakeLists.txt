@@ -105,11 +105,8 @@ if(NOT LIGHTOPT_SANITIZE)
   # addon_bpy45_*, addon_bpy50_*. On the newest, addon_bpy50_extension_* run
   # them again on the extension zip installed through Blender's extension
   # machinery; addon_extension_zip builds and validates that zip first.
-  # test_export_job runs its job through the pipeline's blender runner, which
-  # starts a Blender binary: the wheels have none (and 3.4 cannot open their
-  # .blend files), so it runs on 3.4 only.
+  # (test_export_job runs its job through the pipeline's bpy runner there.)
   file(GLOB LIGHTOPT_BPY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/addon/blender/test_*.py)
-  list(FILTER LIGHTOPT_BPY_TESTS EXCLUDE REGEX "/test_export_job\\.py$")
   file(STRINGS ${PROJECT_SOURCE_DIR}/requirements/bpy.txt LIGHTOPT_BPY_PINS REGEX "^bpy==")
   set(LIGHTOPT_EXTENSION_ZIP ${CMAKE_BINARY_DIR}/lightopt-extension.zip)
   add_test(NAME addon_extension_zip
@@ -121,6 +118,7 @@ if(NOT LIGHTOPT_SANITIZE)
     string(REPLACE "." "" tag ${version})
     set(LIGHTOPT_BPY_NEWEST ${tag})
     set(venv ${CMAKE_BINARY_DIR}/venv-bpy-${version})
+    set(LIGHTOPT_BPY_NEWEST_PYTHON ${venv}/bin/python)
     foreach(test_file ${LIGHTOPT_BPY_TESTS})
       get_filename_component(test_name ${test_file} NAME_WE)
       add_test(NAME addon_bpy${tag}_${test_name}
@@ -140,8 +138,9 @@ if(NOT LIGHTOPT_SANITIZE)
 
   # The batch pipeline: its Blender- and Dask-free logic with Debian's pytest;
   # then one ctest per scenario on a real local Dask cluster (glTF jobs through
-  # the CLI, .blend jobs through Blender), in the venv that
-  # scripts/install-pipeline.sh makes: without it they fail (not run).
+  # the CLI, .blend jobs through Blender and, in test_bpy_runner, through the
+  # newest bpy wheel), in the venv that scripts/install-pipeline.sh makes:
+  # without it (or the bpy venv) they fail (not run).
   add_test(NAME pipeline_pure
     COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/pure)
   if(LIGHTOPT_BLENDER)
@@ -153,7 +152,8 @@ if(NOT LIGHTOPT_SANITIZE)
       add_test(NAME ${test_name}
         COMMAND ${CMAKE_BINARY_DIR}/venv-pipeline/bin/python -m pytest -q -p no:cacheprovider ${test_file})
       # One cluster at a time: each starts two worker processes on 2 cores.
-      set_tests_properties(${test_name} PROPERTIES ENVIRONMENT "${LIGHTOPT_ADDON_ENV}"
+      set_tests_properties(${test_name} PROPERTIES
+                           ENVIRONMENT "${LIGHTOPT_ADDON_ENV};LIGHTOPT_BPY_PYTHON=${LIGHTOPT_BPY_NEWEST_PYTHON}"
                            RESOURCE_LOCK dask_cluster TIMEOUT 600)
     endforeach()
   endif()

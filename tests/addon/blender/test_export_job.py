@@ -1,11 +1,14 @@
 """Export as Job: the open scene becomes a job of the batch pipeline's
 manifest, which the pipeline reads and runs through the batch script with
-the panel's settings and seed."""
+the panel's settings and seed: on a Blender binary through its blender
+runner, on the bpy wheel through its bpy runner (this Python)."""
 import json
 import sys
+from dataclasses import replace
 
 import bpy
 from conftest import REPO
+from launch import BPY_WHEEL
 from office import build
 
 sys.path.insert(0, str(REPO / "pipeline"))
@@ -29,7 +32,9 @@ def test_the_scene_exported_as_a_job_runs_with_the_panels_settings(tmp_path):
     [job] = jobs.jobs
     assert job.runner == "blender" and job.seed == 4 and job.scene.is_file()
     assert job.scene.parent == path.parent
-    tools = runner.Tools.resolve({"blender": bpy.app.binary_path})
+    if BPY_WHEEL:
+        job = replace(job, runner="bpy")
+    tools = runner.Tools.resolve({"blender": bpy.app.binary_path, "bpy_python": sys.executable})
     result = runner.run_job(job, hashing.job_hash(job), tools)
     assert result["status"] == "ok", (job.folder / runner.LOG).read_text()
     report = json.loads((job.folder / "report.json").read_text())

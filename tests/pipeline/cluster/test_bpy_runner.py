@@ -1,6 +1,7 @@
 """A .blend job on the bpy wheel (runner = "bpy": python -m lightopt.batch on
 the newest bpy venv) on a local cluster gives the result of the same job
-through the pipeline's runner without a cluster."""
+through the pipeline's runner without a cluster, on the wheel and on
+Debian's Blender binary alike."""
 import os
 from dataclasses import replace
 from pathlib import Path
@@ -23,9 +24,11 @@ def test_a_blend_job_on_the_bpy_wheel_matches_the_runner_without_a_cluster(tmp_p
     assert row["status"] == "ok", log
     assert f"$ {BPY_PYTHON} -m lightopt.batch {office_blend}" in log
     assert (job.folder / "lit.blend").stat().st_size > 0
-    alone = replace(job, folder=tmp_path / "alone")
-    reference = runner.run_job(alone, hashing.job_hash(alone), runner.Tools.resolve({"bpy_python": str(BPY_PYTHON)}))
-    assert reference["status"] == "ok", (alone.folder / runner.LOG).read_text()
-    assert result_of(job.folder / "report.json") == result_of(alone.folder / "report.json")
-    assert int(row["lights"]) == reference["lights"] > 0
-    assert float(row["objective"]) == float(f"{reference['objective']:.6g}")
+    tools = runner.Tools.resolve({"bpy_python": str(BPY_PYTHON)})
+    for program in ("bpy", "blender"):
+        alone = replace(job, folder=tmp_path / program, runner=program)
+        reference = runner.run_job(alone, hashing.job_hash(alone), tools)
+        assert reference["status"] == "ok", (alone.folder / runner.LOG).read_text()
+        assert result_of(alone.folder / "report.json") == result_of(job.folder / "report.json")
+        assert int(row["lights"]) == reference["lights"] > 0
+        assert float(row["objective"]) == float(f"{reference['objective']:.6g}")
