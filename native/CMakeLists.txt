@@ -51,6 +51,7 @@ add_library(lightopt SHARED
   src/capi/capi_library.cpp
   src/capi/capi_scene.cpp
   src/capi/capi_run.cpp
+  src/capi/capi_stand_in.cpp  # TEMPORARY (panel branch): engineer C's units branch replaces it
 )
 target_link_libraries(lightopt PRIVATE lightopt_core)
 target_include_directories(lightopt PUBLIC include)

@@ -155,6 +155,12 @@ LO_API size_t lo_option_count(void);
 /* Static strings; index in [0, lo_option_count()). */
 LO_API lo_status lo_option_describe(size_t index, const char **name, const char **default_value,
                                     const char **help);
+/* Every option as JSON: {"options": [{"name", "type" (number, integer, bool,
+ * choice, seed), "default" (text), "min", "max" (null: unbounded), "unit",
+ * "quantity" (power, length, radiance, fraction, count, none), "choices"
+ * ([{"value", "label"}]), "group", "label", "help"}]}. *needed receives its
+ * size with the terminating NUL; a NULL buffer only asks for it. */
+LO_API lo_status lo_options_json(char *buffer, size_t size, size_t *needed);
 LO_API lo_status lo_options_create(lo_context *ctx, lo_options **out);
 LO_API void lo_options_destroy(lo_options *options);
 /* Values are given as text ("0.15", "dynamic", "true"); an unknown name or a
@@ -221,6 +227,12 @@ LO_API lo_status lo_scene_evaluate(lo_scene *scene, const lo_options *options,
  * the scene keeps it for lo_scene_evaluate. options may be NULL. */
 LO_API lo_status lo_scene_plan(lo_scene *scene, const lo_options *options, char *buffer,
                                size_t size, size_t *needed);
+
+/* Per vertex, why no light in free space can reach it: 0 lightable (or
+ * weight 0), 1 it faces a surface gap[v] metres away, 2 it lies inside a
+ * closed mesh (sees no free space). reason: 1 byte, gap: 1 float per vertex. */
+LO_API lo_status lo_scene_unlit_targets(lo_scene *scene, const lo_options *options,
+                                        uint8_t *reason, float *gap);
 
 /* ---- candidates ("Find Candidates" in the thesis's UI) ---------------------- */
 LO_API lo_status lo_scene_find_candidates(lo_scene *scene, const lo_options *options,

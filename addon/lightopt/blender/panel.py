@@ -5,7 +5,7 @@ import textwrap
 
 import bpy
 
-from ..core import native, settings, units
+from ..core import native, units
 from . import properties, session
 
 
@@ -94,6 +94,27 @@ class LIGHTOPT_PT_main(_Panel, bpy.types.Panel):
             row.label(text=f"Selected Δ {props.selected_delta:.4g}")
 
 
+def _option_row(layout, group, option, target_units: str) -> None:
+    """An option's widget; in Illuminance mode a radiance setting in lux, and
+    a power beside its luminous flux (683 lm/W, white light)."""
+    if option.quantity == "radiance" and target_units == units.ILLUMINANCE:
+        layout.prop(group, properties.lux_identifier(option))
+        return
+    if option.quantity == "power":
+        row = layout.row(align=True)
+        row.prop(group, option.identifier)
+        row.label(text=f"{units.LUMENS_PER_WATT * getattr(group, option.identifier):.0f} lm")
+        return
+    layout.prop(group, option.identifier)
+
+
+def _options(layout, context, options) -> None:
+    group = context.scene.lightopt_solver
+    target_units = context.scene.lightopt.target_units
+    for option in options:
+        _option_row(layout, group, option, target_units)
+
+
 class LIGHTOPT_PT_settings(_Panel, bpy.types.Panel):
     bl_idname = "LIGHTOPT_PT_settings"
     bl_label = "Solver Settings"
@@ -104,16 +125,10 @@ class LIGHTOPT_PT_settings(_Panel, bpy.types.Panel):
         return properties.solver_registered()
 
     def draw(self, context):
-        group = context.scene.lightopt_solver
         layout = self.layout
         layout.use_property_split = True
         layout.use_property_decorate = False
-        for name in settings.GROUPS:
-            column = layout.column(heading=name, align=True)
-            column.label(text=name)
-            for option in group.bound:
-                if option.spec.group == name:
-                    column.prop(group, option.identifier)
+        _options(layout.column(align=True), context, context.scene.lightopt_solver.shown)
 
 
 class LIGHTOPT_PT_advanced(_Panel, bpy.types.Panel):
@@ -123,11 +138,13 @@ class LIGHTOPT_PT_advanced(_Panel, bpy.types.Panel):
     bl_options = {"DEFAULT_CLOSED"}
 
     def draw(self, context):
-        group = context.scene.lightopt_solver
         layout = self.layout
-        layout.label(text="Empty fields keep the library's default")
-        for info in group.advanced:
-            layout.prop(group, settings.property_identifier(info.name))
+        layout.use_property_split = True
+        layout.use_property_decorate = False
+        for name, options in context.scene.lightopt_solver.advanced.items():
+            column = layout.column(align=True)
+            column.label(text=name)
+            _options(column, context, options)
 
 
 CLASSES = (LIGHTOPT_PT_main, LIGHTOPT_PT_settings, LIGHTOPT_PT_advanced)

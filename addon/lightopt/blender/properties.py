@@ -58,42 +58,77 @@ class LIGHTOPT_PG_scene(bpy.types.PropertyGroup):
     result_text: StringProperty(name="Result", default="", options={"HIDDEN"})
 
 
-def _property(option: settings.BoundOption):
-    spec, info = option.spec, option.info
-    common = dict(name=spec.label, description=f"{info.help} ({info.name}, default "
-                  f"{info.default})", default=option.default)
-    if spec.kind == settings.FLOAT:
-        extra = {"soft_max": spec.soft_max} if spec.soft_max is not None else {}
-        return FloatProperty(min=0.0, precision=4, **common, **extra)
-    if spec.kind == settings.INT:
-        return IntProperty(min=0, **common)
-    if spec.kind == settings.BOOL:
+_FLOAT_UNITS = {"length": "LENGTH", "power": "POWER"}
+_LIMIT = 2 ** 31 - 1  # IntProperty is a signed 32-bit int
+
+
+def _bounds(option: settings.Option, limit, kind=float) -> dict:
+    """The registry's range, clipped to what the widget holds."""
+    bounds = {}
+    if option.min is not None:
+        bounds["min"] = kind(max(option.min, -limit))
+    if option.max is not None:
+        bounds["max"] = kind(min(option.max, limit))
+    return bounds
+
+
+def _property(option: settings.Option):
+    """The typed widget of an option, made from its registry entry. The seed
+    is decimal text (see core.settings)."""
+    common = dict(name=option.label, description=option.description,
+                  default=option.default_value)
+    if option.type == settings.NUMBER:
+        return FloatProperty(precision=4, unit=_FLOAT_UNITS.get(option.quantity, "NONE"),
+                             **_bounds(option, 3.4e38), **common)
+    if option.type == settings.INTEGER:
+        return IntProperty(**_bounds(option, _LIMIT, int), **common)
+    if option.type == settings.BOOL:
         return BoolProperty(**common)
-    return EnumProperty(items=[(value, label, "") for value, label in spec.items], **common)
+    if option.type == settings.SEED:
+        return StringProperty(**dict(common, default=option.default))
+    return EnumProperty(items=[(value, label, option.help) for value, label in option.choices],
+                        **common)
 
 
-def make_solver_group(registry: dict[str, settings.OptionInfo]):
-    """A PropertyGroup class with one property per panel option and one text
-    property per other option (empty = the library's default)."""
-    bound, advanced = settings.bind(registry)
-    annotations = {option.identifier: _property(option) for option in bound}
-    for info in advanced:
-        annotations[settings.property_identifier(info.name)] = StringProperty(
-            name=info.name, default="", description=f"{info.help} (empty: {info.default})")
-    cls = type("LIGHTOPT_PG_solver", (bpy.types.PropertyGroup,), {
+def _lux_property(option: settings.Option):
+    """A radiance setting seen in lux (Illuminance mode): the same stored
+    value, converted on a white surface (albedo 1), L = E / (683 pi)."""
+    identifier = option.identifier
+
+    def get(self):
+        return float(units.illuminance_from_radiance(getattr(self, identifier), 1.0))
+
+    def set(self, lux):
+        setattr(self, identifier, float(units.radiance_from_illuminance(lux, 1.0)))
+    return FloatProperty(name=f"{option.label} (lx)", precision=2, min=0.0, get=get, set=set,
+                         description=f"{option.description}; shown in lux on a white surface "
+                         "(radiance = lux / (683 pi))")
+
+
+def lux_identifier(option: settings.Option) -> str:
+    return option.identifier + "_lux"
+
+
+def make_solver_group(registry: dict[str, settings.Option]):
+    """A PropertyGroup class with one typed property per option (the ones the
+    add-on sets itself left out) and a lux view of every radiance option."""
+    shown, advanced = settings.panel_options(registry)
+    options = shown + [o for group in advanced.values() for o in group]
+    annotations = {o.identifier: _property(o) for o in options}
+    for option in options:
+        if option.quantity == "radiance":
+            annotations[lux_identifier(option)] = _lux_property(option)
+    return type("LIGHTOPT_PG_solver", (bpy.types.PropertyGroup,), {
         "__annotations__": annotations,
-        "bound": bound,
+        "shown": shown,
         "advanced": advanced,
+        "options": options,
     })
-    return cls
 
 
 def solver_values(group) -> dict[str, object]:
     """The panel's solver settings by native option name."""
-    values = {o.spec.name: getattr(group, o.identifier) for o in group.bound}
-    for info in group.advanced:
-        values[info.name] = getattr(group, settings.property_identifier(info.name))
-    return values
+    return {o.name: getattr(group, o.identifier) for o in group.options}
 
 
 _solver_class = None

@@ -37,8 +37,8 @@ def library() -> native.Library:
         raise UserError(str(error)) from error
 
 
-def registry() -> dict[str, settings.OptionInfo]:
-    return settings.registry_from(library().options_registry())
+def registry() -> dict[str, settings.Option]:
+    return settings.registry_from(library().options_json())
 
 
 def clear() -> None:

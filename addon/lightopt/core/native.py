@@ -147,6 +147,7 @@ _FUNCTIONS = {
     "lo_option_count": (c_size_t, []),
     "lo_option_describe": (_status, [c_size_t, POINTER(c_char_p), POINTER(c_char_p),
                                      POINTER(c_char_p)]),
+    "lo_options_json": (_status, [c_char_p, c_size_t, POINTER(c_size_t)]),
     "lo_options_create": (_status, [_ctx, POINTER(c_void_p)]),
     "lo_options_destroy": (None, [_opt]),
     "lo_options_set": (_status, [_opt, c_char_p, c_char_p]),
@@ -166,6 +167,7 @@ _FUNCTIONS = {
     "lo_scene_evaluate": (_status, [_scene, _opt, c_size_t, POINTER(LoLight), _f32,
                                     POINTER(LoEvaluation), _f64]),
     "lo_scene_plan": (_status, [_scene, _opt, c_char_p, c_size_t, POINTER(c_size_t)]),
+    "lo_scene_unlit_targets": (_status, [_scene, _opt, POINTER(ctypes.c_uint8), _f32]),
     "lo_scene_find_candidates": (_status, [_scene, _opt, c_size_t, POINTER(LoLight),
                                            POINTER(c_void_p)]),
     "lo_candidates_counts": (_status, [_cand, POINTER(c_size_t), POINTER(c_size_t)]),
@@ -245,15 +247,19 @@ class Library:
 
     def options_registry(self) -> list[tuple[str, str, str]]:
         """(name, default text, help) of every solver setting, in the library's order."""
-        out = []
-        name, default, help_text = c_char_p(), c_char_p(), c_char_p()
-        for index in range(self.lo_option_count()):
-            status = self.lo_option_describe(index, ctypes.byref(name), ctypes.byref(default),
-                                             ctypes.byref(help_text))
-            if status != LO_OK:
-                raise InternalError(f"lo_option_describe({index}) failed", status)
-            out.append((name.value.decode(), default.value.decode(), help_text.value.decode()))
-        return out
+        return [(o["name"], o["default"], o["help"]) for o in self.options_json()["options"]]
+
+    def options_json(self) -> dict:
+        """The typed option registry (lo_options_json): {"options": [{"name",
+        "type", "default", "min", "max", "unit", "quantity", "choices",
+        "group", "label", "help"}, ...]}."""
+        needed = c_size_t()
+        if self.lo_options_json(None, 0, ctypes.byref(needed)) != LO_OK:
+            raise InternalError("lo_options_json failed to give its size")
+        buffer = ctypes.create_string_buffer(needed.value)
+        if self.lo_options_json(buffer, len(buffer), ctypes.byref(needed)) != LO_OK:
+            raise InternalError("lo_options_json failed")
+        return json.loads(buffer.value.decode())
 
 
 _loaded: Library | None = None
@@ -501,6 +507,17 @@ class Scene(_Handle):
         self.context.check(self.library.lo_scene_plan(self.handle, _handle_of(options), buffer,
                                                       len(buffer), ctypes.byref(needed)))
         return json.loads(buffer.value.decode())
+
+    def unlit_targets(self, options: Options | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """Per vertex, why no light in free space reaches it (0 lightable or
+        weight 0, 1 it faces a surface, 2 inside a closed mesh) and, for 1,
+        the gap in metres (lo_scene_unlit_targets)."""
+        vertices = self.counts()[0]
+        reason, gap = np.zeros(vertices, np.uint8), np.zeros(vertices, np.float32)
+        self.context.check(self.library.lo_scene_unlit_targets(
+            self.handle, _handle_of(options), _pointer(reason, ctypes.c_uint8),
+            _pointer(gap, c_float)))
+        return reason, gap
 
     def find_candidates(self, lights=None, options: Options | None = None) -> "Candidates":
         lights = as_lights(lights)

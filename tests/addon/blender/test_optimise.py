@@ -55,7 +55,7 @@ def test_a_second_run_replaces_only_lightopt_lamps():
     point_lamp("Desk Lamp", (2.5, 1.5, 1.2), 5.0)
     bpy.ops.lightopt.optimize()
     first = {o.name: lamp_state()[o.name] for o in lamps.lightopt_lamps(scene)}
-    scene.lightopt_solver.seed = 2
+    scene.lightopt_solver.seed = "2"
     bpy.ops.lightopt.optimize()
     second = {o.name: lamp_state()[o.name] for o in lamps.lightopt_lamps(scene)}
     assert first != second  # another seed, other lights
@@ -113,8 +113,8 @@ def test_baselines_need_starting_lights_and_optimise_a_grid(tmp_path):
     (without_targets, "No mesh has a lightopt target"),
     (lambda s: [bpy.data.objects.remove(o) for o in list(s.objects) if o.type == "MESH"],
      "The scene has no mesh to light"),
-    (lambda s: setattr(s.lightopt_solver, "lbfgs_memory", "lots"),
-     "Settings: option lbfgs.memory: 'lots' is not an integer"),
+    (lambda s: setattr(s.lightopt_solver, "seed", "lots"),
+     "Settings: seed 'lots' is not a whole number from 0 to 18446744073709551615"),
     (lambda s: setattr(s.lightopt, "start_grid", (1, 0)) or setattr(s.lightopt, "start_power", -1),
      None),
 ])

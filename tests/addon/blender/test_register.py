@@ -7,7 +7,7 @@ import subprocess
 import addon_utils
 import bpy
 
-from lightopt.blender import operators, panel, properties
+from lightopt.blender import operators, panel, properties, session
 
 OPERATORS = [cls.bl_idname for cls in operators.CLASSES]
 
@@ -26,6 +26,15 @@ def test_enabling_registers_the_panel_operators_and_settings():
     assert solver.method == "dynamic"
     assert abs(solver.adam_step - 0.15) < 1e-7  # the library's default, as float32
     assert solver.bl_rna.properties["adam_step"].description.startswith("ADAM step size")
+    # Every widget is typed from the registry: ranges, choices, the seed as text.
+    registry = session.registry()
+    memory = solver.bl_rna.properties["lbfgs_memory"]
+    assert (memory.type, memory.hard_min, memory.hard_max) == (
+        "INT", registry["lbfgs.memory"].min, registry["lbfgs.memory"].max)
+    assert [i.identifier for i in solver.bl_rna.properties["method"].enum_items] == [
+        value for value, _ in registry["method"].choices]
+    assert solver.bl_rna.properties["merge_range"].unit == "LENGTH"
+    assert solver.seed == "1"
     assert set(OPERATORS) >= {"lightopt.optimize", "lightopt.cancel", "lightopt.find_candidates"}
 
 

@@ -1,4 +1,6 @@
-"""Panel settings against the library's real option registry."""
+"""Panel settings against the library's real typed option registry."""
+import copy
+
 import numpy as np
 import pytest
 
@@ -6,61 +8,88 @@ from lightopt.core import settings
 
 
 @pytest.fixture(scope="module")
-def registry(library):
-    return settings.registry_from(library.options_registry())
+def data(library):
+    return library.options_json()
 
 
-def test_every_panel_option_exists_with_a_default_its_widget_can_hold(registry):
-    bound, advanced = settings.bind(registry)
-    assert [b.spec.name for b in bound] == [s.name for s in settings.PANEL_OPTIONS]
-    for option in bound:
-        assert option.default == settings.parse_value(option.spec.kind, option.info.default)
-        assert option.info.help
-    # Every other registry option is reachable as text, except the ones the
-    # add-on sets itself.
-    shown = {b.spec.name for b in bound} | {a.name for a in advanced}
-    assert shown | set(settings.FIXED_OPTIONS) == set(registry)
-    assert "up" not in shown
+@pytest.fixture(scope="module")
+def registry(data):
+    return settings.registry_from(data)
 
 
-def test_the_defaults_are_the_thesis_values(registry):
-    bound = {b.spec.name: b.default for b in settings.bind(registry)[0]}
-    assert bound["method"] == "dynamic"
-    assert bound["adam.step"] == pytest.approx(0.15) and bound["insert.threshold"] == 0.15
-    assert bound["adam.iterations"] == 80 and bound["lbfgs.iterations"] == 5
+def test_the_registry_follows_the_schema_and_holds_every_option(registry, library):
+    # The same names, in the same order, as the library's own list.
+    assert list(registry) == [name for name, _, _ in library.options_registry()]
+    for option in registry.values():
+        assert option.type in settings.TYPES and option.quantity in settings.QUANTITIES
+        assert option.label and option.help and option.group
+        assert (option.type == settings.CHOICE) == bool(option.choices)
+        if option.min is not None and option.max is not None:
+            assert option.min <= option.max
 
 
-def test_every_choice_of_the_panel_is_accepted_by_the_library(context):
-    for spec in settings.PANEL_OPTIONS:
-        for value, _label in spec.items:
-            options = context.options({spec.name: value})
-            assert options.get(spec.name) == value
+def test_every_option_but_up_has_a_place_in_the_panel(registry):
+    shown, advanced = settings.panel_options(registry)
+    assert [o.name for o in shown] == list(settings.PANEL_SHOWN)
+    placed = {o.name for o in shown} | {o.name for g in advanced.values() for o in g}
+    assert placed | set(settings.FIXED_OPTIONS) == set(registry)
+    assert "up" not in placed
+    for group, options in advanced.items():
+        assert all(o.group == group for o in options)
+
+
+def test_the_defaults_are_the_librarys(registry, context):
+    defaults = context.options()
+    for option in registry.values():
+        assert settings.format_value(option, option.default_value) == defaults.get(option.name) \
+            or option.type == settings.NUMBER
+
+
+def test_every_choice_is_accepted_by_the_library(context, registry):
+    for option in registry.values():
+        for value, label in option.choices:
+            assert label
+            assert context.options({option.name: value}).get(option.name) == value
+
+
+def test_a_bound_is_what_the_library_enforces(context, registry):
+    for option in registry.values():
+        if option.type == settings.INTEGER and option.max is not None:
+            with pytest.raises(Exception, match=option.name):
+                context.options({option.name: str(int(option.max) + 1)})
+        if option.type in (settings.INTEGER, settings.NUMBER) and option.min is not None \
+                and option.min > -1e300:
+            with pytest.raises(Exception, match=option.name):
+                context.options({option.name: settings.format_value(option, option.min - 1.0)})
 
 
 def test_only_changed_values_are_sent_and_up_is_z(registry):
-    bound = settings.bind(registry)[0]
-    untouched = {b.spec.name: b.default for b in bound}
+    untouched = {name: registry[name].default_value for name in settings.PANEL_SHOWN}
     # A float widget stores float32: its default must not count as a change.
-    untouched["adam.step"] = float(np.float32(untouched["adam.step"]))
+    untouched["insert.threshold"] = float(np.float32(untouched["insert.threshold"]))
     assert settings.native_values(registry, untouched) == {"up": "z"}
-    changed = dict(untouched, **{"adam.step": float(np.float32(0.3)), "merge.enabled": False,
-                                 "method": "lbfgs", "seed": 7})
+    changed = dict(untouched, **{"insert.threshold": float(np.float32(0.3)),
+                                 "merge.enabled": False, "method": "lbfgs", "seed": "7"})
     assert settings.native_values(registry, changed) == {
-        "up": "z", "adam.step": "0.3", "merge.enabled": "false", "method": "lbfgs", "seed": "7"}
+        "up": "z", "insert.threshold": "0.3", "merge.enabled": "false", "method": "lbfgs",
+        "seed": "7"}
+
+
+def test_the_seed_is_unsigned_64_bit_end_to_end(registry, context):
+    largest = str(2 ** 64 - 1)
+    values = settings.native_values(registry, {"seed": largest})
+    assert values["seed"] == largest
+    assert context.options(values).get("seed") == largest
+    for bad in ("-1", str(2 ** 64), "1.5", "lots", ""):
+        with pytest.raises(ValueError, match="is not a whole number from 0 to "
+                           "18446744073709551615"):
+            settings.native_values(registry, {"seed": bad})
 
 
 def test_a_float32_value_reaches_the_library_as_the_number_typed(context, registry):
     values = settings.native_values(registry, {"adam.step": float(np.float32(0.2))})
     assert context.options(values).get("adam.step") == context.options(
         {"adam.step": "0.2"}).get("adam.step")
-
-
-def test_advanced_text_is_sent_verbatim_and_empty_means_default(registry, context):
-    values = settings.native_values(registry, {"lbfgs.memory": " 6 ", "adam.beta1": ""})
-    assert values == {"up": "z", "lbfgs.memory": "6"}
-    bad = settings.native_values(registry, {"lbfgs.memory": "many"})
-    with pytest.raises(Exception, match="lbfgs.memory: 'many' is not an integer"):
-        context.options(bad)
 
 
 def test_the_add_on_refuses_to_set_up_or_unknown_options(registry):
@@ -70,13 +99,29 @@ def test_the_add_on_refuses_to_set_up_or_unknown_options(registry):
         settings.native_values(registry, {"nope": 1})
 
 
-def test_a_library_without_a_panel_option_is_a_clear_mismatch(registry):
-    smaller = {k: v for k, v in registry.items() if k != "merge.range"}
-    with pytest.raises(ValueError, match="no option merge.range"):
-        settings.bind(smaller)
+def test_a_library_without_a_panel_option_is_a_clear_mismatch(data):
+    smaller = {"options": [o for o in data["options"] if o["name"] != "method"]}
+    with pytest.raises(ValueError, match="no option method"):
+        settings.registry_from(smaller)
 
 
-def test_a_default_that_does_not_fit_its_widget_is_a_clear_mismatch(registry):
-    changed = dict(registry, seed=settings.OptionInfo("seed", "one", "?"))
-    with pytest.raises(ValueError, match="option seed: default 'one' is not a int"):
-        settings.bind(changed)
+def test_an_entry_off_the_schema_is_a_clear_mismatch(data):
+    changed = copy.deepcopy(data)
+    seed = next(o for o in changed["options"] if o["name"] == "seed")
+    seed["default"] = "one"
+    with pytest.raises(ValueError, match="option seed: 'one' is not a seed"):
+        settings.registry_from(changed)
+    del seed["label"]
+    with pytest.raises(ValueError, match="lacks 'label'"):
+        settings.registry_from(changed)
+    seed["label"], seed["default"], seed["type"] = "Seed", "1", "u64"
+    with pytest.raises(ValueError, match="unknown type 'u64'"):
+        settings.registry_from(changed)
+
+
+def test_the_json_size_query_is_exact(library):
+    import ctypes
+    needed = ctypes.c_size_t()
+    assert library.lo_options_json(None, 0, ctypes.byref(needed)) == 0
+    small = ctypes.create_string_buffer(needed.value - 1)
+    assert library.lo_options_json(small, len(small), ctypes.byref(needed)) != 0
