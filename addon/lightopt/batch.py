@@ -43,11 +43,33 @@ def grid_size(text: str) -> tuple[int, int]:
     return int(nx), int(ny)
 
 
-def parse_arguments(argv: list[str]) -> argparse.Namespace:
+def option_registry():
+    """The library's typed options, or None when it does not load (the run
+    then fails with the load error and its fix)."""
+    from lightopt.core import native, settings
+    try:
+        return settings.registry_from(native.load().options_json())
+    except native.LibraryNotFound:
+        return None
+
+
+def seed(text: str) -> str:
+    """An unsigned 64-bit seed, as the library's option 'seed'."""
+    from lightopt.core import settings
+    try:
+        return str(settings.parse_seed(text))
+    except ValueError as error:
+        raise argparse.ArgumentTypeError(str(error)) from error
+
+
+def parse_arguments(argv: list[str], registry=None) -> argparse.Namespace:
+    """The command line; with the library's registry, --method's choices
+    and --set's names are the registry's."""
     parser = argparse.ArgumentParser(prog=PROGRAM, description="Optimise the lighting of the "
                                      "open .blend (run inside blender -b).")
-    parser.add_argument("--method", choices=("dynamic", "adam", "lbfgs"))
-    parser.add_argument("--seed", type=int)
+    methods = [value for value, _ in registry["method"].choices] if registry else None
+    parser.add_argument("--method", choices=methods)
+    parser.add_argument("--seed", type=seed, help="0 to 2^64 - 1")
     parser.add_argument("--set", dest="settings", action="append", default=[],
                         metavar="NAME=VALUE", help="any solver option, e.g. adam.step=0.2")
     parser.add_argument("--user-lamps", choices=("fixed", "optimise"),
@@ -69,11 +91,13 @@ def parse_arguments(argv: list[str]) -> argparse.Namespace:
         name, equals, value = item.partition("=")
         if not equals or not name:
             parser.error(f"--set {item!r}: expected NAME=VALUE")
+        if registry is not None and name.strip() not in registry:
+            parser.error(f"--set {item!r}: no option {name.strip()!r} (see lightopt options)")
         overrides[name.strip()] = value.strip()
     if args.method:
         overrides["method"] = args.method
     if args.seed is not None:
-        overrides["seed"] = str(args.seed)
+        overrides["seed"] = args.seed
     args.overrides = overrides
     return args
 
@@ -137,7 +161,7 @@ def run(args: argparse.Namespace) -> None:
 
 
 def main(argv: list[str]) -> int:
-    args = parse_arguments(argv)
+    args = parse_arguments(argv, option_registry())
     if not addon_utils.check("lightopt")[1]:
         addon_utils.enable("lightopt", default_set=False, handle_error=None)
     from lightopt.blender.session import UserError

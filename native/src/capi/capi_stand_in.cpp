@@ -2,6 +2,7 @@
 // add-on needs from engineer C's native half, minimal, so that the add-on's
 // side can be built and tested before C's branch lands. C's typed registry
 // (settings.*) and free-space test replace this whole file at merge.
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -117,14 +118,16 @@ void unlitTargets(const Scene &scene, uint8_t *reason, float *gap) {
         gap[v] = 0.0f;
         const glm::vec3 n = scene.normals()[v];
         if (scene.weight()[v] <= 0.0f || n == glm::vec3(0.0f)) continue;
-        const glm::vec3 origin = scene.positions()[v] + n * float(scene.rayOffset());
+        // From just behind the surface, so that a surface lying on it (0 mm) is met.
+        const float offset = float(scene.rayOffset());
+        const glm::vec3 origin = scene.positions()[v] - n * offset;
         const Hit hit = scene.rays().intersect(origin, n, 0.0f, std::numeric_limits<float>::infinity());
         if (!hit.found) continue;
         if (glm::dot(scene.rays().faceNormal(hit.triangle), n) > 0.0f) {
             reason[v] = 2;
-        } else if (hit.distance < reach) {
+        } else if (hit.distance - offset < reach) {
             reason[v] = 1;
-            gap[v] = hit.distance;
+            gap[v] = std::max(0.0f, hit.distance - offset);
         }
     }
 }

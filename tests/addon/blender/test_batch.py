@@ -30,7 +30,7 @@ def saved_office(tmp_path, remove_targets=False):
 def test_batch_writes_the_lit_scene_report_and_log(repo, tmp_path):
     blend = saved_office(tmp_path)
     out, report, log = tmp_path / "lit.blend", tmp_path / "report.json", tmp_path / "log.csv"
-    result = batch(repo, blend, "--method", "dynamic", "--seed", "3", "--set", "adam.step=0.2",
+    result = batch(repo, blend, "--method", "dynamic", "--seed", str(2 ** 64 - 1), "--set", "adam.step=0.2",
                    "--out", out, "--report", report, "--log", log)
     assert result.returncode == 0, result.stdout + result.stderr
     assert "lightopt-batch: wrote the report" in result.stdout
@@ -38,7 +38,7 @@ def test_batch_writes_the_lit_scene_report_and_log(repo, tmp_path):
     assert [line.split("effects: ", 1)[1] for line in result.stdout.splitlines()
             if line.startswith("lightopt-batch: effects: ")] == data["effects_plan"]["lines"]
     assert data["method"] == "dynamic"
-    assert data["settings"]["seed"] == "3" and data["settings"]["up"] == "z"
+    assert data["settings"]["seed"] == str(2 ** 64 - 1) and data["settings"]["up"] == "z"
     assert float(data["settings"]["adam.step"]) == 0.2
     rows = list(csv.DictReader(log.open()))
     assert len(rows) == data["evaluations"] and rows[0]["phase"] == "start"
@@ -68,6 +68,13 @@ def test_batch_refuses_a_bad_setting_and_a_bad_command_line(repo, tmp_path):
     assert bad_value.returncode == 1 and "adam.step: '-3' is not a number" in bad_value.stderr
     bad_syntax = batch(repo, blend, "--set", "adam.step")
     assert bad_syntax.returncode == 2 and "expected NAME=VALUE" in bad_syntax.stderr
+    # The names, the methods and the seed's range are the registry's.
+    unknown = batch(repo, blend, "--set", "adam.stride=1")
+    assert unknown.returncode == 2 and "no option 'adam.stride'" in unknown.stderr
+    method = batch(repo, blend, "--method", "newton")
+    assert method.returncode == 2 and "choose from 'dynamic', 'adam', 'lbfgs'" in method.stderr
+    seed = batch(repo, blend, "--seed", str(2 ** 64))
+    assert seed.returncode == 2 and "from 0 to 18446744073709551615" in seed.stderr
 
 
 def test_batch_runs_a_baseline_from_a_grid(repo, tmp_path):
