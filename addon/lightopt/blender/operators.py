@@ -7,7 +7,7 @@ from bpy.props import EnumProperty
 
 from ..core import job as jobs
 from ..core import native, units
-from . import gather, lamps, overlay, properties, session, solve
+from . import gather, lamps, overlay, properties, results, session, solve
 from .session import UserError
 
 
@@ -204,6 +204,19 @@ class LIGHTOPT_OT_find_candidates(_SceneOperator):
         return f"{total} candidates above the threshold"
 
 
+class LIGHTOPT_OT_evaluate(_SceneOperator):
+    bl_idname = "lightopt.evaluate"
+    bl_label = "Evaluate Lamps"
+    bl_description = (f"Compute what the point lamps in the scene give now: the colour attributes "
+                      f"'{results.RESULT_ATTRIBUTE}' (achieved light, in the target's unit) and "
+                      f"'{results.RATIO_ATTRIBUTE}' (achieved / target as false colour), and the "
+                      "table per object")
+
+    def run(self, context):
+        shown = solve.evaluate_lamps(context)
+        return f"Evaluated {len(shown.rows)} object(s) with a target"
+
+
 class LIGHTOPT_OT_optimize(bpy.types.Operator):
     bl_idname = "lightopt.optimize"
     bl_label = "Optimise"
@@ -239,6 +252,7 @@ class LIGHTOPT_OT_optimize(bpy.types.Operator):
             return self.execute(context)
         try:
             self._prepared = solve.prepare(context)
+            solve.start(context)
             run = solve.create_run(self._prepared)
         except (UserError, native.LightoptError) as error:
             return self._fail(error)
@@ -343,5 +357,5 @@ class LIGHTOPT_OT_checkpoint(_SceneOperator):
 
 CLASSES = (LIGHTOPT_OT_retry_library, LIGHTOPT_OT_target_create, LIGHTOPT_OT_target_paint,
            LIGHTOPT_OT_target_clear, LIGHTOPT_OT_target_from_lighting, LIGHTOPT_OT_weight_show,
-           LIGHTOPT_OT_find_candidates, LIGHTOPT_OT_optimize, LIGHTOPT_OT_cancel,
-           LIGHTOPT_OT_checkpoint)
+           LIGHTOPT_OT_find_candidates, LIGHTOPT_OT_evaluate, LIGHTOPT_OT_optimize,
+           LIGHTOPT_OT_cancel, LIGHTOPT_OT_checkpoint)

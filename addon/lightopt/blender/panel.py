@@ -6,7 +6,7 @@ import textwrap
 import bpy
 
 from ..core import native, units
-from . import properties, session
+from . import properties, results, session
 
 
 def _wrapped(layout, text: str, icon: str = "NONE", width: int = 48) -> None:
@@ -15,6 +15,38 @@ def _wrapped(layout, text: str, icon: str = "NONE", width: int = 48) -> None:
     column.scale_y = 0.8
     for index, line in enumerate(lines):
         column.label(text=line, icon=icon if index == 0 else "BLANK1")
+
+
+def _details(layout, props, last) -> None:
+    """The effects plan in one line; its reasons and the run's story behind
+    a disclosure."""
+    row = layout.row()
+    row.prop(props, "show_details", text="", emboss=False,
+             icon="TRIA_DOWN" if props.show_details else "TRIA_RIGHT")
+    row.label(text=last.effects_line, icon="SHADING_RENDERED")
+    if props.show_details:
+        column = layout.column(align=True)
+        for line in last.effects + last.story:
+            _wrapped(column, line)
+
+
+def _achieved(layout, props) -> None:
+    """Achieved against target: the false-colour toggle, Evaluate, the table."""
+    box = layout.box()
+    row = box.row(align=True)
+    row.prop(props, "show_ratio", icon="COLOR")
+    row.operator("lightopt.evaluate", text="Evaluate", icon="FILE_REFRESH")
+    if results.shown is None:
+        return
+    for line in results.shown.unlit:
+        _wrapped(box, line, icon="ERROR")
+    for entry in results.shown.rows:
+        column = box.column(align=True)
+        column.label(text=entry.name, icon="MESH_DATA")
+        column.label(text=f"Target {entry.target_mean:.4g} {entry.unit} (min "
+                     f"{entry.target_min:.4g})")
+        column.label(text=f"Achieved {entry.achieved_mean:.4g} {entry.unit} (min "
+                     f"{entry.achieved_min:.4g}), U0 {entry.uniformity:.2f}")
 
 
 class _Panel:
@@ -75,10 +107,7 @@ class LIGHTOPT_PT_main(_Panel, bpy.types.Panel):
         for message in last.messages if last is not None else ():
             _wrapped(box, message, icon="ERROR")
         if last is not None:
-            effects = box.column(align=True)
-            effects.label(text="Effects simulated", icon="SHADING_RENDERED")
-            for line in last.effects:
-                _wrapped(effects, line)
+            _details(box, props, last)
         if last is not None and last.checkpoint_count > 1:
             row = box.row(align=True)
             shown = last.checkpoint if last.checkpoint >= 0 else last.checkpoint_count - 1
@@ -86,6 +115,8 @@ class LIGHTOPT_PT_main(_Panel, bpy.types.Panel):
             for step, icon in (("FIRST", "REW"), ("PREVIOUS", "TRIA_LEFT"),
                                ("NEXT", "TRIA_RIGHT"), ("LAST", "FF")):
                 row.operator("lightopt.checkpoint", text="", icon=icon).step = step
+
+        _achieved(layout, props)
 
         box = layout.box()
         row = box.row()

@@ -18,6 +18,11 @@ def _show_candidates_changed(self, context):
     overlay.set_visible(context.scene, self.show_candidates)
 
 
+def _show_ratio_changed(self, context):
+    from . import results
+    results.set_false_colour(context.scene, self.show_ratio)
+
+
 class LIGHTOPT_PG_scene(bpy.types.PropertyGroup):
     target_units: EnumProperty(
         name="Units", default=units.RADIANCE,
@@ -56,6 +61,16 @@ class LIGHTOPT_PG_scene(bpy.types.PropertyGroup):
                                   description="Weighted radiance difference of the selected "
                                   "candidate")
     result_text: StringProperty(name="Result", default="", options={"HIDDEN"})
+    show_ratio: BoolProperty(
+        name="Achieved / Target", default=False, update=_show_ratio_changed,
+        description="Color the meshes by achieved light over target (blue: half or less, "
+        "green: on target, red: double or more, grey: no target, magenta: no light can reach "
+        "it) in the Solid viewport")
+    shading_color_type: StringProperty(default="MATERIAL", options={"HIDDEN"},
+                                       description="The viewport's color before the false colors")
+    show_details: BoolProperty(name="Details", default=False,
+                               description="Why each effect is simulated or not, and what "
+                               "each iteration inserted, merged and removed")
 
 
 _FLOAT_UNITS = {"length": "LENGTH", "power": "POWER"}

@@ -21,6 +21,8 @@ class LastRun:
     checkpoint: int = -1  # the one applied; -1: the final result
     messages: list[str] = field(default_factory=list)
     effects: list[str] = field(default_factory=list)  # the effects plan the run followed, a line each
+    effects_line: str = ""  # the same in one line
+    story: list[str] = field(default_factory=list)  # per effective iteration, what changed
 
 
 job = None  # core.job.Job of the modal run in progress

@@ -12,8 +12,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..core import job as jobs
-from ..core import native, settings
+from ..core import native, results, settings
 from . import gather, lamps, overlay, properties, session
+from . import results as shown
 from .session import UserError
 
 
@@ -26,6 +27,8 @@ class Prepared:
     user_lamps: list  # bpy objects, in the order of the kept lights
     optimise_user_lamps: bool
     largest_target: float  # of w * mean(T) over the vertices: what the dark scene misses most
+    gathered: gather.Gathered
+    unlit: tuple[np.ndarray, np.ndarray]  # lo_scene_unlit_targets: reason and gap per vertex
     messages: list[str] = field(default_factory=list)
 
 
@@ -89,8 +92,9 @@ def starting_lights(context, scene: native.Scene, options: native.Options):
     return np.concatenate(parts), user, optimise, messages
 
 
-def prepare(context, overrides=None) -> Prepared:
-    """Everything a run needs, or a UserError saying what is missing."""
+def _target_scene(context, overrides=None):
+    """The gathered scene with its target, as a native scene, and the
+    options; a UserError when there is nothing to light for."""
     library = session.library()
     gathered = gather_scene(context)
     if not gathered.has_target:
@@ -101,7 +105,12 @@ def prepare(context, overrides=None) -> Prepared:
                         f"'{gather.WEIGHT_GROUP}' where the target matters.")
     handle = library.context()
     scene = native_scene(handle, gathered.arrays)
-    options = solver_options(handle, context.scene, overrides)
+    return handle, gathered, scene, solver_options(handle, context.scene, overrides)
+
+
+def prepare(context, overrides=None) -> Prepared:
+    """Everything a run needs, or a UserError saying what is missing."""
+    handle, gathered, scene, options = _target_scene(context, overrides)
     lights, user, optimise, messages = starting_lights(context, scene, options)
     if options.get("method") != "dynamic" and not np.any(
             lights["flags"] & native.LIGHT_FREE_ALL):
@@ -109,7 +118,27 @@ def prepare(context, overrides=None) -> Prepared:
                         "Grid, start from the last result, or let them optimise your lamps.")
     arrays = gathered.arrays
     largest = float((arrays.weight * arrays.target.mean(axis=1)).max())
-    return Prepared(handle, scene, options, lights, user, optimise, largest, messages)
+    reason, gap = scene.unlit_targets(options)
+    messages += results.unlit_lines(gathered.sources, arrays.weight, reason, gap)
+    return Prepared(handle, scene, options, lights, user, optimise, largest, gathered,
+                    (reason, gap), messages)
+
+
+def start(context) -> None:
+    """A run begins: the previous result is no longer what the panel shows."""
+    context.scene.lightopt.result_text = ""
+    session.last_run = None
+    shown.clear()
+
+
+def evaluate_lamps(context) -> "shown.Shown":
+    """The lamps in the scene now, against the target: both colour
+    attributes and the per-object table (Evaluate)."""
+    _, gathered, scene, options = _target_scene(context)
+    every = lamps.user_point_lamps(context.scene) + lamps.lightopt_lamps(context.scene)
+    _record(context, scene, options, gathered, scene.unlit_targets(options),
+            lamps.lights_of(every, native.LIGHT_KEEP))
+    return shown.shown
 
 
 def create_run(prepared: Prepared) -> native.Run:
@@ -119,11 +148,39 @@ def create_run(prepared: Prepared) -> native.Run:
         raise UserError(f"The run cannot start: {error}") from error
 
 
-def _describe(summary, created: int) -> str:
+def _describe(summary, created: int, story: str) -> str:
     text = (f"{created} lamps, objective {100.0 * summary.normalized_objective:.2f}% of the "
             f"dark scene after {summary.effective_iterations} iterations "
             f"({summary.evaluations} evaluations, {summary.wall_seconds:.1f} s)")
+    text += f"; {story}" if story else ""
     return text + (" - cancelled, best so far" if summary.cancelled else "")
+
+
+def _previous_lights(context, prepared: Prepared) -> np.ndarray:
+    """The lamps a result would replace, as they light the scene now."""
+    user = lamps.lights_of(prepared.user_lamps, native.LIGHT_KEEP)
+    ours = lamps.lights_of(lamps.lightopt_lamps(context.scene), native.LIGHT_FREE_ALL)
+    return np.concatenate([user, ours])
+
+
+def _keeps_previous(context, prepared: Prepared, lights: np.ndarray) -> str | None:
+    """Why the lamps there are now stay (they light the target better than
+    the run's result), or None when the result should replace them."""
+    if not lamps.lightopt_lamps(context.scene):
+        return None
+    before = prepared.scene.evaluate(_previous_lights(context, prepared), prepared.options)
+    after = prepared.scene.evaluate(lights, prepared.options)
+    if before.normalized_objective + before.penalty > after.normalized_objective + after.penalty:
+        return None
+    return (f"Kept the {len(lamps.lightopt_lamps(context.scene))} lamps of the last result: "
+            f"they reach {100.0 * before.normalized_objective:.2f}% of the dark scene, this run "
+            f"only {100.0 * after.normalized_objective:.2f}%")
+
+
+def _record(context, scene: native.Scene, options: native.Options, gathered, unlit,
+            lights: np.ndarray) -> None:
+    radiance = scene.evaluate(lights, options, radiance=True).radiance
+    shown.record(context, gathered, radiance, *unlit)
 
 
 def apply_lights(context, lights, user_lamps, optimise) -> list:
@@ -136,21 +193,30 @@ def apply_result(context, prepared: Prepared, run: native.Run) -> str:
     checkpoints, report and log. Returns a one-line description."""
     summary = run.summary()
     lights = run.lights()
+    kept = _keeps_previous(context, prepared, lights)
+    if kept:
+        prepared.messages.append(kept)
+        lights = _previous_lights(context, prepared)
     threshold = float(prepared.options.get("insert.threshold"))
     if (len(lights) == len(prepared.lights) and prepared.options.get("method") == "dynamic"
             and prepared.largest_target <= threshold):
         prepared.messages.append(
             f"No light was inserted: the largest weighted target, {prepared.largest_target:.4g} "
             f"W/(m² sr), is below the Insertion Threshold {threshold:.4g}; lower the threshold.")
-    created = apply_lights(context, lights, prepared.user_lamps, prepared.optimise_user_lamps)
+    created = (lamps.lightopt_lamps(context.scene) if kept else
+               apply_lights(context, lights, prepared.user_lamps, prepared.optimise_user_lamps))
     candidates = run.candidates()
     overlay.draw_candidates(context.scene, candidates)
     # After the run: its transport is the scene's, so planning again is cheap.
-    effects = prepared.scene.plan(prepared.options)["lines"]
+    plan = prepared.scene.plan(prepared.options)
+    log = run.log()
+    story = results.iteration_story(log, native.PHASES)
     session.last_run = session.LastRun(run, [o.name for o in prepared.user_lamps],
                                        prepared.optimise_user_lamps,
-                                       int(summary.checkpoint_count), -1, prepared.messages, effects)
-    text = _describe(summary, len(created))
+                                       int(summary.checkpoint_count), -1, prepared.messages,
+                                       plan["lines"], results.plan_line(plan), story)
+    _record(context, prepared.scene, prepared.options, prepared.gathered, prepared.unlit, lights)
+    text = _describe(summary, len(created), results.story_summary(story, log, native.PHASES))
     if len(candidates) == 0:
         # The arrows show where the next light would go: here, nowhere.
         text += "; no arrows: no vertex misses its target by more than the Insertion Threshold"
@@ -162,6 +228,7 @@ def optimise_synchronously(context, overrides=None, report=None) -> tuple[str, P
     """The whole optimisation on this thread (blender -b, scripts, tests):
     prepare, run, apply. report(Progress) is called now and then."""
     prepared = prepare(context, overrides)
+    start(context)
     run = create_run(prepared)
     try:
         jobs.run_synchronously(run, report)

@@ -164,3 +164,29 @@ def iteration_story(log: np.ndarray, phases) -> list[str]:
             lines.append(f"iteration {iteration}: {done['insert']} inserted, {done['merge']} "
                          f"merged, {done['remove']} removed, {counts[rows][-1]} lights")
     return lines
+
+
+def story_summary(story: list[str], log: np.ndarray, phases) -> str:
+    """The whole run in one clause: what it inserted, merged and removed."""
+    if len(log) == 0:
+        return ""
+    names = np.asarray(phases)[log["phase"]]
+    change = np.abs(np.diff(log["light_count"].astype(int), prepend=int(log["light_count"][0])))
+    done = {kind: int(change[names == kind].sum()) for kind in ("insert", "merge", "remove")}
+    return (f"{done['insert']} inserted, {done['merge']} merged, {done['remove']} removed over "
+            f"{len(story)} iterations")
+
+
+def plan_line(plan: dict) -> str:
+    """The effects plan (lo_scene_plan) in one line: "Simulating: shadows,
+    14 bounces; color off"."""
+    indirect = plan["indirect"]
+    bounces = int(indirect.get("bounces", 0))
+    named = [("shadows", plan["shadows"]["on"]),
+             (f"{bounces} bounce{'s' if bounces != 1 else ''}" if indirect["on"]
+              else "indirect light", indirect["on"]),
+             ("color", plan["color"]["on"])]
+    on = [name for name, state in named if state]
+    off = [f"{name} off" for name, state in named if not state]
+    return f"Simulating: {', '.join(on) or 'direct light only'}" + (
+        f"; {', '.join(off)}" if off else "")

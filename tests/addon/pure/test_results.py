@@ -88,6 +88,17 @@ def test_the_story_counts_what_each_iteration_inserted_merged_and_removed():
     for row, (iteration, phase, count) in zip(log, rows):
         row["effective_iteration"], row["phase"], row["light_count"] = (
             iteration, phases.index(phase), count)
-    assert results.iteration_story(log, phases) == [
+    story = results.iteration_story(log, phases)
+    assert results.story_summary(story, log, phases) == "2 inserted, 1 merged, 1 removed over 2 iterations"
+    assert story == [
         "iteration 1: 1 inserted, 0 merged, 0 removed, 1 lights",
         "iteration 2: 1 inserted, 1 merged, 1 removed, 0 lights"]
+
+
+def test_the_effects_plan_reads_as_one_line():
+    plan = {"color": {"on": False}, "shadows": {"on": True},
+            "indirect": {"on": True, "bounces": 14}}
+    assert results.plan_line(plan) == "Simulating: shadows, 14 bounces; color off"
+    plan["indirect"], plan["shadows"]["on"] = {"on": False, "bounces": 0}, False
+    assert results.plan_line(plan) == ("Simulating: direct light only; shadows off, indirect "
+                                       "light off, color off")
