@@ -102,10 +102,22 @@ def parse_arguments(argv: list[str], registry=None) -> argparse.Namespace:
     return args
 
 
+def has_denoiser() -> bool:
+    """Whether this Blender's Cycles was built with OpenImageDenoise (the
+    CPU denoiser; Debian's 3.4 is not)."""
+    import _cycles
+    return bool(getattr(_cycles, "with_openimagedenoise", False))
+
+
 def render(scene, path: Path, samples: int, resolution) -> None:
     scene.render.engine = "CYCLES"
     scene.cycles.samples = samples
-    scene.cycles.use_denoising = False  # Debian's Blender has no OpenImageDenoise
+    scene.cycles.use_denoising = has_denoiser()
+    if scene.cycles.use_denoising:
+        scene.cycles.denoiser = "OPENIMAGEDENOISE"
+    denoised = ("denoised (OpenImageDenoise)" if scene.cycles.use_denoising
+                else "not denoised: this Blender's Cycles has no denoiser")
+    print(f"{PROGRAM}: render: {samples} samples, {denoised}", flush=True)
     # A preview: clamping indirect light trades a little bias for far less
     # noise at few samples.
     scene.cycles.sample_clamp_indirect = 1.0
@@ -118,8 +130,29 @@ def render(scene, path: Path, samples: int, resolution) -> None:
     bpy.ops.render.render(write_still=True)
 
 
+def write_report(run, path: Path) -> None:
+    """The run's report (lo_run_write_report) with what the add-on adds: the
+    per-object table ("objects"), the unreachable targets ("unlit"), the
+    effects plan in one line and the story of the iterations."""
+    import json
+    import os
+    from lightopt.blender import results, session
+    from lightopt.core import results as core_results
+    run.write_report(path)
+    report = json.loads(path.read_text())
+    report["objects"] = core_results.table_report(results.shown.rows)
+    report["unlit"] = results.shown.unlit
+    report["effects_line"] = session.last_run.effects_line
+    report["story"] = session.last_run.story
+    report["messages"] = session.last_run.messages
+    partial = path.with_name(path.name + ".partial")
+    partial.write_text(json.dumps(report, indent=2))
+    os.replace(partial, path)
+
+
 def run(args: argparse.Namespace) -> None:
-    from lightopt.blender import lamps, session, solve
+    from lightopt.blender import lamps, results, session, solve
+    from lightopt.core import results as core_results
 
     context = bpy.context
     props = context.scene.lightopt
@@ -137,14 +170,19 @@ def run(args: argparse.Namespace) -> None:
     for message in prepared.messages:
         print(f"{PROGRAM}: warning: {message}")
     print(f"{PROGRAM}: {text}")
+    print(f"{PROGRAM}: {session.last_run.effects_line}")
     for line in session.last_run.effects:
         print(f"{PROGRAM}: effects: {line}")
+    for line in session.last_run.story:
+        print(f"{PROGRAM}:   {line}")
+    for line in core_results.table_lines(results.shown.rows):
+        print(f"{PROGRAM}: achieved: {line}")
     for lamp in lamps.lightopt_lamps(context.scene):
         x, y, z = lamp.matrix_world.translation
         print(f"{PROGRAM}:   {lamp.name}: ({x:.3f}, {y:.3f}, {z:.3f}) m, "
               f"{lamp.data.energy:.3f} W, colour ({', '.join(f'{c:.3f}' for c in lamp.data.color)})")
     last = session.last_run.run
-    for path, write, what in ((args.report, last.write_report, "report"),
+    for path, write, what in ((args.report, lambda p: write_report(last, p), "report"),
                               (args.log, last.write_log, "log")):
         if path:
             path.parent.mkdir(parents=True, exist_ok=True)
@@ -156,6 +194,9 @@ def run(args: argparse.Namespace) -> None:
         print(f"{PROGRAM}: saved {args.out}")
     if args.render:
         args.render.parent.mkdir(parents=True, exist_ok=True)
+        advice = core_results.exposure_advice(results.shown.mean_radiance)
+        if advice:
+            print(f"{PROGRAM}: render: {advice}", flush=True)
         render(context.scene, args.render, args.samples, args.resolution)
         print(f"{PROGRAM}: rendered {args.render}")
 

@@ -29,6 +29,7 @@ RATIO_ATTRIBUTE = "lightopt_ratio"
 class Shown:
     rows: list = field(default_factory=list)  # core.results.ObjectResult
     unlit: list = field(default_factory=list)  # lines of text
+    mean_radiance: float = 0.0  # over the reachable targets, W/(m² sr)
 
 
 shown: Shown | None = None
@@ -83,7 +84,8 @@ def record(context, gathered, radiance: np.ndarray, reason: np.ndarray, gap: np.
         _write(mesh, RATIO_ATTRIBUTE, ratio[part])
         mesh.update()
     shown = Shown(results.object_table(gathered.sources, arrays, radiance, target_units, reason),
-                  results.unlit_lines(gathered.sources, arrays.weight, reason, gap))
+                  results.unlit_lines(gathered.sources, arrays.weight, reason, gap),
+                  results.mean_radiance(arrays, radiance, reason))
     if context.scene.lightopt.show_ratio:
         set_false_colour(context.scene, True)
     return shown

@@ -190,3 +190,30 @@ def plan_line(plan: dict) -> str:
     off = [f"{name} off" for name, state in named if not state]
     return f"Simulating: {', '.join(on) or 'direct light only'}" + (
         f"; {', '.join(off)}" if off else "")
+
+
+MID_GREY = 0.18  # the scene-linear value a view transform shows as mid grey
+
+
+def mean_radiance(arrays, radiance: np.ndarray, reason: np.ndarray | None = None) -> float:
+    """The area-weighted mean radiance over the weighted, reachable targets."""
+    use = arrays.weight > 0
+    if reason is not None:
+        use &= reason == LIGHTABLE
+    area = vertex_areas(arrays.positions, arrays.triangles)[use]
+    if not use.any() or area.sum() <= 0:
+        return 0.0
+    return float(np.average(np.asarray(radiance, np.float64)[use].mean(axis=1), weights=area))
+
+
+def exposure_advice(radiance: float) -> str | None:
+    """When a render of targets this bright needs exposure (more than a stop
+    from mid grey), what to set; None when it does not."""
+    if radiance <= 0:
+        return "The targets get no light: the render is black."
+    stops = float(np.log2(MID_GREY / radiance))
+    if abs(stops) < 1.0:
+        return None
+    return (f"The lit targets average {radiance:.3g} W/(m² sr), {abs(stops):.1f} stops "
+            f"{'below' if stops > 0 else 'above'} mid grey: set Color Management > Exposure to "
+            f"{stops:+.1f} for a render that shows them as mid grey")

@@ -1,4 +1,6 @@
 """Scene building blocks for the Blender tests."""
+import subprocess
+
 import bpy
 import numpy as np
 
@@ -61,3 +63,14 @@ def without_targets(scene):
             group = obj.vertex_groups.get(gather.WEIGHT_GROUP)
             if group:
                 obj.vertex_groups.remove(group)
+
+
+BATCH_TIMEOUT = 300
+
+
+def batch(repo, blend, *arguments):
+    """addon/lightopt/batch.py on a saved .blend, as a pipeline runs it."""
+    return subprocess.run([bpy.app.binary_path, "-b", "--factory-startup", str(blend),
+                           "--python-exit-code", "1", "--python",
+                           str(repo / "addon" / "lightopt" / "batch.py"), "--", *map(str, arguments)],
+                          capture_output=True, text=True, timeout=BATCH_TIMEOUT)

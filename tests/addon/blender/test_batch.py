@@ -1,22 +1,11 @@
 """The batch script, as a pipeline runs it: blender -b scene.blend --python batch.py."""
 import csv
 import json
-import subprocess
 
 import bpy
 import numpy as np
-from helpers import without_targets
+from helpers import batch, without_targets
 from office import build
-
-BATCH_TIMEOUT = 300
-
-
-def batch(repo, blend, *arguments):
-    return subprocess.run([bpy.app.binary_path, "-b", "--factory-startup", str(blend),
-                           "--python-exit-code", "1", "--python",
-                           str(repo / "addon" / "lightopt" / "batch.py"), "--", *map(str, arguments)],
-                          capture_output=True, text=True, timeout=BATCH_TIMEOUT)
-
 
 def saved_office(tmp_path, remove_targets=False):
     scene = build()
@@ -38,6 +27,12 @@ def test_batch_writes_the_lit_scene_report_and_log(repo, tmp_path):
     assert [line.split("effects: ", 1)[1] for line in result.stdout.splitlines()
             if line.startswith("lightopt-batch: effects: ")] == data["effects_plan"]["lines"]
     assert data["method"] == "dynamic"
+    # The add-on's part of the report: the table per object, as printed.
+    assert sorted(row["name"] for row in data["objects"]) == ["Table.Left", "Table.Right"]
+    assert all(row["unit"] == "lx" and row["target_mean"] > 0 for row in data["objects"])
+    assert sum(line.startswith("lightopt-batch: achieved: Table.") for line in
+               result.stdout.splitlines()) == 2
+    assert data["effects_line"].startswith("Simulating: ") and data["story"]
     assert data["settings"]["seed"] == str(2 ** 64 - 1) and data["settings"]["up"] == "z"
     assert float(data["settings"]["adam.step"]) == 0.2
     rows = list(csv.DictReader(log.open()))

@@ -53,9 +53,13 @@ def test_optimise_creates_the_lamps_the_report_states_and_leaves_user_lamps(tmp_
 def test_a_second_run_replaces_only_lightopt_lamps():
     scene = build()
     point_lamp("Desk Lamp", (2.5, 1.5, 1.2), 5.0)
+    # A short first run, so that the second lights the target better (a
+    # worse one keeps the lamps: test_results.py).
+    scene.lightopt_solver.dynamic_iterations = 1
     bpy.ops.lightopt.optimize()
     first = {o.name: lamp_state()[o.name] for o in lamps.lightopt_lamps(scene)}
     scene.lightopt_solver.seed = "2"
+    scene.lightopt_solver.property_unset("dynamic_iterations")  # the default
     bpy.ops.lightopt.optimize()
     second = {o.name: lamp_state()[o.name] for o in lamps.lightopt_lamps(scene)}
     assert first != second  # another seed, other lights

@@ -102,3 +102,14 @@ def test_the_effects_plan_reads_as_one_line():
     plan["indirect"], plan["shadows"]["on"] = {"on": False, "bounces": 0}, False
     assert results.plan_line(plan) == ("Simulating: direct light only; shadows off, indirect "
                                        "light off, color off")
+
+
+def test_a_render_is_told_when_it_needs_exposure():
+    assert results.exposure_advice(0.18) is None and results.exposure_advice(0.3) is None
+    advice = results.exposure_advice(0.045)
+    assert "2.0 stops below mid grey" in advice and "Exposure to +2.0" in advice
+    assert "Exposure to -3.0" in results.exposure_advice(1.44)
+    assert "no light" in results.exposure_advice(0.0)
+    arrays = plane(cells=2, target=1.0)
+    radiance = np.full((arrays.vertex_count, 3), 0.5, np.float32)
+    assert results.mean_radiance(arrays, radiance) == pytest.approx(0.5)
