@@ -188,23 +188,34 @@ def apply_lights(context, lights, user_lamps, optimise) -> list:
     return lamps.apply_lights(context.scene, lights, user_lamps, optimise, props.lamp_radius)
 
 
-def apply_result(context, prepared: Prepared, run: native.Run) -> str:
-    """The run's lights as lamps, its candidates as arrows; the run kept for
-    checkpoints, report and log. Returns a one-line description."""
-    summary = run.summary()
-    lights = run.lights()
-    kept = _keeps_previous(context, prepared, lights)
-    if kept:
-        prepared.messages.append(kept)
-        lights = _previous_lights(context, prepared)
+def _explain_no_insertion(prepared: Prepared, lights: np.ndarray) -> None:
     threshold = float(prepared.options.get("insert.threshold"))
     if (len(lights) == len(prepared.lights) and prepared.options.get("method") == "dynamic"
             and prepared.largest_target <= threshold):
         prepared.messages.append(
             f"No light was inserted: the largest weighted target, {prepared.largest_target:.4g} "
             f"W/(m² sr), is below the Insertion Threshold {threshold:.4g}; lower the threshold.")
-    created = (lamps.lightopt_lamps(context.scene) if kept else
-               apply_lights(context, lights, prepared.user_lamps, prepared.optimise_user_lamps))
+
+
+def _place(context, prepared: Prepared, lights: np.ndarray) -> tuple[np.ndarray, str | None]:
+    """The run's lights as lamps, unless the lamps there now are better:
+    then those stay. Returns the lights that light the scene and why the
+    previous ones were kept (None when replaced)."""
+    kept = _keeps_previous(context, prepared, lights)
+    if kept:
+        prepared.messages.append(kept)
+        return _previous_lights(context, prepared), kept
+    apply_lights(context, lights, prepared.user_lamps, prepared.optimise_user_lamps)
+    return lights, None
+
+
+def apply_result(context, prepared: Prepared, run: native.Run) -> str:
+    """The run's lights as lamps, its candidates as arrows; the run kept for
+    checkpoints, report and log. Returns a one-line description."""
+    summary = run.summary()
+    run_lights = run.lights()
+    _explain_no_insertion(prepared, run_lights)
+    lights, kept = _place(context, prepared, run_lights)
     candidates = run.candidates()
     overlay.draw_candidates(context.scene, candidates)
     # After the run: its transport is the scene's, so planning again is cheap.
@@ -216,7 +227,10 @@ def apply_result(context, prepared: Prepared, run: native.Run) -> str:
                                        int(summary.checkpoint_count), -1, prepared.messages,
                                        plan["lines"], results.plan_line(plan), story)
     _record(context, prepared.scene, prepared.options, prepared.gathered, prepared.unlit, lights)
-    text = _describe(summary, len(created), results.story_summary(story, log, native.PHASES))
+    made = int(np.count_nonzero((run_lights["flags"] & native.LIGHT_KEEP) == 0))
+    text = _describe(summary, made, results.story_summary(story, log, native.PHASES))
+    if kept:
+        text = f"{kept} (this run: {text})"
     if len(candidates) == 0:
         # The arrows show where the next light would go: here, nowhere.
         text += "; no arrows: no vertex misses its target by more than the Insertion Threshold"

@@ -8,10 +8,11 @@ Steps, driven by a timer: build the small office, open the lightopt tab,
 Optimise (modal: worker thread, progress, lights drawn while they move),
 check that one Undo removes the whole result and Redo brings it back, then a
 long run stopped with a simulated Esc, which keeps the best lamps so far.
-Last, Find Candidates draws the arrows for the lamps the stopped run kept.
-With --screenshots, the window is saved as panel.png (a finished run with
-its effects plan), running.png (a run in progress) and candidates.png (the
-arrows).
+Then Find Candidates draws the arrows for the lamps the stopped run kept;
+last, the false-colour view shows achieved / target. With --screenshots, the
+window is saved as panel.png (a finished run with its effects plan),
+running.png (a run in progress), candidates.png (the arrows) and
+false_colour.png (achieved / target and the table per object).
 
 Blender's exit status does not follow exceptions raised in timers, so the
 script ends the process itself: 0 when every check held, 1 otherwise.
@@ -36,7 +37,8 @@ bpy.context.preferences.view.show_splash = False
 addon_utils.enable("lightopt", default_set=True, handle_error=None)
 
 import small_office  # noqa: E402
-from lightopt.blender import lamps, panel, session  # noqa: E402
+from lightopt.blender import lamps, panel, results, session  # noqa: E402
+from lightopt.core import results as core_results  # noqa: E402
 
 TIMEOUT = 240.0
 started = time.monotonic()
@@ -192,7 +194,13 @@ def steps():
     assert lightopt_lamp_names() == made, "redo did not bring the result back"
     log("one undo step removes the result; redo restores it")
 
-    # 2. A long run, watched and then stopped with Esc.
+    # 2. A long run, watched and then stopped with Esc. It starts without the
+    # first run's lamps: a run worse than the lamps there keeps them
+    # (tests/addon/blender/test_results.py), and this one is to keep its own.
+    with override():
+        bpy.ops.ed.undo()
+    yield 0.3
+    assert lightopt_lamp_names() == []
     solver = bpy.context.scene.lightopt_solver
     solver.dynamic_iterations = 100000
     solver.adam_iterations = 2000
@@ -225,6 +233,18 @@ def steps():
     assert bpy.context.scene.lightopt.has_selected_candidate, "no candidate was drawn"
     yield 1.0
     screenshot("candidates.png")
+
+    # 4. Achieved against target as false colour in the Solid viewport.
+    scene = bpy.context.scene
+    scene.lightopt.show_ratio = True
+    space = window_area()[1].spaces.active
+    assert (space.shading.type, space.shading.color_type) == ("SOLID", "VERTEX")
+    table = scene.objects["Table.Left"].data
+    assert table.color_attributes.active_color.name == "lightopt_ratio"
+    assert results.shown is not None and len(results.shown.rows) == 2
+    log("false colour:", "; ".join(core_results.table_lines(results.shown.rows)))
+    yield 1.0
+    screenshot("false_colour.png")
 
 
 def driver():
