@@ -92,7 +92,7 @@ class LIGHTOPT_OT_retry_library(_Operator):
 class LIGHTOPT_OT_target_create(_SceneOperator):
     bl_idname = "lightopt.target_create"
     bl_label = "Create Target"
-    bl_description = (f"Give the selected meshes the colour attribute "
+    bl_description = (f"Give the selected meshes the color attribute "
                       f"'{gather.TARGET_ATTRIBUTE}' (black: keep dark until painted)")
 
     def run(self, context):
@@ -207,9 +207,9 @@ class LIGHTOPT_OT_find_candidates(_SceneOperator):
 class LIGHTOPT_OT_evaluate(_SceneOperator):
     bl_idname = "lightopt.evaluate"
     bl_label = "Evaluate Lamps"
-    bl_description = (f"Compute what the point lamps in the scene give now: the colour attributes "
+    bl_description = (f"Compute what the point lamps in the scene give now: the color attributes "
                       f"'{results.RESULT_ATTRIBUTE}' (achieved light, in the target's unit) and "
-                      f"'{results.RATIO_ATTRIBUTE}' (achieved / target as false colour), and the "
+                      f"'{results.RATIO_ATTRIBUTE}' (achieved / target as false color), and the "
                       "table per object")
 
     def run(self, context):
@@ -219,8 +219,8 @@ class LIGHTOPT_OT_evaluate(_SceneOperator):
 
 class LIGHTOPT_OT_optimize(bpy.types.Operator):
     bl_idname = "lightopt.optimize"
-    bl_label = "Optimise"
-    bl_description = ("Place and optimise point lamps for the target (Esc or Cancel stops "
+    bl_label = "Optimize"
+    bl_description = ("Place and optimize point lamps for the target (Esc or Cancel stops "
                       "with the best lamps so far)")
     bl_options = {"REGISTER", "UNDO"}
 

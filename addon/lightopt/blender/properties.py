@@ -32,12 +32,12 @@ class LIGHTOPT_PG_scene(bpy.types.PropertyGroup):
                 "for lighting designers: L = albedo * lux / (683 pi)")])
     target_strength: FloatProperty(
         name="Target Strength", default=1.0, min=0.0, soft_max=1000.0,
-        description="The painted target colour times this is the target, in the units chosen")
+        description="The painted target color times this is the target, in the units chosen")
     user_lamps: EnumProperty(
         name="Your Lamps", default="FIXED",
         items=[("FIXED", "Keep Fixed", "Point lamps you placed light the scene but do not "
                 "change"),
-               ("OPTIMISE", "Optimise", "Point lamps you placed are starting lights: moved "
+               ("OPTIMISE", "Optimize", "Point lamps you placed are starting lights: moved "
                 "and re-powered, never removed")])
     continue_previous: BoolProperty(
         name="Start From Last Result", default=False,

@@ -88,7 +88,7 @@ def starting_lights(context, scene: native.Scene, options: native.Options):
     messages = []
     ignored = lamps.unsupported_lamps(context.scene)
     if ignored:
-        messages.append(f"Only point lamps are optimised; ignored: {', '.join(ignored)}")
+        messages.append(f"Only point lamps are optimized; ignored: {', '.join(ignored)}")
     return np.concatenate(parts), user, optimise, messages
 
 
@@ -99,7 +99,7 @@ def _target_scene(context, overrides=None):
     gathered = gather_scene(context)
     if not gathered.has_target:
         raise UserError("No mesh has a lightopt target: select meshes and press Create Target "
-                        f"(the colour attribute '{gather.TARGET_ATTRIBUTE}'), then paint it.")
+                        f"(the color attribute '{gather.TARGET_ATTRIBUTE}'), then paint it.")
     if not np.any(gathered.arrays.weight > 0):
         raise UserError(f"Every vertex weighs 0: paint the vertex group "
                         f"'{gather.WEIGHT_GROUP}' where the target matters.")
@@ -115,7 +115,7 @@ def prepare(context, overrides=None) -> Prepared:
     if options.get("method") != "dynamic" and not np.any(
             lights["flags"] & native.LIGHT_FREE_ALL):
         raise UserError("ADAM and L-BFGS only move the lamps they start with: set a Starting "
-                        "Grid, start from the last result, or let them optimise your lamps.")
+                        "Grid, start from the last result, or let them optimize your lamps.")
     arrays = gathered.arrays
     largest = float((arrays.weight * arrays.target.mean(axis=1)).max())
     reason, gap = scene.unlit_targets(options)
@@ -254,7 +254,7 @@ def optimise_synchronously(context, overrides=None, report=None) -> tuple[str, P
 def apply_checkpoint(context, index: int) -> str:
     last = session.last_run
     if last is None:
-        raise UserError("No run to step through: optimise first (checkpoints are not saved "
+        raise UserError("No run to step through: optimize first (checkpoints are not saved "
                         "in the .blend file).")
     if not 0 <= index < last.checkpoint_count:
         raise UserError(f"Checkpoint {index} does not exist (0 to {last.checkpoint_count - 1}).")

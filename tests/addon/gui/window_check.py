@@ -236,6 +236,7 @@ def steps():
 
     # 4. Achieved against target as false colour in the Solid viewport.
     scene = bpy.context.scene
+    scene.lightopt.show_candidates = False  # the colours, not the arrows
     scene.lightopt.show_ratio = True
     space = window_area()[1].spaces.active
     assert (space.shading.type, space.shading.color_type) == ("SOLID", "VERTEX")
