@@ -161,14 +161,6 @@ def build_partition(scene) -> None:
 SCENES = {"box": build_box, "small_office": build_office, "partition": build_partition}
 
 
-def black_world(scene) -> None:
-    world = bpy.data.worlds.new("Black")
-    world.use_nodes = True
-    world.node_tree.nodes["Background"].inputs["Strength"].default_value = 0.0
-    world.color = (0.0, 0.0, 0.0)
-    scene.world = world
-
-
 def load_scene(name: str):
     """An empty file with the add-on enabled, filled with the named scene."""
     bpy.ops.wm.read_homefile(use_empty=True)
@@ -176,7 +168,7 @@ def load_scene(name: str):
         addon_utils.enable("lightopt", default_set=True, handle_error=None)
     scene = bpy.context.scene
     SCENES[name](scene)
-    black_world(scene)  # the office sets its own; the others get this one
+    small_office.dark_world(scene)  # the office sets its own; the others get this one
     bpy.context.view_layer.update()
     return scene
 

@@ -27,8 +27,10 @@ import numpy as np
 
 REPO = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(REPO / "addon"))
+sys.path.insert(0, str(REPO / "blender_scenes"))
 
 import addon_utils  # noqa: E402
+import small_office  # noqa: E402
 
 ROOM = (5.0, 4.0, 2.6)  # x, y, z; the floor's corner is the origin
 TABLE_LUX, SOFA_LUX = 300.0, 100.0
@@ -117,11 +119,7 @@ def build(scene) -> None:
     table = boxes_object(scene, "Coffee Table", TABLE, 3, COLOURS["Wood"])
     boxes_object(scene, "Bookshelf", SHELF, 2, COLOURS["Shelf"])
     camera(scene)
-    world = bpy.data.worlds.new("Dark")
-    world.use_nodes = True
-    world.node_tree.nodes["Background"].inputs["Strength"].default_value = 0.0
-    world.color = (0.0, 0.0, 0.0)
-    scene.world = world
+    small_office.dark_world(scene)
     scene.lightopt.target_units = "ILLUMINANCE"
     scene.lightopt.target_strength = TABLE_LUX
     paint(table, 1.0)

@@ -184,6 +184,15 @@ def camera(scene):
     scene.camera = cam
 
 
+def dark_world(scene) -> None:
+    """A world that gives no light: the lamps light the scene alone."""
+    world = bpy.data.worlds.new("Dark")
+    world.use_nodes = True
+    world.node_tree.nodes["Background"].inputs["Strength"].default_value = 0.0
+    world.color = (0.0, 0.0, 0.0)
+    scene.world = world
+
+
 def build(scene) -> None:
     """Fills an empty scene with the small office."""
     room(scene)
@@ -191,11 +200,7 @@ def build(scene) -> None:
     for name, centre in TABLES.items():
         table(scene, name, centre, table_material)
     camera(scene)
-    world = bpy.data.worlds.new("Dark")
-    world.use_nodes = True
-    world.node_tree.nodes["Background"].inputs["Strength"].default_value = 0.0
-    world.color = (0.0, 0.0, 0.0)
-    scene.world = world
+    dark_world(scene)
     scene.lightopt.target_units = "ILLUMINANCE"
     scene.lightopt.target_strength = TARGET_LUX
     scene.lightopt_solver.insert_threshold = INSERT_THRESHOLD

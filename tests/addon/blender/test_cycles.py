@@ -25,6 +25,7 @@ import numpy as np
 import pytest
 
 import compare_cycles as cc
+import small_office
 from lightopt.blender import gather
 
 # lightopt's own error that each measure allows (see the module docstring).
@@ -47,7 +48,7 @@ def plane_under_lamp(albedo):
     obj = bpy.context.object
     obj.data.materials.append(cc.material("Plane", albedo))
     cc.add_lamp(scene, "Lamp", (0.0, 0.0, 1.0), 4.0 * math.pi ** 2)
-    cc.black_world(scene)
+    small_office.dark_world(scene)
     bpy.context.view_layer.update()
     return scene
 
