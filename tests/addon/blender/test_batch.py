@@ -19,7 +19,8 @@ def saved_office(tmp_path, remove_targets=False):
 def test_batch_writes_the_lit_scene_report_and_log(repo, tmp_path):
     blend = saved_office(tmp_path)
     out, report, log = tmp_path / "lit.blend", tmp_path / "report.json", tmp_path / "log.csv"
-    result = batch(repo, blend, "--method", "dynamic", "--seed", str(2 ** 64 - 1), "--set", "adam.step=0.2",
+    result = batch(repo, blend, "--method", "dynamic", "--seed", str(2 ** 64 - 1),
+                   "--set", "adam.step=0.2",
                    "--out", out, "--report", report, "--log", log)
     assert result.returncode == 0, result.stdout + result.stderr
     assert "lightopt-batch: wrote the report" in result.stdout
