@@ -228,6 +228,10 @@ def apply_result(context, prepared: Prepared, run: native.Run) -> str:
                                        plan["lines"], results.plan_line(plan), story)
     _record(context, prepared.scene, prepared.options, prepared.gathered, prepared.unlit, lights)
     made = int(np.count_nonzero((run_lights["flags"] & native.LIGHT_KEEP) == 0))
+    if made == 0 and results.inserted(log, native.PHASES):
+        prepared.messages.append(
+            f"No light is left: the run merged away or removed every one of the "
+            f"{results.inserted(log, native.PHASES)} lights it inserted (see Details)")
     text = _describe(summary, made, results.story_summary(story, log, native.PHASES))
     if kept:
         text = f"{kept} (this run: {text})"

@@ -146,33 +146,41 @@ def ratio_colours(achieved: np.ndarray, target: np.ndarray, weight: np.ndarray,
     return colours
 
 
-def iteration_story(log: np.ndarray, phases) -> list[str]:
-    """Per effective iteration of an ADAM Dynamic log (native LOG_ROW_DTYPE
-    rows), the lights inserted, merged away and removed: each change of the
-    light count between two logged evaluations, put to the later one's phase."""
-    if len(log) == 0:
-        return []
+def _changes(log: np.ndarray, phases, rows=None) -> dict[str, int]:
+    """The lights inserted, merged away and removed in the log's rows (all
+    by default): each change of the light count between two logged
+    evaluations, put to the later one's phase."""
     names = np.asarray(phases)[log["phase"]]
     counts = log["light_count"].astype(int)
-    change = np.abs(np.diff(counts, prepend=counts[0]))
+    change = np.abs(np.diff(counts, prepend=counts[:1]))
+    rows = np.ones(len(log), bool) if rows is None else rows
+    return {kind: int(change[rows & (names == kind)].sum()) for kind in ("insert", "merge",
+                                                                         "remove")}
+
+
+def iteration_story(log: np.ndarray, phases) -> list[str]:
+    """Per effective iteration of an ADAM Dynamic log (native LOG_ROW_DTYPE
+    rows), the lights inserted, merged away and removed."""
     lines = []
     for iteration in np.unique(log["effective_iteration"]):
         rows = log["effective_iteration"] == iteration
-        done = {kind: int(change[rows & (names == kind)].sum())
-                for kind in ("insert", "merge", "remove")}
+        done = _changes(log, phases, rows)
         if iteration > 0:
             lines.append(f"iteration {iteration}: {done['insert']} inserted, {done['merge']} "
-                         f"merged, {done['remove']} removed, {counts[rows][-1]} lights")
+                         f"merged, {done['remove']} removed, "
+                         f"{int(log['light_count'][rows][-1])} lights")
     return lines
+
+
+def inserted(log: np.ndarray, phases) -> int:
+    return _changes(log, phases)["insert"]
 
 
 def story_summary(story: list[str], log: np.ndarray, phases) -> str:
     """The whole run in one clause: what it inserted, merged and removed."""
     if len(log) == 0:
         return ""
-    names = np.asarray(phases)[log["phase"]]
-    change = np.abs(np.diff(log["light_count"].astype(int), prepend=int(log["light_count"][0])))
-    done = {kind: int(change[names == kind].sum()) for kind in ("insert", "merge", "remove")}
+    done = _changes(log, phases)
     return (f"{done['insert']} inserted, {done['merge']} merged, {done['remove']} removed over "
             f"{len(story)} iterations")
 

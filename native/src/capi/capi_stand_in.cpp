@@ -111,23 +111,32 @@ std::string optionsJson() {
 // the scene's size; 2: it meets the back of a surface (inside a closed mesh).
 constexpr double kGapFraction = 0.01;
 
+bool facesUs(const Scene &scene, const Hit &hit, const glm::vec3 &direction) {
+    return glm::dot(scene.rays().faceNormal(hit.triangle), direction) < 0.0f;
+}
+
 void unlitTargets(const Scene &scene, uint8_t *reason, float *gap) {
     const double reach = kGapFraction * scene.lengthScale();
+    const float offset = float(scene.rayOffset());
+    const float far = std::numeric_limits<float>::infinity();
     for (size_t v = 0; v < scene.vertexCount(); ++v) {
         reason[v] = 0;
         gap[v] = 0.0f;
         const glm::vec3 n = scene.normals()[v];
         if (scene.weight()[v] <= 0.0f || n == glm::vec3(0.0f)) continue;
-        // From just behind the surface, so that a surface lying on it (0 mm) is met.
-        const float offset = float(scene.rayOffset());
-        const glm::vec3 origin = scene.positions()[v] - n * offset;
-        const Hit hit = scene.rays().intersect(origin, n, 0.0f, std::numeric_limits<float>::infinity());
-        if (!hit.found) continue;
-        if (glm::dot(scene.rays().faceNormal(hit.triangle), n) > 0.0f) {
-            reason[v] = 2;
-        } else if (hit.distance - offset < reach) {
+        // A surface lying on this one (0 mm): met by a short ray from just behind it.
+        const Hit lying = scene.rays().intersect(scene.positions()[v] - n * offset, n, 0.0f, 2.0f * offset);
+        if (lying.found && facesUs(scene, lying, n)) {
             reason[v] = 1;
-            gap[v] = std::max(0.0f, hit.distance - offset);
+            continue;
+        }
+        const Hit hit = scene.rays().intersect(scene.positions()[v] + n * offset, n, 0.0f, far);
+        if (!hit.found) continue;
+        if (!facesUs(scene, hit, n)) {
+            reason[v] = 2;
+        } else if (hit.distance < reach) {
+            reason[v] = 1;
+            gap[v] = hit.distance;
         }
     }
 }

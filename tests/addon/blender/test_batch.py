@@ -82,3 +82,20 @@ def test_batch_runs_a_baseline_from_a_grid(repo, tmp_path):
     data = json.loads(report.read_text())
     assert data["method"] == "lbfgs" and len(data["result"]["lights"]) == 4
     assert data["checkpoints"][0]["lights"][0]["power_watts"] == 20.0
+
+
+def test_a_render_says_when_it_needs_exposure_and_whether_it_is_denoised(repo, tmp_path):
+    import _cycles
+    scene = build()
+    scene.lightopt.target_strength = 50.0  # lx: a dim room, about 3.7 stops below mid grey
+    blend, image = tmp_path / "dim.blend", tmp_path / "dim.png"
+    bpy.ops.wm.save_as_mainfile(filepath=str(blend))
+    result = batch(repo, blend, "--render", image, "--samples", "1", "--resolution", "64", "36",
+                   # 15% of its target; keep the lights under 3.14 W it needs
+                   "--set", "insert.threshold=0.002", "--set", "remove.dim=false")
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert image.stat().st_size > 0
+    assert "stops below mid grey: set Color Management > Exposure to +3." in result.stdout
+    denoised = ("denoised (OpenImageDenoise)" if _cycles.with_openimagedenoise
+                else "not denoised: this Blender's Cycles has no denoiser")
+    assert f"lightopt-batch: render: 1 samples, {denoised}" in result.stdout

@@ -35,6 +35,17 @@ def test_enabling_registers_the_panel_operators_and_settings():
         value for value, _ in registry["method"].choices]
     assert solver.bl_rna.properties["merge_range"].unit == "LENGTH"
     assert solver.seed == "1"
+
+
+def test_a_radiance_setting_is_entered_in_lux():
+    import math
+    solver = bpy.context.scene.lightopt_solver
+    radiance = [o for o in solver.options if o.quantity == "radiance"]
+    assert radiance, "the registry has a radiance setting"
+    identifier = radiance[0].identifier
+    setattr(solver, properties.lux_identifier(radiance[0]), 683.0 * math.pi * 0.02)
+    assert abs(getattr(solver, identifier) - 0.02) < 1e-6  # L = E / (683 pi), white
+    assert abs(getattr(solver, properties.lux_identifier(radiance[0])) - 42.91) < 0.01
     assert set(OPERATORS) >= {"lightopt.optimize", "lightopt.cancel", "lightopt.find_candidates"}
 
 

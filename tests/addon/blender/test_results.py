@@ -100,3 +100,16 @@ def test_a_target_lying_on_the_floor_is_named_before_the_run():
     bottom = prepared.gathered.arrays.positions[source.start:source.start + 8, 2] < 0.01
     assert (reason[source.start:source.start + 8] == bottom).all()
     assert units.ILLUMINANCE == scene.lightopt.target_units
+
+
+def test_a_run_that_keeps_no_light_says_why():
+    scene = build()
+    scene.lightopt.target_strength = 50.0  # lx: its lights need less than the 3.14 W kept
+    scene.lightopt_solver.insert_threshold = 0.002
+    text, prepared = solve.optimise_synchronously(bpy.context)
+    if lamps.lightopt_lamps(scene):
+        pytest.skip("this library's defaults keep dim lights (issue 12's relative removal)")
+    n = scene.lightopt_solver.dynamic_iterations  # one light inserted in each
+    assert any(m.startswith("No light is left: the run merged away or removed every one of "
+                            f"the {n} lights it inserted") for m in prepared.messages)
+    assert f"{n} inserted, 0 merged, {n} removed over {n} iterations" in text

@@ -113,3 +113,10 @@ def test_a_render_is_told_when_it_needs_exposure():
     arrays = plane(cells=2, target=1.0)
     radiance = np.full((arrays.vertex_count, 3), 0.5, np.float32)
     assert results.mean_radiance(arrays, radiance) == pytest.approx(0.5)
+
+
+def test_an_empty_log_tells_no_story():
+    log = np.zeros(0, native.LOG_ROW_DTYPE)
+    assert results.iteration_story(log, native.PHASES) == []
+    assert results.story_summary([], log, native.PHASES) == ""
+    assert results.inserted(log, native.PHASES) == 0
