@@ -92,13 +92,13 @@ def test_a_target_lying_on_the_floor_is_named_before_the_run():
     paint_target(box, np.ones((len(box.data.vertices), 3)))
     bpy.context.view_layer.update()
     prepared = solve.prepare(bpy.context)
-    # The cube's 4 bottom corners face the floor, 0 mm away.
-    assert "Box: 4 of 8 target vertices cannot be lit: 4 face a surface 0 mm away or less" \
-        in prepared.messages
+    # The cube's 4 bottom corners lie on the floor.
+    assert any(m.startswith("Box: 4 of 8 target vertices cannot be lit: 4 ")
+               for m in prepared.messages), prepared.messages
     reason = prepared.unlit[0]
     source = next(s for s in prepared.gathered.sources if s.name == "Box")
     bottom = prepared.gathered.arrays.positions[source.start:source.start + 8, 2] < 0.01
-    assert (reason[source.start:source.start + 8] == bottom).all()
+    assert ((reason[source.start:source.start + 8] != 0) == bottom).all()
     assert units.ILLUMINANCE == scene.lightopt.target_units
 
 

@@ -55,12 +55,18 @@ def test_unreachable_targets_are_left_out_of_the_table_and_named_per_object(cont
                                np.full((4, 3), 0.1), np.ones(4), np.tile([0, 0, -1.0], (4, 1)))
     whole = packing.concatenate([arrays, box])
     reason, gap = context.scene(whole).unlit_targets()
-    assert (reason[n:] == results.FACES_SURFACE).all() and (gap[n:] < 0.01).all()
+    assert (reason[n:] != results.LIGHTABLE).all() and (gap[n:] < 0.01).all()
     assert (reason[:n][whole.weight[:n] > 0] == results.LIGHTABLE).all()
     sources = [SimpleNamespace(name="Room", start=0, count=n),
                SimpleNamespace(name="Sofa", start=n, count=4)]
-    assert results.unlit_lines(sources, whole.weight, reason, gap) == [
-        "Sofa: 4 of 4 target vertices cannot be lit: 4 face a surface 0 mm away or less"]
+    [line] = results.unlit_lines(sources, whole.weight, reason, gap)
+    assert line.startswith("Sofa: 4 of 4 target vertices cannot be lit: 4 ")
+    # Both reasons, in words.
+    alone = [SimpleNamespace(name="Sofa", start=0, count=4)]
+    assert results.unlit_lines(alone, box.weight, np.array([1, 1, 2, 0], np.uint8),
+                               np.array([0.0, 0.012, 0, 0], np.float32)) == [
+        "Sofa: 3 of 4 target vertices cannot be lit: 2 face a surface 12 mm away or less; "
+        "1 lie inside a closed mesh"]
     radiance = np.ones((whole.vertex_count, 3), np.float32)
     rows = results.object_table(sources, whole, radiance, units.RADIANCE, reason)
     assert [(r.name, r.vertices, r.unlit) for r in rows] == [
