@@ -33,11 +33,12 @@ class Shown:
 
 
 shown: Shown | None = None
+_recorded = None  # (native scene, options, gathered, unlit) of the last record
 
 
 def clear() -> None:
-    global shown
-    shown = None
+    global shown, _recorded
+    shown, _recorded = None, None
 
 
 def _attribute(mesh, name: str):
@@ -69,9 +70,13 @@ def writable_meshes(gathered):
             yield source, obj.data
 
 
-def record(context, gathered, radiance: np.ndarray, reason: np.ndarray, gap: np.ndarray) -> Shown:
-    """Writes both attributes onto the gathered meshes and keeps the table."""
-    global shown
+def record(context, scene, options, gathered, unlit, lights: np.ndarray) -> Shown:
+    """Evaluates the lights on the native scene (gathered from the Blender
+    scene, with its unreachable targets), writes both attributes onto the
+    gathered meshes and keeps the table."""
+    global shown, _recorded
+    radiance = scene.evaluate(lights, options, radiance=True).radiance
+    reason, gap = unlit
     arrays, target_units = gathered.arrays, context.scene.lightopt.target_units
     achieved = results.in_units(radiance, arrays.albedo, target_units)
     target = results.in_units(arrays.target, arrays.albedo, target_units)
@@ -86,9 +91,16 @@ def record(context, gathered, radiance: np.ndarray, reason: np.ndarray, gap: np.
     shown = Shown(results.object_table(gathered.sources, arrays, radiance, target_units, reason),
                   results.unlit_lines(gathered.sources, arrays.weight, reason, gap),
                   results.mean_radiance(arrays, radiance, reason))
+    _recorded = (scene, options, gathered, unlit)
     if context.scene.lightopt.show_ratio:
         set_false_colour(context.scene, True)
     return shown
+
+
+def refresh(context, lights: np.ndarray) -> None:
+    """The same for other lights of the scene last recorded (a checkpoint)."""
+    if _recorded is not None:
+        record(context, *_recorded, lights)
 
 
 def _view_spaces():

@@ -14,7 +14,7 @@ import numpy as np
 from ..core import job as jobs
 from ..core import native, results, settings
 from . import gather, lamps, overlay, properties, session
-from . import results as shown
+from . import results as achieved
 from .session import UserError
 
 
@@ -128,17 +128,17 @@ def start(context) -> None:
     """A run begins: the previous result is no longer what the panel shows."""
     context.scene.lightopt.result_text = ""
     session.last_run = None
-    shown.clear()
+    achieved.clear()
 
 
-def evaluate_lamps(context) -> "shown.Shown":
+def evaluate_lamps(context) -> "achieved.Shown":
     """The lamps in the scene now, against the target: both colour
     attributes and the per-object table (Evaluate)."""
     _, gathered, scene, options = _target_scene(context)
     every = lamps.user_point_lamps(context.scene) + lamps.lightopt_lamps(context.scene)
-    _record(context, scene, options, gathered, scene.unlit_targets(options),
-            lamps.lights_of(every, native.LIGHT_KEEP))
-    return shown.shown
+    achieved.record(context, scene, options, gathered, scene.unlit_targets(options),
+                 lamps.lights_of(every, native.LIGHT_KEEP))
+    return achieved.shown
 
 
 def create_run(prepared: Prepared) -> native.Run:
@@ -175,12 +175,6 @@ def _keeps_previous(context, prepared: Prepared, lights: np.ndarray) -> str | No
     return (f"Kept the {len(lamps.lightopt_lamps(context.scene))} lamps of the last result: "
             f"they reach {100.0 * before.normalized_objective:.2f}% of the dark scene, this run "
             f"only {100.0 * after.normalized_objective:.2f}%")
-
-
-def _record(context, scene: native.Scene, options: native.Options, gathered, unlit,
-            lights: np.ndarray) -> None:
-    radiance = scene.evaluate(lights, options, radiance=True).radiance
-    shown.record(context, gathered, radiance, *unlit)
 
 
 def apply_lights(context, lights, user_lamps, optimise) -> list:
@@ -226,7 +220,8 @@ def apply_result(context, prepared: Prepared, run: native.Run) -> str:
                                        prepared.optimise_user_lamps,
                                        int(summary.checkpoint_count), -1, prepared.messages,
                                        plan["lines"], results.plan_line(plan), story)
-    _record(context, prepared.scene, prepared.options, prepared.gathered, prepared.unlit, lights)
+    achieved.record(context, prepared.scene, prepared.options, prepared.gathered, prepared.unlit,
+                 lights)
     made = int(np.count_nonzero((run_lights["flags"] & native.LIGHT_KEEP) == 0))
     if made == 0 and results.inserted(log, native.PHASES):
         prepared.messages.append(
@@ -267,6 +262,7 @@ def apply_checkpoint(context, index: int) -> str:
     if any(o is None for o in user):
         raise UserError("A lamp of the run was deleted; checkpoints cannot be applied.")
     created = apply_lights(context, lights, user, last.optimise_user_lamps)
+    achieved.refresh(context, lights)
     last.checkpoint = index
     text = (f"Checkpoint {index}/{last.checkpoint_count - 1}: {len(created)} lamps, objective "
             f"{100.0 * objective:.2f}%")

@@ -1,6 +1,8 @@
-"""Achieved against target after a run and on demand: the colour attributes,
+"""Achieved against target after a run and on demand: the color attributes,
 the false-colour view, the per-object table; a worse run keeps the lamps it
 would replace; targets no light can reach are named before a run."""
+import math
+
 import bpy
 import numpy as np
 import pytest
@@ -8,6 +10,7 @@ from helpers import paint_target, principled
 from office import build
 
 from lightopt.blender import gather, lamps, results, session, solve
+from lightopt.core import results as core_results
 from lightopt.core import units
 
 
@@ -85,20 +88,22 @@ def test_a_worse_run_keeps_the_lamps_it_would_replace():
 
 def test_a_target_lying_on_the_floor_is_named_before_the_run():
     scene = build()
-    bpy.ops.mesh.primitive_cube_add(size=0.5, location=(0.0, 1.5, 0.25))
-    box = bpy.context.object
-    box.name = "Box"
-    box.data.materials.append(principled("Box", (0.5, 0.5, 0.5)))
-    paint_target(box, np.ones((len(box.data.vertices), 3)))
+    # A rug's underside: a quad on the floor, facing it.
+    bpy.ops.mesh.primitive_plane_add(size=0.5, location=(0.0, 1.5, 0.0),
+                                     rotation=(math.pi, 0.0, 0.0))
+    rug = bpy.context.object
+    rug.name = "Rug"
+    rug.data.materials.append(principled("Rug", (0.5, 0.5, 0.5)))
+    paint_target(rug, np.ones((len(rug.data.vertices), 3)))
     bpy.context.view_layer.update()
     prepared = solve.prepare(bpy.context)
-    # The cube's 4 bottom corners lie on the floor.
-    assert any(m.startswith("Box: 4 of 8 target vertices cannot be lit: 4 ")
+    assert any(m.startswith("Rug: 4 of 4 target vertices cannot be lit: 4 ")
                for m in prepared.messages), prepared.messages
-    reason = prepared.unlit[0]
-    source = next(s for s in prepared.gathered.sources if s.name == "Box")
-    bottom = prepared.gathered.arrays.positions[source.start:source.start + 8, 2] < 0.01
-    assert ((reason[source.start:source.start + 8] != 0) == bottom).all()
+    source = next(s for s in prepared.gathered.sources if s.name == "Rug")
+    assert (prepared.unlit[0][source.start:source.start + 4] != 0).all()
+    # The false colours mark them.
+    bpy.ops.lightopt.evaluate()
+    assert np.allclose(attribute(rug, results.RATIO_ATTRIBUTE)[:, :3], core_results.UNREACHABLE)
     assert units.ILLUMINANCE == scene.lightopt.target_units
 
 
@@ -113,3 +118,13 @@ def test_a_run_that_keeps_no_light_says_why():
     assert any(m.startswith("No light is left: the run merged away or removed every one of "
                             f"the {n} lights it inserted") for m in prepared.messages)
     assert f"{n} inserted, 0 merged, {n} removed over {n} iterations" in text
+
+
+def test_a_checkpoint_brings_its_own_table():
+    scene = build()
+    bpy.ops.lightopt.optimize()
+    final = {r.name: r.achieved_mean for r in results.shown.rows}
+    bpy.ops.lightopt.checkpoint(step="FIRST")  # no lamp: dark
+    assert all(r.achieved_mean == 0.0 for r in results.shown.rows)
+    bpy.ops.lightopt.checkpoint(step="LAST")
+    assert {r.name: r.achieved_mean for r in results.shown.rows} == pytest.approx(final)
