@@ -25,28 +25,40 @@ def test_enabling_registers_the_panel_operators_and_settings():
     solver = bpy.context.scene.lightopt_solver
     assert solver.method == "dynamic"
     assert abs(solver.adam_step - 0.15) < 1e-7  # the library's default, as float32
-    assert solver.bl_rna.properties["adam_step"].description.startswith("ADAM step size")
-    # Every widget is typed from the registry: ranges, choices, the seed as text.
+    # Every widget is typed from the registry: tooltip, ranges, choices, the seed as text.
     registry = session.registry()
+    assert solver.bl_rna.properties["adam_step"].description.startswith(
+        registry["adam.step"].help)
     memory = solver.bl_rna.properties["lbfgs_memory"]
     assert (memory.type, memory.hard_min, memory.hard_max) == (
         "INT", registry["lbfgs.memory"].min, registry["lbfgs.memory"].max)
     assert [i.identifier for i in solver.bl_rna.properties["method"].enum_items] == [
         value for value, _ in registry["method"].choices]
-    assert solver.bl_rna.properties["merge_range"].unit == "LENGTH"
+    for option in registry.values():  # lengths in the scene's unit, powers in W
+        if option.type == "number" and option.quantity in ("length", "power"):
+            assert solver.bl_rna.properties[option.identifier].unit == option.quantity.upper()
     assert solver.seed == "1"
 
 
 def test_a_radiance_setting_is_entered_in_lux():
+    """Whichever options the library measures as radiance: here insert.threshold
+    made one, on a group of its own."""
+    import dataclasses
     import math
-    solver = bpy.context.scene.lightopt_solver
-    radiance = [o for o in solver.options if o.quantity == "radiance"]
-    assert radiance, "the registry has a radiance setting"
-    identifier = radiance[0].identifier
-    setattr(solver, properties.lux_identifier(radiance[0]), 683.0 * math.pi * 0.02)
-    assert abs(getattr(solver, identifier) - 0.02) < 1e-6  # L = E / (683 pi), white
-    assert abs(getattr(solver, properties.lux_identifier(radiance[0])) - 42.91) < 0.01
-    assert set(OPERATORS) >= {"lightopt.optimize", "lightopt.cancel", "lightopt.find_candidates"}
+    registry = dict(session.registry())
+    option = dataclasses.replace(registry["insert.threshold"], quantity="radiance")
+    registry[option.name] = option
+    cls = properties.make_solver_group(registry)
+    bpy.utils.register_class(cls)
+    bpy.types.WindowManager.lightopt_lux_check = bpy.props.PointerProperty(type=cls)
+    try:
+        group = bpy.context.window_manager.lightopt_lux_check
+        setattr(group, properties.lux_identifier(option), 683.0 * math.pi * 0.02)
+        assert abs(getattr(group, option.identifier) - 0.02) < 1e-6  # L = E / (683 pi), white
+        assert abs(getattr(group, properties.lux_identifier(option)) - 42.91) < 0.01
+    finally:
+        del bpy.types.WindowManager.lightopt_lux_check
+        bpy.utils.unregister_class(cls)
 
 
 def test_disabling_unregisters_everything():
