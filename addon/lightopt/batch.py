@@ -180,7 +180,7 @@ def run(args: argparse.Namespace) -> None:
     for lamp in lamps.lightopt_lamps(context.scene):
         x, y, z = lamp.matrix_world.translation
         print(f"{PROGRAM}:   {lamp.name}: ({x:.3f}, {y:.3f}, {z:.3f}) m, "
-              f"{lamp.data.energy:.3f} W, colour ({', '.join(f'{c:.3f}' for c in lamp.data.color)})")
+              f"{lamp.data.energy:.3f} W, color ({', '.join(f'{c:.3f}' for c in lamp.data.color)})")
     last = session.last_run.run
     for path, write, what in ((args.report, lambda p: write_report(last, p), "report"),
                               (args.log, last.write_log, "log")):

@@ -110,12 +110,13 @@ def _lux_property(option: settings.Option):
     value, converted on a white surface (albedo 1), L = E / (683 pi)."""
     identifier = option.identifier
 
-    def get(self):
+    def get_lux(self):
         return float(units.illuminance_from_radiance(getattr(self, identifier), 1.0))
 
-    def set(self, lux):
+    def set_lux(self, lux):
         setattr(self, identifier, float(units.radiance_from_illuminance(lux, 1.0)))
-    return FloatProperty(name=f"{option.label} (lx)", precision=2, min=0.0, get=get, set=set,
+    return FloatProperty(name=f"{option.label} (lx)", precision=2, min=0.0, get=get_lux,
+                         set=set_lux,
                          description=f"{option.description}; shown in lux on a white surface "
                          "(radiance = lux / (683 pi))")
 
