@@ -62,9 +62,9 @@ class Option:
 
     @property
     def description(self) -> str:
-        """The tooltip: the help in plain words, the unit, the default."""
-        unit = f", in {self.unit}" if self.unit else ""
-        return f"{self.help}{unit} (default {self.default}; option {self.name})"
+        """The tooltip: the help in plain words, the default with its unit."""
+        unit = f" {self.unit}" if self.unit else ""
+        return f"{self.help} (default {self.default}{unit}; option {self.name})"
 
 
 def property_identifier(name: str) -> str:

@@ -125,3 +125,13 @@ def test_the_json_size_query_is_exact(library):
     assert library.lo_options_json(None, 0, ctypes.byref(needed)) == 0
     small = ctypes.create_string_buffer(needed.value - 1)
     assert library.lo_options_json(small, len(small), ctypes.byref(needed)) != 0
+
+
+def test_a_tooltip_gives_the_help_and_the_default_with_its_unit():
+    power = settings.Option("grid.power", "number", "0.5", 0.0, None, "W", "power", (),
+                            "Method", "Grid Power", "power of each light of a starting grid")
+    assert power.description == ("power of each light of a starting grid (default 0.5 W; "
+                                 "option grid.power)")
+    seed = settings.Option("seed", "seed", "1", None, None, "", "none", (), "Method", "Seed",
+                           "same seed, same lights")
+    assert seed.description == "same seed, same lights (default 1; option seed)"
