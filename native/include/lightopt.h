@@ -155,11 +155,12 @@ LO_API size_t lo_option_count(void);
 /* Static strings; index in [0, lo_option_count()). */
 LO_API lo_status lo_option_describe(size_t index, const char **name, const char **default_value,
                                     const char **help);
-/* Every option as JSON: {"options": [{"name", "type" (number, integer, bool,
- * choice, seed), "default" (text), "min", "max" (null: unbounded), "unit",
- * "quantity" (power, length, radiance, fraction, count, none), "choices"
- * ([{"value", "label"}]), "group", "label", "help"}]}. *needed receives its
- * size with the terminating NUL; a NULL buffer only asks for it. */
+/* Every option with its type, range and how to show it, as JSON text:
+ * {"options": [{"name", "type" (number, integer, bool, choice, seed: an
+ * unsigned 64-bit value given as text), "default" (text), "min", "max" (null
+ * when unbounded), "unit" (display unit: "W", "m", ""), "quantity" (power,
+ * length, radiance, fraction, count, none), "choices": [{"value", "label"}],
+ * "group", "label", "help"}]}. Buffer protocol as lo_scene_plan's. */
 LO_API lo_status lo_options_json(char *buffer, size_t size, size_t *needed);
 LO_API lo_status lo_options_create(lo_context *ctx, lo_options **out);
 LO_API void lo_options_destroy(lo_options *options);
@@ -228,11 +229,15 @@ LO_API lo_status lo_scene_evaluate(lo_scene *scene, const lo_options *options,
 LO_API lo_status lo_scene_plan(lo_scene *scene, const lo_options *options, char *buffer,
                                size_t size, size_t *needed);
 
-/* Per vertex, why no light in free space can reach it: 0 lightable (or
- * weight 0), 1 it faces a surface gap[v] metres away, 2 it lies inside a
- * closed mesh (sees no free space). reason: 1 byte, gap: 1 float per vertex. */
-LO_API lo_status lo_scene_unlit_targets(lo_scene *scene, const lo_options *options,
-                                        uint8_t *reason, float *gap);
+/* Weighted target vertices that no point of free space can light, found
+ * before a run (which leaves them out of the objective unless the option
+ * targets.keep_unlit is on). Per vertex (vertex_count entries each; either
+ * may be NULL): reason 0 = lightable or unweighted, 1 = faces a surface `gap`
+ * scene units (metres) away, too close for any light (a sofa's bottom on the
+ * floor: 0), 2 = inside a closed mesh: sees no free space; gap is 0 unless
+ * reason is 1. options may be NULL. */
+LO_API lo_status lo_scene_unlit_targets(lo_scene *scene, const lo_options *options, uint8_t *reason,
+                                        float *gap);
 
 /* ---- candidates ("Find Candidates" in the thesis's UI) ---------------------- */
 LO_API lo_status lo_scene_find_candidates(lo_scene *scene, const lo_options *options,

@@ -1,7 +1,9 @@
 // TEMPORARY stand-in (panel branch, issue #12): the two entry points the
 // add-on needs from engineer C's native half, minimal, so that the add-on's
 // side can be built and tested before C's branch lands. C's typed registry
-// (settings.*) and free-space test replace this whole file at merge.
+// (settings.*) and free-space test replace this whole file at merge: delete
+// it and its line in native/CMakeLists.txt. Until then both functions are
+// weak symbols, so C's definitions win the link should it stay by mistake.
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -145,7 +147,7 @@ void unlitTargets(const Scene &scene, uint8_t *reason, float *gap) {
 
 extern "C" {
 
-lo_status lo_options_json(char *buffer, size_t size, size_t *needed) {
+__attribute__((weak)) lo_status lo_options_json(char *buffer, size_t size, size_t *needed) {
     return guarded(nullptr, [&] {
         requirePointer(needed, "needed");
         const std::string text = optionsJson();
@@ -156,7 +158,8 @@ lo_status lo_options_json(char *buffer, size_t size, size_t *needed) {
     });
 }
 
-lo_status lo_scene_unlit_targets(lo_scene *scene, const lo_options *, uint8_t *reason, float *gap) {
+__attribute__((weak)) lo_status lo_scene_unlit_targets(lo_scene *scene, const lo_options *, uint8_t *reason,
+                                                      float *gap) {
     if (!scene) return LO_ERROR_INVALID_ARGUMENT;
     return guarded(scene->context, [&] {
         requirePointer(reason, "reason");
