@@ -17,6 +17,7 @@ import bpy
 from bpy.props import StringProperty
 from bpy_extras.io_utils import ExportHelper
 
+from ..core import settings
 from . import properties, session
 from .operators import _Operator
 from .session import UserError
@@ -48,7 +49,10 @@ class LIGHTOPT_OT_export_job(_Operator, ExportHelper):
     def run(self, context):
         if not properties.solver_registered():
             raise UserError(session.library_message())
-        seed = int(properties.solver_values(context.scene.lightopt_solver)["seed"])
+        try:  # the seed is u64 decimal text (core.settings)
+            seed = settings.parse_seed(context.scene.lightopt_solver.seed)
+        except ValueError as error:
+            raise UserError(f"Seed: {error}") from error
         manifest = Path(self.filepath)
         name = Path(bpy.data.filepath).stem or bpy.path.clean_name(context.scene.name)
         copy = manifest.with_name(f"{name}.blend")
