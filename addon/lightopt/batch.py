@@ -16,8 +16,9 @@ It runs the same synchronous path as the Optimise button in `blender -b`
 (timers and modal operators never run there): the panel's settings saved in
 the file, then --method, --seed and every --set NAME=VALUE (any option that
 `lightopt options` lists) on top. The result's lamps go into the scene; the
-report JSON (lo_run_write_report), the log CSV (lo_run_write_log), the lit
-.blend and a Cycles render are written where asked.
+report JSON (lo_run_write_report, with the add-on's per-object table), the
+log CSV (lo_run_write_log), the lit .blend and a Cycles render are written
+where asked.
 
 Exit status: 0 on success; 1 with a message naming the problem (no target,
 no mesh, a bad setting, a native error, a Blender whose Python cannot import
@@ -55,14 +56,37 @@ def grid_size(text: str) -> tuple[int, int]:
     return int(nx), int(ny)
 
 
-def parse_arguments(argv: list[str]) -> argparse.Namespace:
+def option_registry():
+    """The library's typed options, or None when it does not load (the run
+    then fails with the load error and its fix)."""
+    native, settings = (importlib.import_module(f"{ADDON}.core.{name}")
+                        for name in ("native", "settings"))
+    try:
+        return settings.registry_from(native.load().options_json())
+    except native.LibraryNotFound:
+        return None
+
+
+def seed(text: str) -> str:
+    """An unsigned 64-bit seed, as the library's option 'seed'."""
+    settings = importlib.import_module(f"{ADDON}.core.settings")
+    try:
+        return str(settings.parse_seed(text))
+    except ValueError as error:
+        raise argparse.ArgumentTypeError(str(error)) from error
+
+
+def parse_arguments(argv: list[str], registry=None) -> argparse.Namespace:
+    """The command line; with the library's registry, --method's choices
+    and --set's names are the registry's."""
     parser = argparse.ArgumentParser(prog=PROGRAM, description="Optimize the lighting of a "
                                      ".blend (inside blender -b, or python -m with the bpy wheel).")
     parser.add_argument("scene", nargs="?", type=Path,
                         help="the .blend to open (needed with python -m; blender -b opens "
                         "the one on its own command line)")
-    parser.add_argument("--method", choices=("dynamic", "adam", "lbfgs"))
-    parser.add_argument("--seed", type=int)
+    methods = [value for value, _ in registry["method"].choices] if registry else None
+    parser.add_argument("--method", choices=methods)
+    parser.add_argument("--seed", type=seed, help="0 to 2^64 - 1")
     parser.add_argument("--set", dest="settings", action="append", default=[],
                         metavar="NAME=VALUE", help="any solver option, e.g. adam.step=0.2")
     parser.add_argument("--user-lamps", choices=("fixed", "optimize", "optimise"),
@@ -87,19 +111,33 @@ def parse_arguments(argv: list[str]) -> argparse.Namespace:
         name, equals, value = item.partition("=")
         if not equals or not name:
             parser.error(f"--set {item!r}: expected NAME=VALUE")
+        if registry is not None and name.strip() not in registry:
+            parser.error(f"--set {item!r}: no option {name.strip()!r} (see lightopt options)")
         overrides[name.strip()] = value.strip()
     if args.method:
         overrides["method"] = args.method
     if args.seed is not None:
-        overrides["seed"] = str(args.seed)
+        overrides["seed"] = args.seed
     args.overrides = overrides
     return args
+
+
+def has_denoiser() -> bool:
+    """Whether this Blender's Cycles was built with OpenImageDenoise (the
+    CPU denoiser; Debian's 3.4 is not)."""
+    import _cycles
+    return bool(getattr(_cycles, "with_openimagedenoise", False))
 
 
 def render(scene, path: Path, samples: int, resolution) -> None:
     scene.render.engine = "CYCLES"
     scene.cycles.samples = samples
-    scene.cycles.use_denoising = False  # Debian's Blender has no OpenImageDenoise
+    scene.cycles.use_denoising = has_denoiser()
+    if scene.cycles.use_denoising:
+        scene.cycles.denoiser = "OPENIMAGEDENOISE"
+    denoised = ("denoised (OpenImageDenoise)" if scene.cycles.use_denoising
+                else "not denoised: this Blender's Cycles has no denoiser")
+    print(f"{PROGRAM}: render: {samples} samples, {denoised}", flush=True)
     # A preview: clamping indirect light trades a little bias for far less
     # noise at few samples.
     scene.cycles.sample_clamp_indirect = 1.0
@@ -112,9 +150,31 @@ def render(scene, path: Path, samples: int, resolution) -> None:
     bpy.ops.render.render(write_still=True)
 
 
+def write_report(run, path: Path) -> None:
+    """The run's report (lo_run_write_report) with what the add-on adds: the
+    per-object table ("objects"), the unreachable targets ("unlit"), the
+    effects plan in one line and the story of the iterations."""
+    import json
+    import os
+    results, session = (importlib.import_module(f"{ADDON}.blender.{name}")
+                        for name in ("results", "session"))
+    core_results = importlib.import_module(f"{ADDON}.core.results")
+    run.write_report(path)
+    report = json.loads(path.read_text())
+    report["objects"] = core_results.table_report(results.shown.rows)
+    report["unlit"] = results.shown.unlit
+    report["effects_line"] = session.last_run.effects_line
+    report["story"] = session.last_run.story
+    report["messages"] = session.last_run.messages
+    partial = path.with_name(path.name + ".partial")
+    partial.write_text(json.dumps(report, indent=2))
+    os.replace(partial, path)
+
+
 def run(args: argparse.Namespace) -> None:
-    lamps, session, solve = (importlib.import_module(f"{ADDON}.blender.{name}")
-                             for name in ("lamps", "session", "solve"))
+    lamps, results, session, solve = (importlib.import_module(f"{ADDON}.blender.{name}")
+                                      for name in ("lamps", "results", "session", "solve"))
+    core_results = importlib.import_module(f"{ADDON}.core.results")
     if args.scene is not None:
         bpy.ops.wm.open_mainfile(filepath=str(args.scene))
     context = bpy.context
@@ -133,14 +193,19 @@ def run(args: argparse.Namespace) -> None:
     for message in prepared.messages:
         print(f"{PROGRAM}: warning: {message}")
     print(f"{PROGRAM}: {text}")
+    print(f"{PROGRAM}: {session.last_run.effects_line}")
     for line in session.last_run.effects:
         print(f"{PROGRAM}: effects: {line}")
+    for line in session.last_run.story:
+        print(f"{PROGRAM}:   {line}")
+    for line in core_results.table_lines(results.shown.rows):
+        print(f"{PROGRAM}: achieved: {line}")
     for lamp in lamps.lightopt_lamps(context.scene):
         x, y, z = lamp.matrix_world.translation
         print(f"{PROGRAM}:   {lamp.name}: ({x:.3f}, {y:.3f}, {z:.3f}) m, "
               f"{lamp.data.energy:.3f} W, color ({', '.join(f'{c:.3f}' for c in lamp.data.color)})")
     last = session.last_run.run
-    for path, write, what in ((args.report, last.write_report, "report"),
+    for path, write, what in ((args.report, lambda p: write_report(last, p), "report"),
                               (args.log, last.write_log, "log")):
         if path:
             path.parent.mkdir(parents=True, exist_ok=True)
@@ -152,6 +217,9 @@ def run(args: argparse.Namespace) -> None:
         print(f"{PROGRAM}: saved {args.out}")
     if args.render:
         args.render.parent.mkdir(parents=True, exist_ok=True)
+        advice = core_results.exposure_advice(results.shown.mean_radiance)
+        if advice:
+            print(f"{PROGRAM}: render: {advice}", flush=True)
         render(context.scene, args.render, args.samples, args.resolution)
         print(f"{PROGRAM}: rendered {args.render}")
 
@@ -162,12 +230,12 @@ def fail(error) -> int:
 
 
 def main(argv: list[str]) -> int:
-    args = parse_arguments(argv)
     launch = importlib.import_module(f"{ADDON}.core.launch")
     try:
         launch.check_numpy()  # Debian's Blender started from another Python
     except ImportError as error:
         return fail(error)
+    args = parse_arguments(argv, option_registry())
     if not addon_utils.check(ADDON)[1]:
         addon_utils.enable(ADDON, default_set=False, handle_error=None)
     user_error = importlib.import_module(f"{ADDON}.blender.session").UserError
