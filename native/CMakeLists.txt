@@ -13,6 +13,8 @@ add_library(lightopt_core STATIC
   src/scene_validation.cpp
   src/ray_tracer.cpp
   src/settings.cpp
+  src/setting_units.cpp
+  src/free_space.cpp
   src/constraints.cpp
   src/effects.cpp
   src/objective.cpp

@@ -3,8 +3,17 @@
 #include <cmath>
 
 #include "error.h"
+#include "free_space.h"
 
 namespace lightopt {
+
+namespace {
+
+// Heights to try at one grid position, as fractions of the box's height:
+// three quarters up first (the thesis's), then alternately lower and higher.
+constexpr double kHeights[] = {0.75, 0.625, 0.875, 0.5, 0.375, 0.25, 0.95, 0.125, 0.05};
+
+}  // namespace
 
 LightSet gridLights(const Scene &scene, Axis up, int nx, int ny, double power) {
     if (nx < 1 || ny < 1) fail(LO_ERROR_INVALID_ARGUMENT, "grid ", nx, " x ", ny, " needs at least 1 x 1 lights");
@@ -13,15 +22,21 @@ LightSet gridLights(const Scene &scene, Axis up, int nx, int ny, double power) {
     const int u = int(up);
     const int a = (u + 1) % 3, b = (u + 2) % 3;  // the horizontal axes, in cyclic order
     const Bounds &box = scene.bounds();
+    const FreeSpace space(scene);
     LightSet lights;
     for (int j = 0; j < ny; ++j)
         for (int i = 0; i < nx; ++i) {
             Light light;
             light.position[a] = box.min[a] + (box.max[a] - box.min[a]) * (i + 0.5) / nx;
             light.position[b] = box.min[b] + (box.max[b] - box.min[b]) * (j + 0.5) / ny;
-            light.position[u] = box.min[u] + 0.75 * (box.max[u] - box.min[u]);
             light.power = power;
-            lights.push_back(light);
+            for (const double height : kHeights) {
+                light.position[u] = box.min[u] + height * (box.max[u] - box.min[u]);
+                if (space.contains(light.position) && space.lightsAnyTarget(light.position)) {
+                    lights.push_back(light);
+                    break;
+                }
+            }
         }
     return lights;
 }

@@ -1,6 +1,9 @@
-// Starting lights for the baselines (thesis 5.1): nx * ny lights of equal
-// power spread uniformly over the scene's horizontal extent, at the centres
-// of a regular grid over its bounding box, three quarters of the way up.
+// Starting lights for the baselines (thesis 5.1): up to nx * ny lights of
+// equal power spread uniformly over the scene's horizontal extent, at the
+// centres of a regular grid over its bounding box, three quarters of the way
+// up, or, where that point is not in free space or lights no target
+// (free_space.h), at the nearest of a few other heights that is; a grid
+// position with none gets no light.
 #pragma once
 
 #include "light.h"

@@ -3,6 +3,7 @@
 #include <glm/geometric.hpp>
 
 #include "constraints.h"
+#include "setting_units.h"
 
 namespace lightopt {
 
@@ -30,7 +31,7 @@ double weightedSquaredError(const Scene &scene, const std::vector<glm::dvec3> &r
 
 Objective::Objective(const Scene &scene, const Settings &settings,
                      std::shared_ptr<const Transport> transport)
-    : scene_(scene), settings_(settings), direct_(scene, settings.accumulate) {
+    : scene_(scene), settings_(resolveUnits(scene, settings)), direct_(scene, settings.accumulate) {
     transport = transportFor(scene_, settings_, std::move(transport));
     plan_ = planEffects(scene_, settings_, transport.get());
     // Shadows off with a clear region: still traced for lights outside it.

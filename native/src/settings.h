@@ -20,11 +20,26 @@ enum class Toggle { Auto, On, Off };
 // The type of the gradient's sums over vertices (radiance/direct.h): float
 // trades accuracy for speed.
 enum class Precision { Double, Float };
+// What the light-level and length settings are measured in (setting_units.h):
+// the scene's own scale (Relative) or the thesis's metres and watts (Thesis).
+enum class Preset { Relative, Thesis };
+
+// The units a run measures its settings in; resolveUnits (setting_units.h)
+// fills them. Identity for the thesis preset.
+struct SettingUnits {
+    double length = 1.0;    // m
+    double radiance = 1.0;  // W/(m² sr)
+    double power = 1.0;     // W
+    bool resolved = false;  // the settings holding these are absolute
+};
 
 struct Settings {
     Method method = Method::Dynamic;
     uint64_t seed = 1;
     Axis up = Axis::Y;  // glTF's convention; the add-on passes z
+    Preset preset = Preset::Relative;
+    // Not an option: what a run resolved the settings in (all 1 before).
+    SettingUnits units;
 
     // ADAM (thesis 2.2.2; beta as in Kingma and Ba)
     double adam_step = 0.15;
@@ -58,8 +73,9 @@ struct Settings {
     // Run phase 2 once more when the clean-up merged or removed lights, so each
     // checkpoint is optimised for its light count.
     bool settle = false;
+    // In the preset's units (setting_units.h): the thesis's numbers.
     double insert_threshold = 0.15;  // weighted radiance difference
-    double insert_power = 3.14;      // W
+    double insert_power = 3.14;      // power
     int candidate_count = 2048;
     double candidate_distance_factor = 12.566370614359172;  // C = 4 pi, eq. 3.4
     Selection selection = Selection::Roulette;
@@ -85,9 +101,9 @@ struct Settings {
 
     // Clean-up (thesis 3.4)
     bool merge = true;
-    double merge_threshold = 10.0;  // W: lights below it are dim
-    // m; 0 = any distance. The thesis leaves it to the user; 1 m keeps lights
-    // that serve different targets from being merged into one.
+    double merge_threshold = 10.0;  // power: lights below it are dim
+    // Length; 0 = any distance. The thesis leaves it to the user; 1 m keeps
+    // lights that serve different targets from being merged into one.
     double merge_range = 1.0;
     bool remove_dim = true;         // at or below insert_power
     bool remove_stuck = true;
@@ -97,7 +113,7 @@ struct Settings {
     // Soft constraints (thesis 3.5)
     double height_penalty = 0.0;
     double power_penalty = 0.0;
-    double penalty_falloff = 0.0;  // m; 0 = every pair counts fully
+    double penalty_falloff = 0.0;  // length; 0 = every pair counts fully
 };
 
 struct OptionInfo {

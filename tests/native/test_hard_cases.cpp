@@ -7,7 +7,8 @@
 // Every run is checked by expectHealthyRun: no NaN or Inf in the lights, the
 // radiance, the objective or the gradient of the result; the best objective
 // is no worse than any checkpoint; the run stays within its iteration caps and
-// its light budget; and the same seed gives bit-identical lights.
+// its light budget; every light of the result and the checkpoints is in free
+// space and lights a target; and the same seed gives bit-identical lights.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -20,6 +21,7 @@
 #include "dynamic/candidates.h"
 #include "dynamic/loop.h"
 #include "error.h"
+#include "free_space.h"
 #include "light_grid.h"
 #include "objective.h"
 #include "scenes.h"
@@ -80,15 +82,22 @@ Outcome runOnce(const Scene &scene, const Settings &settings, const LightSet &st
 
 bool finite(const glm::dvec3 &v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
-void expectValidLights(const LightSet &lights, const Settings &settings, size_t start_count,
-                       const std::string &where) {
+// Physical, within the count the method allows, and each in free space
+// lighting some target (the check every result and checkpoint passes).
+void expectValidLights(const Scene &scene, const LightSet &lights, const Settings &settings,
+                       size_t start_count, const std::string &where) {
     EXPECT_NO_THROW(validateLights(lights)) << where;
     for (const Light &light : lights)
         EXPECT_TRUE(finite(light.position) && std::isfinite(light.power) && finite(light.color)) << where;
     if (settings.method == Method::Dynamic)
         EXPECT_LE(lights.size(), size_t(settings.max_lights)) << where;
     else
-        EXPECT_EQ(lights.size(), start_count) << where << ": a baseline keeps its light count";
+        EXPECT_LE(lights.size(), start_count) << where << ": a baseline adds no light";
+    const FreeSpace space(scene);
+    for (const Light &light : lights) {
+        EXPECT_TRUE(space.contains(light.position)) << where << ": a light outside free space";
+        EXPECT_TRUE(space.lightsAnyTarget(light.position)) << where << ": a light that lights nothing";
+    }
 }
 
 struct RunChecks {
@@ -105,13 +114,13 @@ Outcome expectHealthyRun(const Scene &scene, const Settings &settings, const Lig
     const RunResult &r = first.result;
     EXPECT_FALSE(r.cancelled);
 
-    expectValidLights(r.best.lights, settings, start.size(), "result");
+    expectValidLights(scene, r.best.lights, settings, start.size(), "result");
     EXPECT_TRUE(std::isfinite(r.best.phi) && std::isfinite(r.best.penalty) && std::isfinite(r.best.normalized))
         << "phi " << r.best.phi << " penalty " << r.best.penalty << " normalised " << r.best.normalized;
     EXPECT_FALSE(r.checkpoints.empty());
     for (size_t c = 0; c < r.checkpoints.size(); ++c) {
         const Snapshot &checkpoint = r.checkpoints[c];
-        expectValidLights(checkpoint.lights, settings, start.size(), "checkpoint " + std::to_string(c));
+        expectValidLights(scene, checkpoint.lights, settings, start.size(), "checkpoint " + std::to_string(c));
         EXPECT_TRUE(std::isfinite(checkpoint.total())) << "checkpoint " << c;
         EXPECT_LE(r.best.total(), checkpoint.total()) << "the best rose above checkpoint " << c;
     }
@@ -318,6 +327,7 @@ TEST(HardCases, ScaledRoomsGiveTheSameNormalisedResult) {
         mesh.scale(float(s));
         const Scene scene = mesh.scene();
         Settings settings = quickSettings();
+        settings.preset = Preset::Thesis;  // absolute numbers, scaled here by hand
         settings.adam_step *= s;
         settings.lbfgs_step *= s;
         settings.merge_range *= s;

@@ -14,7 +14,7 @@ namespace {
 ParameterSpace fullSpace(LightSet &lights) {
     lights = {Light{{0.5, -1.0, 2.0}, 3.14, {1.0, 0.5, 0.0}}};
     lights[0].id = 1;
-    return ParameterSpace(lights, {LO_LIGHT_FREE_ALL}, 3.14);
+    return ParameterSpace(lights, {LO_LIGHT_FREE_ALL}, Settings{});  // insert.power 3.14 W
 }
 
 // A bowl with its minimum at `centre`; counts its calls.

@@ -7,6 +7,9 @@
 
 #include <glm/geometric.hpp>
 
+#include "free_space.h"
+#include "setting_units.h"
+
 namespace lightopt {
 
 namespace {
@@ -45,23 +48,38 @@ std::vector<Ranked> topDifferences(const Scene &scene, const std::vector<glm::dv
     return best;
 }
 
-// Eq. 3.4 and 3.6; nothing for a vertex without a normal to place along.
-std::optional<glm::dvec3> placeAlongNormal(const Scene &scene, uint32_t v, double missing,
-                                           const Settings &settings) {
+struct Placement {
+    glm::dvec3 position;
+    double power;
+};
+
+// Eq. 3.4 and 3.6: r from the insertion power and what the vertex misses,
+// or half the distance to the surface the normal meets if that is nearer.
+// The thesis preset inserts every light at the insertion power; the relative
+// one at the power eq. 3.4 asks for at the distance the light was placed (so
+// a light placed nearer than r is dimmer, giving the vertex the same
+// 1/C of what it misses). Nothing for a vertex without a normal to place
+// along, a black one (no light changes its radiance), or a placement outside
+// free space or not lighting the vertex.
+std::optional<Placement> placeAlongNormal(const Scene &scene, const FreeSpace &space, uint32_t v,
+                                          double missing, const Settings &settings) {
     const glm::dvec3 n(scene.normals()[v]);
-    if (n == glm::dvec3(0.0)) return std::nullopt;
-    const glm::dvec3 x(scene.positions()[v]);
     const glm::vec3 rho = scene.albedo()[v];
     const double mean_albedo = (rho.x + rho.y + rho.z) / 3.0;
-    double r = std::sqrt(mean_albedo * settings.insert_power * settings.candidate_distance_factor /
-                         (4.0 * kPi * kPi * missing));
-    // A black vertex would put the light on the surface, a nearly met one at
-    // infinity: keep r within the scene.
-    r = std::clamp(r, 1e-3 * scene.lengthScale(), scene.lengthScale());
+    if (n == glm::dvec3(0.0) || !(mean_albedo > 0.0)) return std::nullopt;
+    const glm::dvec3 x(scene.positions()[v]);
+    const double factor = settings.candidate_distance_factor / (4.0 * kPi * kPi);
+    double r = std::sqrt(mean_albedo * settings.insert_power * factor / missing);
+    // A nearly met vertex would put the light at infinity: keep r within the scene.
+    r = std::clamp(r, space.clearance(), scene.lengthScale());
     const double offset = scene.rayOffset();
     const Hit hit = scene.rays().intersect(glm::vec3(x + offset * n), glm::vec3(n), 0.0f, float(r));
-    if (hit.found && hit.distance < r) return x + n * (0.5 * (offset + hit.distance));
-    return x + n * r;
+    if (hit.found && hit.distance < r) r = 0.5 * (offset + hit.distance);
+    const Placement placement{x + n * r, settings.preset == Preset::Thesis
+                                             ? settings.insert_power
+                                             : missing * r * r / (mean_albedo * factor)};
+    if (!space.contains(placement.position) || !space.lights(placement.position, v)) return std::nullopt;
+    return placement;
 }
 
 int selectCandidate(const std::vector<Candidate> &candidates, Selection selection, Random &random) {
@@ -100,18 +118,21 @@ glm::vec4 candidateRampColor(double t) {
 }
 
 CandidateSearch findCandidates(const Scene &scene, const std::vector<glm::dvec3> &radiance,
-                               const Settings &settings, Random &random) {
+                               const Settings &options, Random &random) {
+    const Settings settings = resolveUnits(scene, options);
     CandidateSearch search;
+    const FreeSpace space(scene);
     for (const Ranked &ranked : topDifferences(scene, radiance, settings.insert_threshold,
                                                size_t(settings.candidate_count))) {
         const double missing = ranked.delta / scene.weight()[ranked.vertex];
-        const auto light = placeAlongNormal(scene, ranked.vertex, missing, settings);
-        if (!light) continue;
+        const auto placement = placeAlongNormal(scene, space, ranked.vertex, missing, settings);
+        if (!placement) continue;
         Candidate c;
         c.vertex = ranked.vertex;
         c.delta = ranked.delta;
         c.vertex_position = glm::dvec3(scene.positions()[ranked.vertex]);
-        c.light_position = *light;
+        c.light_position = placement->position;
+        c.power = placement->power;
         search.candidates.push_back(c);
     }
     if (search.empty()) return search;

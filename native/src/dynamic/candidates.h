@@ -9,7 +9,10 @@
 //  - Placement along the normal at r = sqrt(rho P C / (4 pi^2 L)) (eq. 3.4),
 //    rho the vertex's mean albedo, P the insertion power, L its missing
 //    radiance (unweighted); where a ray along the normal hits geometry closer
-//    than r, at half the hit distance (eq. 3.6).
+//    than r, at half the hit distance (eq. 3.6). The inserted light's power
+//    is P (thesis preset) or eq. 3.4 solved for P at the distance it was
+//    placed (relative preset). A placement outside free space, or not
+//    lighting its vertex, is no candidate (free_space.h).
 //  - Selection by roulette wheel (probability proportional to the difference,
 //    eq. 3.7) or the largest difference; a uniform sample of the candidates
 //    plus the selected one for display, coloured on the HSV ramp from red
@@ -34,6 +37,7 @@ struct Candidate {
     double probability = 0.0;  // of the roulette wheel
     glm::dvec3 vertex_position{0.0};
     glm::dvec3 light_position{0.0};
+    double power = 0.0;        // of the light inserted here, W
     glm::vec4 color{0.0f};     // display colour, RGBA
 };
 

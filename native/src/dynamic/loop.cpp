@@ -5,14 +5,16 @@
 #include "dynamic/phases.h"
 #include "dynamic/removal.h"
 #include "error.h"
+#include "setting_units.h"
 
 namespace lightopt {
 
 LightOptimization::LightOptimization(const Scene &scene, const Settings &settings, LightSet initial,
                                      std::shared_ptr<const Transport> transport)
     : scene_(scene),
-      settings_(settings),
-      objective_(scene, settings, std::move(transport)),
+      options_(settings),
+      settings_(resolveUnits(scene, settings)),
+      objective_(scene, settings_, std::move(transport)),
       context_(objective_, cancel_, settings.method == Method::Dynamic ? settings.effective_iterations : 1),
       random_(settings.seed),
       lights_(std::move(initial)) {
@@ -28,6 +30,9 @@ RunResult LightOptimization::run(ProgressFunction progress) {
     RunResult result;
     result.plan = objective_.plan();  // the plan the objective follows
     try {
+        // Lights given in solid or outside the scene are not carried into
+        // the run (a user's kept lamps are).
+        result.removed_at_start = removeOutside(lights_, scene_);
         const Evaluation start = context_.evaluate(lights_, LO_PHASE_START);
         checkpoint(result, start);
         if (settings_.method == Method::Dynamic) runDynamic(result, start);
@@ -35,7 +40,7 @@ RunResult LightOptimization::run(ProgressFunction progress) {
     } catch (const RunCancelled &) {
         result.cancelled = true;
     }
-    result.best = bestResult(result);
+    result.best = checkedResult(bestResult(result));
     result.wall_seconds = context_.elapsedSeconds();
     return result;
 }
@@ -46,6 +51,7 @@ void LightOptimization::runDynamic(RunResult &result, Evaluation current) {
     // Nothing to insert, or no room for it: plain ADAM (Algorithm 4.1, l. 19-21).
     if (result.candidates.empty() || int(lights_.size()) >= settings_.max_lights) {
         context_.setEffectiveIteration(1);
+        result.events.emplace_back().iteration = 1;
         optimizeAllLights(context_, lights_, settings_, result.plan, adam, settings_.adam_iterations);
         result.effective_iterations = 1;
         current = cleanUpAndCheckpoint(result, adam);
@@ -55,9 +61,14 @@ void LightOptimization::runDynamic(RunResult &result, Evaluation current) {
     while (!result.candidates.empty() && result.effective_iterations < settings_.effective_iterations &&
            int(lights_.size()) < settings_.max_lights) {
         context_.setEffectiveIteration(++result.effective_iterations);
-        lights_.push_back(lightFromCandidate(result.candidates.selectedCandidate(), settings_, next_id_++));
+        IterationEvents &events = result.events.emplace_back();
+        events.iteration = result.effective_iterations;
+        events.inserted = 1;
+        lights_.push_back(lightFromCandidate(result.candidates.selectedCandidate(), next_id_++));
+        events.inserted_power = lights_.back().power;
         context_.evaluate(lights_, LO_PHASE_INSERT);
-        optimizeNewLightPower(context_, lights_, lights_.size() - 1, settings_);
+        events.lbfgs_stop = optimizeNewLightPower(context_, lights_, lights_.size() - 1, settings_);
+        events.phase1_power = lights_.back().power;
         if (!settings_.adam_keep_moments) adam.reset();
         optimizeAllLights(context_, lights_, settings_, result.plan, adam, settings_.adam_iterations);
         current = cleanUpAndCheckpoint(result, adam);
@@ -68,38 +79,46 @@ void LightOptimization::runDynamic(RunResult &result, Evaluation current) {
 void LightOptimization::runBaseline(RunResult &result) {
     context_.setEffectiveIteration(1);
     result.effective_iterations = 1;
+    IterationEvents &events = result.events.emplace_back();
+    events.iteration = 1;
     if (settings_.method == Method::Adam) {
         Adam adam(adamParams(settings_));
         optimizeAllLights(context_, lights_, settings_, result.plan, adam, settings_.iterations);
     } else {
-        optimizeAllLightsLbfgs(context_, lights_, settings_, result.plan);
+        events.lbfgs_stop = optimizeAllLightsLbfgs(context_, lights_, settings_, result.plan);
     }
     const Evaluation final_state =
         context_.evaluate(lights_, settings_.method == Method::Adam ? LO_PHASE_ADAM : LO_PHASE_LBFGS);
+
     checkpoint(result, final_state);
     result.candidates = findCandidates(scene_, final_state.radiance, settings_, random_);
 }
 
 Evaluation LightOptimization::cleanUpAndCheckpoint(RunResult &result, Adam &adam) {
     Evaluation current = context_.evaluate(lights_, LO_PHASE_ADAM);
-    bool changed = cleanUp(current);
+    IterationEvents &events = result.events.back();
+    bool changed = cleanUp(current, events);
     if (changed && settings_.settle) {
         if (!settings_.adam_keep_moments) adam.reset();
         optimizeAllLights(context_, lights_, settings_, result.plan, adam, settings_.adam_iterations);
         current = context_.evaluate(lights_, LO_PHASE_ADAM);
-        cleanUp(current);
+        cleanUp(current, events);
     }
     checkpoint(result, current);
     return current;
 }
 
-bool LightOptimization::cleanUp(Evaluation &current) {
+bool LightOptimization::cleanUp(Evaluation &current, IterationEvents &events) {
     bool changed = false;
-    if (settings_.merge && mergeDimLights(lights_, settings_) > 0) {
+    const size_t merged = settings_.merge ? mergeDimLights(lights_, scene_, settings_) : 0;
+    if (merged > 0) {
+        events.merged += merged;
         current = context_.evaluate(lights_, LO_PHASE_MERGE);
         changed = true;
     }
-    if (removeLights(lights_, current, scene_, settings_).total() > 0) {
+    const RemovalCounts removed = removeLights(lights_, current, scene_, settings_);
+    if (removed.total() > 0) {
+        events.removed += removed;
         current = context_.evaluate(lights_, LO_PHASE_REMOVE);
         changed = true;
     }
@@ -107,8 +126,17 @@ bool LightOptimization::cleanUp(Evaluation &current) {
 }
 
 void LightOptimization::checkpoint(RunResult &result, const Evaluation &evaluation) {
-    result.checkpoints.push_back(context_.snapshot(lights_, evaluation));
+    result.checkpoints.push_back(checkedResult(context_.snapshot(lights_, evaluation)));
     context_.startCheckpointInterval();
+}
+
+Snapshot LightOptimization::checkedResult(Snapshot best) {
+    if (removeUnusable(best.lights, scene_, settings_).total() == 0) return best;
+    const Evaluation checked = objective_.evaluate(best.lights, false);
+    best.phi = checked.phi;
+    best.penalty = checked.penalty;
+    best.normalized = checked.normalized();
+    return best;
 }
 
 Snapshot LightOptimization::bestResult(const RunResult &result) const {

@@ -13,14 +13,19 @@
 // The result is the best checkpoint (the light set after an effective
 // iteration, clean-up included; checkpoint 0 is the start), so the best
 // objective never rises. A cancelled run returns the better of the best
-// checkpoint and the best light set evaluated since it.
+// checkpoint and the best light set evaluated since it. No checkpoint, and so
+// no result, holds a light outside free space or lighting nothing
+// (removeUnusable): a checkpoint is taken of the lights without those,
+// rescored; lights given outside free space are dropped before the start.
 #pragma once
 
 #include <atomic>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "dynamic/candidates.h"
+#include "dynamic/removal.h"
 #include "dynamic/run_context.h"
 #include "effects.h"
 #include "objective.h"
@@ -29,8 +34,22 @@
 
 namespace lightopt {
 
+// What one effective iteration did to the light count, for the report and
+// the explanation of a run (explanation.h).
+struct IterationEvents {
+    int iteration = 0;
+    int inserted = 0;
+    double inserted_power = 0.0;  // W, as inserted
+    double phase1_power = 0.0;    // W, after phase 1
+    size_t merged = 0;
+    RemovalCounts removed;
+    std::string lbfgs_stop;  // why phase 1 (or the L-BFGS baseline) stopped
+};
+
 struct RunResult {
     Snapshot best;
+    std::vector<IterationEvents> events;  // one per effective iteration
+    RemovalCounts removed_at_start;       // of the lights given (removeOutside)
     std::vector<Snapshot> checkpoints;
     CandidateSearch candidates;  // the last search: where the next light would go
     EffectsPlan plan;
@@ -53,6 +72,8 @@ public:
     LightSet currentLights() const { return context_.currentLights(); }
     lo_progress latestProgress() const { return context_.latestProgress(); }
     const std::vector<LogRow> &log() const { return context_.log(); }
+    // As given, and resolved into the scene's units (setting_units.h).
+    const Settings &options() const { return options_; }
     const Settings &settings() const { return settings_; }
 
 private:
@@ -62,11 +83,15 @@ private:
     // left them.
     Evaluation cleanUpAndCheckpoint(RunResult &result, Adam &adam);
     // Merge and removal; current is updated to the lights they leave.
-    bool cleanUp(Evaluation &current);
+    bool cleanUp(Evaluation &current, IterationEvents &events);
     void checkpoint(RunResult &result, const Evaluation &evaluation);
     Snapshot bestResult(const RunResult &result) const;
+    // best with the lights no result may hold taken out (removeUnusable),
+    // rescored when any were.
+    Snapshot checkedResult(Snapshot best);
 
     const Scene &scene_;
+    Settings options_;
     Settings settings_;
     Objective objective_;
     std::atomic<bool> cancel_{false};

@@ -4,6 +4,8 @@
 
 #include <glm/geometric.hpp>
 
+#include "free_space.h"
+
 namespace lightopt {
 
 namespace {
@@ -27,17 +29,21 @@ size_t nearestBright(const LightSet &lights, size_t dim, const Settings &setting
     return best;
 }
 
-void absorb(Light &bright, const Light &dim) {
+// The merged light moves from the bright light toward the weighted mean and
+// stops at a surface between (free_space.h): the mean of two lights on either
+// side of a pillar is inside it.
+void absorb(Light &bright, const Light &dim, const FreeSpace &space) {
     const double total = bright.power + dim.power;
     const double r = bright.power / total;
-    bright.position = r * bright.position + (1.0 - r) * dim.position;
+    bright.position = space.stopAtSurface(bright.position, r * bright.position + (1.0 - r) * dim.position);
     bright.color = r * bright.color + (1.0 - r) * dim.color;
     bright.power = total;
 }
 
 }  // namespace
 
-size_t mergeDimLights(LightSet &lights, const Settings &settings) {
+size_t mergeDimLights(LightSet &lights, const Scene &scene, const Settings &settings) {
+    const FreeSpace space(scene);
     size_t merged = 0;
     for (size_t i = 0; i < lights.size();) {
         const bool dim = mergeable(lights[i]) && lights[i].power < settings.merge_threshold;
@@ -46,7 +52,7 @@ size_t mergeDimLights(LightSet &lights, const Settings &settings) {
             ++i;
             continue;
         }
-        absorb(lights[target], lights[i]);
+        absorb(lights[target], lights[i], space);
         lights.erase(lights.begin() + std::ptrdiff_t(i));
         ++merged;
     }

@@ -11,9 +11,9 @@ using Minimizer = std::function<MinimizeResult(const ObjectiveFunction &, const 
 
 // Minimises over the space's parameters and writes the best point found into
 // lights. A space without parameters evaluates nothing.
-void minimizeOver(RunContext &context, LightSet &lights, const ParameterSpace &space,
-                  lo_phase phase, const Minimizer &minimizer) {
-    if (space.size() == 0) return;
+std::string minimizeOver(RunContext &context, LightSet &lights, const ParameterSpace &space,
+                         lo_phase phase, const Minimizer &minimizer) {
+    if (space.size() == 0) return "nothing to optimise";
     const double phi0 = context.objective().darkObjective();
     const double scale = phi0 > 0.0 ? 1.0 / phi0 : 1.0;
     LightSet trial = lights;
@@ -25,6 +25,7 @@ void minimizeOver(RunContext &context, LightSet &lights, const ParameterSpace &s
     };
     const MinimizeResult result = minimizer(function, space.pack(lights));
     space.unpack(result.best_x, lights);
+    return result.stop_reason;
 }
 
 uint32_t phaseTwoMask(const EffectsPlan &plan) {
@@ -49,30 +50,32 @@ AdamParams adamParams(const Settings &settings) {
             settings.adam_schedule == Schedule::Cosine ? settings.adam_final_step : 1.0};
 }
 
-void optimizeNewLightPower(RunContext &context, LightSet &lights, size_t new_light,
-                           const Settings &settings) {
+std::string optimizeNewLightPower(RunContext &context, LightSet &lights, size_t new_light,
+                                  const Settings &settings) {
     std::vector<uint32_t> flags(lights.size(), 0u);
     flags[new_light] = lights[new_light].flags & LO_LIGHT_FREE_POWER;
-    const ParameterSpace space(lights, flags, settings.insert_power);
+    const ParameterSpace space(lights, flags, settings);
     const LbfgsParams params = lbfgsParams(settings, settings.lbfgs_iterations);
-    minimizeOver(context, lights, space, LO_PHASE_LBFGS, [&](const auto &f, const auto &x) {
+    return minimizeOver(context, lights, space, LO_PHASE_LBFGS, [&](const auto &f, const auto &x) {
         return minimizeLbfgs(f, space, x, params);
     });
 }
 
 void optimizeAllLights(RunContext &context, LightSet &lights, const Settings &settings,
                        const EffectsPlan &plan, Adam &adam, int iterations) {
-    const ParameterSpace space(lights, freeFlags(lights, phaseTwoMask(plan)), settings.insert_power);
+    const FreeSpace free_space(context.objective().scene());
+    const ParameterSpace space(lights, freeFlags(lights, phaseTwoMask(plan)), settings, &free_space);
     minimizeOver(context, lights, space, LO_PHASE_ADAM, [&](const auto &f, const auto &x) {
         return adam.minimize(f, space, x, iterations);
     });
 }
 
-void optimizeAllLightsLbfgs(RunContext &context, LightSet &lights, const Settings &settings,
-                            const EffectsPlan &plan) {
-    const ParameterSpace space(lights, freeFlags(lights, phaseTwoMask(plan)), settings.insert_power);
+std::string optimizeAllLightsLbfgs(RunContext &context, LightSet &lights, const Settings &settings,
+                                   const EffectsPlan &plan) {
+    const FreeSpace free_space(context.objective().scene());
+    const ParameterSpace space(lights, freeFlags(lights, phaseTwoMask(plan)), settings, &free_space);
     const LbfgsParams params = lbfgsParams(settings, settings.iterations);
-    minimizeOver(context, lights, space, LO_PHASE_LBFGS, [&](const auto &f, const auto &x) {
+    return minimizeOver(context, lights, space, LO_PHASE_LBFGS, [&](const auto &f, const auto &x) {
         return minimizeLbfgs(f, space, x, params);
     });
 }

@@ -3,8 +3,12 @@
 //
 // Every optimiser minimises (phi + penalty) / phi_0, the normalised objective:
 // the same numbers for a model in millimetres and one in kilometres, so
-// tolerances and ADAM's epsilon mean the same everywhere.
+// tolerances and ADAM's epsilon mean the same everywhere. Settings are the
+// resolved ones (setting_units.h); a light's step stops at the first surface
+// it would cross (free_space.h). The L-BFGS phases return why L-BFGS stopped.
 #pragma once
+
+#include <string>
 
 #include "dynamic/run_context.h"
 #include "effects.h"
@@ -15,8 +19,8 @@ namespace lightopt {
 
 // Phase 1 (3.3.1): L-BFGS on the new light's power alone, every other light
 // and the new light's position held.
-void optimizeNewLightPower(RunContext &context, LightSet &lights, size_t new_light,
-                           const Settings &settings);
+std::string optimizeNewLightPower(RunContext &context, LightSet &lights, size_t new_light,
+                                  const Settings &settings);
 
 // Phase 2 (3.3.2): ADAM on every free parameter of every light (colour only
 // when the effects plan asks for it). adam keeps or forgets its moments as
@@ -25,8 +29,8 @@ void optimizeAllLights(RunContext &context, LightSet &lights, const Settings &se
                        const EffectsPlan &plan, Adam &adam, int iterations);
 
 // The L-BFGS baseline over every free parameter of every light.
-void optimizeAllLightsLbfgs(RunContext &context, LightSet &lights, const Settings &settings,
-                            const EffectsPlan &plan);
+std::string optimizeAllLightsLbfgs(RunContext &context, LightSet &lights, const Settings &settings,
+                                   const EffectsPlan &plan);
 
 AdamParams adamParams(const Settings &settings);
 

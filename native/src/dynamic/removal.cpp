@@ -2,14 +2,18 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
+
+#include <glm/geometric.hpp>
 
 #include "constraints.h"
+#include "free_space.h"
 
 namespace lightopt {
 
 namespace {
 
-enum class Verdict { Keep, Dim, Stuck, OutOfBounds };
+enum class Verdict { Keep, Dim, Stuck, Outside, Dead };
 
 // The objective's own derivatives of each light (the penalty's part taken
 // out: a penalty pulls on a light whether or not it lights anything).
@@ -40,50 +44,119 @@ bool stuck(const Light &light, const LightGradient &g, double phi_scale, double 
     return true;
 }
 
-// Inside the scene's bounding box, with a margin of 1e-3 of the scene. Along
-// an axis where the scene is flat (a ground plane, a single triangle) there is
-// no box to leave: there a light may be as far off the plane as a candidate
-// is placed (at most one lengthScale, candidates.h).
-bool insideLightBox(const Scene &scene, const glm::dvec3 &p) {
-    const Bounds &box = scene.bounds();
-    const double margin = 1e-3 * scene.lengthScale();
-    for (int k = 0; k < 3; ++k) {
-        const bool flat = box.max[k] - box.min[k] <= margin;
-        const double reach = flat ? scene.lengthScale() : margin;
-        if (p[k] < box.min[k] - reach || p[k] > box.max[k] + reach) return false;
-    }
-    return true;
-}
-
-Verdict judge(const Light &light, const LightGradient &g, const Scene &scene, double phi_scale,
-              const Settings &settings) {
-    if (light.has(LO_LIGHT_KEEP)) return Verdict::Keep;
-    if (settings.remove_dim && light.power <= settings.insert_power) return Verdict::Dim;
-    if (settings.remove_out_of_bounds && !insideLightBox(scene, light.position))
-        return Verdict::OutOfBounds;
-    if (settings.remove_stuck && stuck(light, g, phi_scale, scene.lengthScale(), settings))
-        return Verdict::Stuck;
+// Outside or dead, the verdicts every result's check gives too.
+Verdict judgeUsable(const Light &light, const FreeSpace &space, const Settings &settings,
+                    double contribution) {
+    if (!space.contains(light.position)) return Verdict::Outside;
+    if (!(contribution >= 1e-6 * settings.units.radiance)) return Verdict::Dead;
     return Verdict::Keep;
 }
 
+// The value the dim rule compares and its limit.
+std::pair<double, double> dimMeasure(const Light &light, const Settings &settings, double contribution) {
+    if (settings.preset == Preset::Thesis) return {light.power, settings.insert_power};
+    return {contribution, settings.insert_threshold};
+}
+
+bool dim(const Light &light, const Settings &settings, double contribution) {
+    const auto [value, limit] = dimMeasure(light, settings, contribution);
+    return settings.preset == Preset::Thesis ? value <= limit : value < limit;
+}
+
+template <typename Judge>
+RemovalCounts removeWhere(LightSet &lights, Judge judge) {
+    RemovalCounts counts;
+    LightSet kept;
+    for (size_t l = 0; l < lights.size(); ++l) {
+        switch (lights[l].has(LO_LIGHT_KEEP) ? Verdict::Keep : judge(l)) {
+        case Verdict::Keep: kept.push_back(lights[l]); break;
+        case Verdict::Dim: ++counts.dim; break;
+        case Verdict::Stuck: ++counts.stuck; break;
+        case Verdict::Outside: ++counts.outside; break;
+        case Verdict::Dead: ++counts.dead; break;
+        }
+    }
+    lights = std::move(kept);
+    return counts;
+}
+
 }  // namespace
+
+RemovalCounts &RemovalCounts::operator+=(const RemovalCounts &other) {
+    dim += other.dim;
+    stuck += other.stuck;
+    outside += other.outside;
+    dead += other.dead;
+    dim_largest = std::max(dim_largest, other.dim_largest);
+    dim_limit = std::max(dim_limit, other.dim_limit);
+    return *this;
+}
+
+double largestContribution(const Light &light, const Scene &scene) {
+    const FreeSpace space(scene);
+    const double colour = (light.color.x + light.color.y + light.color.z) / 3.0;
+    std::vector<std::pair<double, uint32_t>> unshadowed;
+    for (size_t v = 0; v < scene.vertexCount(); ++v) {
+        const double w = scene.weight()[v];
+        if (!(w > 0.0)) continue;
+        const glm::dvec3 d = light.position - glm::dvec3(scene.positions()[v]);
+        const double cosine = glm::dot(glm::dvec3(scene.normals()[v]), d);
+        if (!(cosine > 0.0)) continue;
+        const glm::vec3 rho = scene.albedo()[v];
+        const double r2 = glm::dot(d, d);
+        const double c = w * kDirectFactor * light.power * colour * (rho.x + rho.y + rho.z) / 3.0 *
+                         cosine / (r2 * std::sqrt(r2));
+        unshadowed.push_back({c, uint32_t(v)});
+    }
+    // The brightest pair that no surface shadows.
+    std::sort(unshadowed.begin(), unshadowed.end(), [](const auto &a, const auto &b) {
+        return a.first > b.first || (a.first == b.first && a.second < b.second);
+    });
+    for (const auto &[c, v] : unshadowed)
+        if (space.lights(light.position, v)) return c;
+    return 0.0;
+}
 
 RemovalCounts removeLights(LightSet &lights, const Evaluation &evaluation, const Scene &scene,
                            const Settings &settings) {
     const std::vector<LightGradient> gradient = objectiveGradient(lights, evaluation, settings);
     const double phi_scale = evaluation.phi0 > 0.0 ? evaluation.phi0 : 1.0;
-    RemovalCounts counts;
-    LightSet kept;
-    for (size_t l = 0; l < lights.size(); ++l) {
-        switch (judge(lights[l], gradient[l], scene, phi_scale, settings)) {
-        case Verdict::Keep: kept.push_back(lights[l]); break;
-        case Verdict::Dim: ++counts.dim; break;
-        case Verdict::Stuck: ++counts.stuck; break;
-        case Verdict::OutOfBounds: ++counts.out_of_bounds; break;
+    const FreeSpace space(scene);
+    double dim_largest = 0.0, dim_limit = 0.0;
+    RemovalCounts counts = removeWhere(lights, [&](size_t l) {
+        const Light &light = lights[l];
+        const double contribution = largestContribution(light, scene);
+        if (settings.remove_out_of_bounds) {
+            const Verdict usable = judgeUsable(light, space, settings, contribution);
+            if (usable != Verdict::Keep) return usable;
         }
-    }
-    lights = std::move(kept);
+        if (settings.remove_dim && dim(light, settings, contribution)) {
+            const auto [value, limit] = dimMeasure(light, settings, contribution);
+            dim_largest = std::max(dim_largest, value);
+            dim_limit = limit;
+            return Verdict::Dim;
+        }
+        if (settings.remove_stuck && stuck(light, gradient[l], phi_scale, scene.lengthScale(), settings))
+            return Verdict::Stuck;
+        return Verdict::Keep;
+    });
+    counts.dim_largest = dim_largest;
+    counts.dim_limit = dim_limit;
     return counts;
+}
+
+RemovalCounts removeOutside(LightSet &lights, const Scene &scene) {
+    const FreeSpace space(scene);
+    return removeWhere(lights, [&](size_t l) {
+        return space.contains(lights[l].position) ? Verdict::Keep : Verdict::Outside;
+    });
+}
+
+RemovalCounts removeUnusable(LightSet &lights, const Scene &scene, const Settings &settings) {
+    const FreeSpace space(scene);
+    return removeWhere(lights, [&](size_t l) {
+        return judgeUsable(lights[l], space, settings, largestContribution(lights[l], scene));
+    });
 }
 
 }  // namespace lightopt

@@ -1,13 +1,22 @@
 // Removal (thesis 3.4.2), after merging. A light that the user did not mark
 // LO_LIGHT_KEEP is removed when
-//  - its power is at or below the insertion power (it never got going), or
-//  - it is stuck: its position and power derivatives all vanish (a light
-//    inside a closed mesh, whose changes change nothing). The derivatives are
+//  - it has left free space (free_space.h: inside solid, outside the
+//    scene's enclosure): "outside";
+//  - it lights nothing: no weighted vertex sees it, or what it gives the one
+//    it lights best is below a millionth of the radiance unit
+//    (setting_units.h; a light at 0 W): "dead";
+//  - it is dim (remove.dim): at or below the insertion power (thesis
+//    preset), or giving no weighted vertex as much as the insertion
+//    threshold (relative preset: a miss smaller than that earns no light, so
+//    a light that supplies no more is not worth keeping either);
+//  - it is stuck (remove.stuck): its position and power derivatives all
+//    vanish (a light whose changes change nothing). The derivatives are
 //    made dimensionless first (power derivative times the power, position
 //    derivative times the scene's size, both over phi_0), so the threshold,
-//    1e-7 by default, means the same for a cupboard and a stadium; or
-//  - it has left the scene's bounding box (for a flat scene, the slab
-//    within one scene size of its plane).
+//    1e-7 by default, means the same for a cupboard and a stadium.
+// removeUnusable is the check every result passes (every method, a
+// cancelled run's best so far): outside and dead lights, whatever the
+// options say.
 #pragma once
 
 #include "light.h"
@@ -17,12 +26,26 @@
 namespace lightopt {
 
 struct RemovalCounts {
-    size_t dim = 0, stuck = 0, out_of_bounds = 0;
-    size_t total() const { return dim + stuck + out_of_bounds; }
+    size_t dim = 0, stuck = 0, outside = 0, dead = 0;
+    // Of the lights removed as dim, the largest value the rule compared
+    // (power in W for the thesis preset, contribution in W/(m² sr) for the
+    // relative one), and the limit it fell short of.
+    double dim_largest = 0.0, dim_limit = 0.0;
+    size_t total() const { return dim + stuck + outside + dead; }
+    RemovalCounts &operator+=(const RemovalCounts &other);
 };
 
-// evaluation: of exactly these lights, with gradient.
+// evaluation: of exactly these lights, with gradient. settings: resolved.
 RemovalCounts removeLights(LightSet &lights, const Evaluation &evaluation, const Scene &scene,
                            const Settings &settings);
+
+RemovalCounts removeUnusable(LightSet &lights, const Scene &scene, const Settings &settings);
+// Only the lights outside free space (a start may hold a light at 0 W that
+// the run is to brighten, never one in solid).
+RemovalCounts removeOutside(LightSet &lights, const Scene &scene);
+
+// What the light gives the weighted vertex it lights best: weight times the
+// mean over channels of its direct radiance there (shadows included).
+double largestContribution(const Light &light, const Scene &scene);
 
 }  // namespace lightopt

@@ -28,6 +28,7 @@ MinimizeResult Adam::minimize(const ObjectiveFunction &function, const Parameter
     for (int iteration = 0; iteration < iterations; ++iteration) {
         guarded(x, gradient);
         const double step = stepAt(params_, iteration, iterations);
+        const Eigen::VectorXd before = x;
         for (Eigen::Index i = 0; i < x.size(); ++i) {
             Moments &state = moments_[space.key(size_t(i))];
             const double g = gradient[i];
@@ -39,6 +40,7 @@ MinimizeResult Adam::minimize(const ObjectiveFunction &function, const Parameter
             x[i] -= step * m_hat / (std::sqrt(v_hat) + epsilon);
             x[i] = std::clamp(x[i], space.lower()[i], space.upper()[i]);
         }
+        x = space.stopAtSurfaces(before, x);
         guarded.result().iterations = iteration + 1;
     }
     guarded.result().stop_reason = "iteration limit";

@@ -30,7 +30,8 @@ public:
     explicit Adam(const AdamParams &params) : params_(params) {}
 
     // Runs `iterations` evaluations from x, projecting onto the space's
-    // bounds after each step; returns the best point evaluated.
+    // bounds after each step and stopping each light's step where it meets a
+    // surface; returns the best point evaluated.
     MinimizeResult minimize(const ObjectiveFunction &function, const ParameterSpace &space,
                             Eigen::VectorXd x, int iterations);
     void reset() { moments_.clear(); }

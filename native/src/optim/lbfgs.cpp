@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <exception>
+#include <limits>
+#include <string>
 
 #include <LBFGS.h>
 
@@ -24,6 +26,13 @@ Mirrored mirror(double x, double lo, double hi) {
     return wrapped < width ? Mirrored{lo + wrapped, 1.0} : Mirrored{lo + 2.0 * width - wrapped, -1.0};
 }
 
+// Why LBFGS++ returned after `iterations`, by its own tests in its order.
+std::string stopReason(int iterations, double last_gradient_norm, const LbfgsParams &params) {
+    if (last_gradient_norm <= params.epsilon) return "converged: the gradient fell below lbfgs.epsilon";
+    if (iterations < params.iterations) return "converged: the objective improved by less than lbfgs.delta";
+    return "reached lbfgs.iterations";
+}
+
 }  // namespace
 
 MinimizeResult minimizeLbfgs(const ObjectiveFunction &function, const ParameterSpace &space,
@@ -31,6 +40,10 @@ MinimizeResult minimizeLbfgs(const ObjectiveFunction &function, const ParameterS
     const Eigen::Index n = x.size();
     const double scale = params.step;
     Eigen::VectorXd inner_x(n), inner_gradient(n);
+    // Each trial point is reached from the best point so far, stopping at
+    // any surface between (a line search's steps leave from there).
+    Eigen::VectorXd anchor = x, best_inner = x;
+    double best_value = std::numeric_limits<double>::infinity(), last_gradient_norm = 0.0;
     // Evaluates at the mirrored point, scaled: LBFGS++ sees y = x / step.
     const ObjectiveFunction mirrored = [&](const Eigen::VectorXd &mirrored_x, Eigen::VectorXd &g) {
         Eigen::VectorXd slope(n);
@@ -39,8 +52,14 @@ MinimizeResult minimizeLbfgs(const ObjectiveFunction &function, const ParameterS
             inner_x[i] = m.value;
             slope[i] = m.slope;
         }
+        inner_x = space.stopAtSurfaces(anchor, inner_x);
         const double value = function(inner_x, inner_gradient);
         g = inner_gradient.cwiseProduct(slope);
+        last_gradient_norm = (g * scale).norm();
+        if (value < best_value) {
+            best_value = value;
+            best_inner = anchor = inner_x;
+        }
         return value;
     };
     GuardedFunction guarded(mirrored);
@@ -64,17 +83,18 @@ MinimizeResult minimizeLbfgs(const ObjectiveFunction &function, const ParameterS
     Eigen::VectorXd y = x / scale;
     double value = 0.0;
     MinimizeResult &result = guarded.result();
-    result.stop_reason = "converged or iteration limit";
+    result.stop_reason = "nothing to optimise";
     if (n > 0) {
         try {
             result.iterations = solver.minimize(scaled, y, value);
+            result.stop_reason = stopReason(result.iterations, last_gradient_norm, params);
         } catch (const std::exception &error) {
-            result.stop_reason = error.what();  // a failed line search: keep the best point
+            // A failed line search: keep the best point.
+            result.stop_reason = std::string("the line search failed: ") + error.what();
         }
     }
-    if (result.best_x.size() == 0) result.best_x = x;
-    for (Eigen::Index i = 0; i < n; ++i)  // hand back a point inside the box
-        result.best_x[i] = mirror(result.best_x[i], space.lower()[i], space.upper()[i]).value;
+    // The best point as evaluated: inside the box, stopped at surfaces.
+    result.best_x = best_inner;
     return result;
 }
 

@@ -1,16 +1,19 @@
 // The optimisers' view of a light set: one flat vector of the parameters that
 // are free, and the way back.
 //
-//  - Position: metres, unbounded (lights that leave the scene are removed by
-//    the clean-up, not held in by the optimiser).
-//  - Power: P = 2 pi (u^2 + 2 a |u|). For bright lights this is the
+//  - Position: in the settings' length unit (setting_units.h), so a step
+//    means the same fraction of any scene; unbounded (a step that would cross
+//    a surface stops at it: free_space.h).
+//  - Power: P = P_unit 2 pi (u^2 + 2 a |u|), P_unit the settings' power unit
+//    (1 W for the thesis preset). For bright lights this is the
 //    framework's I = q^2 / 2 (P = 4 pi I), so the thesis's step sizes mean
 //    what they meant there: steps scale with sqrt(P), relative to the light.
 //    Unlike q^2 its slope at u = 0 is 4 pi a, not 0, so a light at 0 W still
 //    has a gradient and is not stuck at the boundary; and being even in u it
 //    can never make power negative, whichever optimiser moves u.
-//    a = 0.1 sqrt(P_insert / 2 pi) keeps that linear part below a tenth of the
-//    insertion power and scales with it, so a scaled scene behaves alike.
+//    a = 0.1 sqrt(P_insert / (2 pi P_unit)) keeps that linear part below a
+//    tenth of the insertion power and scales with it, so a scaled scene
+//    behaves alike.
 //  - Colour: in [0, 1], a box bound. ADAM projects onto it (a white light
 //    that wants to be brighter stays exactly white); L-BFGS, which has no
 //    bounds in LBFGS++'s LBFGSSolver, works on a mirrored variable (see
@@ -22,15 +25,19 @@
 
 #include <Eigen/Core>
 
+#include "free_space.h"
 #include "light.h"
+#include "settings.h"
 
 namespace lightopt {
 
 class ParameterSpace {
 public:
     // free_flags[l]: which of LO_LIGHT_FREE_* light l may change here.
+    // settings: resolved (setting_units.h), for the units and insert_power.
+    // space: where lights may move (free_space.h); null lets them go anywhere.
     ParameterSpace(const LightSet &lights, const std::vector<uint32_t> &free_flags,
-                   double insert_power);
+                   const Settings &settings, const FreeSpace *space = nullptr);
 
     size_t size() const { return entries_.size(); }
     Eigen::VectorXd pack(const LightSet &lights) const;
@@ -38,6 +45,10 @@ public:
     void unpack(const Eigen::VectorXd &x, LightSet &lights) const;
     // d(objective)/dx from d(objective)/d(light parameters).
     Eigen::VectorXd chain(const Eigen::VectorXd &x, const std::vector<LightGradient> &gradient) const;
+
+    // `to`, with every light whose position moves from `from` to `to` stopped
+    // where the segment between meets a surface (one ray offset before it).
+    Eigen::VectorXd stopAtSurfaces(const Eigen::VectorXd &from, const Eigen::VectorXd &to) const;
 
     const Eigen::VectorXd &lower() const { return lower_; }
     const Eigen::VectorXd &upper() const { return upper_; }
@@ -58,7 +69,9 @@ private:
     std::vector<Entry> entries_;
     std::vector<uint64_t> light_ids_;
     Eigen::VectorXd lower_, upper_;
-    double a_;  // the linear part of the power map, in sqrt(W)
+    const FreeSpace *space_;
+    double length_unit_, power_unit_;
+    double a_;  // the linear part of the power map, in sqrt(power units)
 };
 
 // Every free flag of each light, masked by what this phase may change.

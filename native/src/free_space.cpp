@@ -1,0 +1,157 @@
+#include "free_space.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+#include <tbb/parallel_for.h>
+
+namespace lightopt {
+
+namespace {
+
+// The 26 directions from a cube's centre to its faces, edges and corners.
+const std::array<glm::vec3, 26> &probeDirections() {
+    static const std::array<glm::vec3, 26> directions = [] {
+        std::array<glm::vec3, 26> out{};
+        size_t n = 0;
+        for (int x = -1; x <= 1; ++x)
+            for (int y = -1; y <= 1; ++y)
+                for (int z = -1; z <= 1; ++z)
+                    if (x || y || z) out[n++] = glm::normalize(glm::vec3(float(x), float(y), float(z)));
+        return out;
+    }();
+    return directions;
+}
+
+// The normal, then 8 directions 45 degrees from it and 8 at 80 degrees
+// (grazing: what reaches a face through a narrow gap beside it).
+std::vector<glm::dvec3> hemisphere(const glm::dvec3 &n) {
+    const glm::dvec3 helper = std::abs(n.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
+    const glm::dvec3 a = glm::normalize(glm::cross(n, helper)), b = glm::cross(n, a);
+    std::vector<glm::dvec3> out{n};
+    for (const double elevation : {M_PI / 4.0, 80.0 * M_PI / 180.0})
+        for (int k = 0; k < 8; ++k) {
+            const double azimuth = 2.0 * M_PI * k / 8.0;
+            out.push_back(std::cos(elevation) * n +
+                          std::sin(elevation) * (std::cos(azimuth) * a + std::sin(azimuth) * b));
+        }
+    return out;
+}
+
+}  // namespace
+
+size_t UnlitTargets::count() const {
+    return size_t(std::count_if(reason.begin(), reason.end(), [](Unlit r) { return r != Unlit::Lightable; }));
+}
+
+Bounds FreeSpace::enclosure() const {
+    const Bounds &box = scene_.bounds();
+    const double margin = kEnclosureMargin * scene_.lengthScale();
+    Bounds out = box;
+    for (int k = 0; k < 3; ++k) {
+        const bool flat = box.max[k] - box.min[k] <= 1e-3 * scene_.lengthScale();
+        const double reach = flat ? scene_.lengthScale() : margin;
+        out.min[k] -= reach;
+        out.max[k] += reach;
+    }
+    return out;
+}
+
+bool FreeSpace::insideEnclosure(const glm::dvec3 &p) const {
+    const Bounds box = enclosure();
+    for (int k = 0; k < 3; ++k)
+        if (!(p[k] >= box.min[k] && p[k] <= box.max[k])) return false;
+    return true;
+}
+
+double FreeSpace::leaveEnclosure(const glm::dvec3 &from, const glm::dvec3 &direction, double length) const {
+    if (!insideEnclosure(from)) return length;
+    const Bounds box = enclosure();
+    double t = length;
+    for (int k = 0; k < 3; ++k) {
+        if (direction[k] > 0.0) t = std::min(t, (box.max[k] - from[k]) / direction[k]);
+        if (direction[k] < 0.0) t = std::min(t, (box.min[k] - from[k]) / direction[k]);
+    }
+    return std::max(0.0, t);
+}
+
+bool FreeSpace::contains(const glm::dvec3 &p) const {
+    if (!insideEnclosure(p)) return false;
+    int front = 0, back = 0;
+    const float far = std::numeric_limits<float>::infinity();
+    for (const glm::vec3 &direction : probeDirections()) {
+        const Hit hit = scene_.rays().intersect(glm::vec3(p), direction, 0.0f, far);
+        if (!hit.found) continue;
+        const float facing = glm::dot(scene_.rays().faceNormal(hit.triangle), direction);
+        if (facing < 0.0f) ++front;
+        else if (facing > 0.0f) ++back;
+    }
+    return back <= front;
+}
+
+glm::dvec3 FreeSpace::stopAtSurface(const glm::dvec3 &from, const glm::dvec3 &to) const {
+    const glm::dvec3 step = to - from;
+    const double length = glm::length(step);
+    if (!(length > 0.0) || !std::isfinite(length)) return to;
+    const glm::dvec3 direction = step / length;
+    const double inside = leaveEnclosure(from, direction, length);
+    const Hit hit = scene_.rays().intersect(glm::vec3(from), glm::vec3(direction), 0.0f, float(length));
+    if (!hit.found && inside >= length) return to;
+    const double stop = hit.found ? std::min(inside, double(hit.distance)) : inside;
+    return from + direction * std::max(0.0, stop - scene_.rayOffset());
+}
+
+bool FreeSpace::lights(const glm::dvec3 &p, uint32_t v) const {
+    const glm::dvec3 n(scene_.normals()[v]);
+    const glm::dvec3 origin = glm::dvec3(scene_.positions()[v]) + scene_.rayOffset() * n;
+    const glm::dvec3 toward = p - origin;
+    const double distance = glm::length(toward);
+    if (!(glm::dot(n, toward) > 0.0) || !(distance > scene_.rayOffset())) return false;
+    return !scene_.rays()
+                .intersect(glm::vec3(origin), glm::vec3(toward / distance), 0.0f,
+                           float(distance - scene_.rayOffset()))
+                .found;
+}
+
+bool FreeSpace::lightsAnyTarget(const glm::dvec3 &p) const {
+    for (size_t v = 0; v < scene_.vertexCount(); ++v)
+        if (scene_.weight()[v] > 0.0f && lights(p, uint32_t(v))) return true;
+    return false;
+}
+
+double FreeSpace::clearance() const {
+    return std::max(1e-3 * scene_.lengthScale(), 4.0 * scene_.rayOffset());
+}
+
+Unlit FreeSpace::judgeVertex(uint32_t v, float &gap) const {
+    const glm::dvec3 n(scene_.normals()[v]);
+    if (n == glm::dvec3(0.0)) return Unlit::Lightable;  // nothing to judge by: keep it
+    const glm::dvec3 origin = glm::dvec3(scene_.positions()[v]) + scene_.rayOffset() * n;
+    const double reach = scene_.lengthScale();
+    double widest = 0.0;
+    for (const glm::dvec3 &direction : hemisphere(n)) {
+        const Hit hit = scene_.rays().intersect(glm::vec3(origin), glm::vec3(direction), 0.0f, float(reach));
+        const double open = hit.found ? double(hit.distance) : reach;
+        if (direction == n) gap = float(open);
+        widest = std::max(widest, open);
+        if (0.5 * open >= clearance() && contains(origin + 0.5 * open * direction)) return Unlit::Lightable;
+    }
+    return 0.5 * widest < clearance() ? Unlit::TooClose : Unlit::Enclosed;
+}
+
+UnlitTargets FreeSpace::unlitTargets() const {
+    const size_t n = scene_.vertexCount();
+    UnlitTargets out{std::vector<Unlit>(n, Unlit::Lightable), std::vector<float>(n, 0.0f)};
+    tbb::parallel_for(size_t(0), n, [&](size_t v) {
+        if (!(scene_.weight()[v] > 0.0f)) return;
+        float gap = 0.0f;
+        out.reason[v] = judgeVertex(uint32_t(v), gap);
+        if (out.reason[v] != Unlit::TooClose) gap = 0.0f;
+        out.gap[v] = gap;
+    });
+    return out;
+}
+
+}  // namespace lightopt

@@ -1,0 +1,76 @@
+// Free space: where a light may be. The one place that answers "is this point
+// in free space", "does this segment cross a surface" and "can any point of
+// free space light this vertex"; candidates, every optimiser step, the
+// starting grids, the result check and the unlightable-target report ask it.
+//
+// A point is in free space when it lies inside the scene's enclosure (its
+// bounding box grown by a tenth of the scene's size, so that in an open scene
+// a light may sit a little beyond the geometry's edge; along an axis where
+// the scene is flat, within one scene size of its plane) and, of 26 rays from it
+// (to the faces, edges and corners of a cube), no more hit the back of a
+// surface than its front. Inside a closed mesh (a crate, a wall's solid, the
+// void outside a game level, below a ground plane) the rays that hit meet
+// back faces; under a table made of one plane a few rays do and most meet
+// the floor's and walls' fronts; in an open scene most rays escape and those
+// that hit meet fronts.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "scene.h"
+
+namespace lightopt {
+
+// Why a weighted target vertex cannot be lit (the C ABI's
+// lo_scene_unlit_targets).
+enum class Unlit : uint8_t {
+    Lightable = 0,  // or unweighted
+    TooClose = 1,   // faces a surface nearer than any light may come
+    Enclosed = 2,   // inside a closed mesh: sees no free space
+};
+
+struct UnlitTargets {
+    std::vector<Unlit> reason;  // per vertex
+    std::vector<float> gap;     // per vertex: for TooClose, the surface's distance along the normal
+    size_t count() const;       // of vertices that are not Lightable
+};
+
+class FreeSpace {
+public:
+    explicit FreeSpace(const Scene &scene) : scene_(scene) {}
+
+    bool contains(const glm::dvec3 &p) const;
+    // The point where a light moving from `from` to `to` stops: `to` when
+    // the segment crosses no surface and stays in the enclosure, else one ray
+    // offset before the first surface it meets or where it leaves.
+    glm::dvec3 stopAtSurface(const glm::dvec3 &from, const glm::dvec3 &to) const;
+    // p is in front of vertex v and nothing lies between them.
+    bool lights(const glm::dvec3 &p, uint32_t v) const;
+    // p lights some vertex of non-zero weight.
+    bool lightsAnyTarget(const glm::dvec3 &p) const;
+    // The closest a light may come to a surface: nearer, its light on the
+    // surface is a matter of float rounding (and candidates keep this far).
+    double clearance() const;
+    // For every weighted vertex, whether any point of free space lights it:
+    // tried along its normal and 16 further directions of its hemisphere, at
+    // half the distance to the first surface each meets (as eq. 3.6 places a
+    // candidate).
+    UnlitTargets unlitTargets() const;
+
+private:
+    static constexpr double kEnclosureMargin = 0.1;  // of the scene's size
+
+    Bounds enclosure() const;
+    bool insideEnclosure(const glm::dvec3 &p) const;
+    // How far from `from` along the unit direction the enclosure reaches,
+    // at most length (all of it when `from` is already outside).
+    double leaveEnclosure(const glm::dvec3 &from, const glm::dvec3 &direction, double length) const;
+    Unlit judgeVertex(uint32_t v, float &gap) const;
+
+    const Scene &scene_;
+};
+
+}  // namespace lightopt
