@@ -14,6 +14,7 @@ add_library(lightopt_core STATIC
   src/ray_tracer.cpp
   src/settings.cpp
   src/setting_units.cpp
+  src/settings_json.cpp
   src/free_space.cpp
   src/constraints.cpp
   src/effects.cpp

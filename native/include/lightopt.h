@@ -155,6 +155,13 @@ LO_API size_t lo_option_count(void);
 /* Static strings; index in [0, lo_option_count()). */
 LO_API lo_status lo_option_describe(size_t index, const char **name, const char **default_value,
                                     const char **help);
+/* Every option with its type, range and how to show it, as JSON text:
+ * {"options": [{"name", "type" (number, integer, bool, choice, seed: an
+ * unsigned 64-bit value given as text), "default" (text), "min", "max" (null
+ * when unbounded), "unit" (display unit: "W", "m", ""), "quantity" (power,
+ * length, radiance, fraction, count, none), "choices": [{"value", "label"}],
+ * "group", "label", "help"}]}. Buffer protocol as lo_scene_plan's. */
+LO_API lo_status lo_options_json(char *buffer, size_t size, size_t *needed);
 LO_API lo_status lo_options_create(lo_context *ctx, lo_options **out);
 LO_API void lo_options_destroy(lo_options *options);
 /* Values are given as text ("0.15", "dynamic", "true"); an unknown name or a

@@ -18,6 +18,28 @@ struct Option {
     std::function<std::string(const Settings &)> get;
 };
 
+// How an option is shown: label and group, and the unit of its numbers.
+struct Display {
+    const char *label;
+    const char *group;
+    const char *quantity = "none";
+    const char *unit = "";
+};
+
+OptionInfo describe(const char *name, std::string default_value, const char *help, const char *type,
+                    const Display &display) {
+    OptionInfo info;
+    info.name = name;
+    info.default_value = std::move(default_value);
+    info.help = help;
+    info.type = type;
+    info.unit = display.unit;
+    info.quantity = display.quantity;
+    info.group = display.group;
+    info.label = display.label;
+    return info;
+}
+
 [[noreturn]] void badValue(const std::string &name, const std::string &value,
                            const std::string &expected) {
     fail(LO_ERROR_INVALID_ARGUMENT, "option ", name, ": '", value, "' is not ", expected);
@@ -47,22 +69,31 @@ Number parseNumber(const std::string &name, const std::string &text, Number lo, 
 }
 
 template <typename Number>
-Option number(const char *name, Number Settings::*field, Number lo, Number hi, const char *help) {
-    const char *kind = std::is_floating_point_v<Number> ? "a number" : "an integer";
+Option number(const char *name, Number Settings::*field, Number lo, Number hi, const Display &display,
+              const char *help) {
+    constexpr bool real = std::is_floating_point_v<Number>;
+    constexpr bool seed = std::is_same_v<Number, uint64_t>;
+    const char *kind = real ? "a number" : "an integer";
     auto format = [](Number v) {
-        if constexpr (std::is_floating_point_v<Number>) return formatDouble(v);
+        if constexpr (real) return formatDouble(v);
         else return std::to_string(v);
     };
-    return {{name, format(Settings{}.*field), help},
+    OptionInfo info = describe(name, format(Settings{}.*field), help,
+                               real ? "number" : seed ? "seed" : "integer", display);
+    if constexpr (!seed) {
+        info.min = double(lo);
+        if (double(hi) < std::numeric_limits<double>::infinity() && hi != Number(1 << 30)) info.max = double(hi);
+    }
+    return {std::move(info),
             [=](Settings &s, const std::string &text) {
                 s.*field = parseNumber<Number>(name, text, lo, hi, kind);
             },
             [=](const Settings &s) { return format(s.*field); }};
 }
 
-Option flag(const char *name, bool Settings::*field, const char *help) {
+Option flag(const char *name, bool Settings::*field, const Display &display, const char *help) {
     auto format = [](bool v) { return std::string(v ? "true" : "false"); };
-    return {{name, format(Settings{}.*field), help},
+    return {describe(name, format(Settings{}.*field), help, "bool", display),
             [=](Settings &s, const std::string &text) {
                 if (text == "true" || text == "1" || text == "on" || text == "yes")
                     s.*field = true;
@@ -74,117 +105,166 @@ Option flag(const char *name, bool Settings::*field, const char *help) {
             [=](const Settings &s) { return format(s.*field); }};
 }
 
+// choices: value and label of each enumerator, in the enum's order.
 template <typename Enum>
-Option choice(const char *name, Enum Settings::*field, std::vector<const char *> names,
-              const char *help) {
+Option choice(const char *name, Enum Settings::*field, std::vector<ChoiceInfo> choices,
+              const Display &display, const char *help) {
     std::string expected = "one of";
-    for (const char *n : names) expected += std::string(" ") + n;
-    return {{name, names[size_t(Settings{}.*field)], help},
+    for (const ChoiceInfo &c : choices) expected += " " + c.value;
+    OptionInfo info = describe(name, choices[size_t(Settings{}.*field)].value, help, "choice", display);
+    info.choices = choices;
+    return {std::move(info),
             [=](Settings &s, const std::string &text) {
-                for (size_t i = 0; i < names.size(); ++i)
-                    if (text == names[i]) {
+                for (size_t i = 0; i < choices.size(); ++i)
+                    if (text == choices[i].value) {
                         s.*field = Enum(i);
                         return;
                     }
                 badValue(name, text, expected);
             },
-            [=](const Settings &s) { return std::string(names[size_t(s.*field)]); }};
+            [=](const Settings &s) { return choices[size_t(s.*field)].value; }};
 }
+
+const std::vector<ChoiceInfo> kAutoOnOff = {{"auto", "Auto"}, {"on", "On"}, {"off", "Off"}};
 
 const std::vector<Option> &registry() {
     constexpr double inf = std::numeric_limits<double>::infinity();
-    constexpr int big = 1 << 30;
+    constexpr int big = 1 << 30;  // "no limit" for counts: shown without a maximum
     static const std::vector<Option> options = {
-        choice("method", &Settings::method, {"dynamic", "adam", "lbfgs"},
-               "ADAM Dynamic (insert, optimise, merge, remove) or a fixed-count baseline"),
+        choice("method", &Settings::method,
+               {{"dynamic", "ADAM Dynamic"}, {"adam", "ADAM"}, {"lbfgs", "L-BFGS"}},
+               {"Method", "Method"},
+               "ADAM Dynamic adds lights where light is missing, optimizes them, and merges and "
+               "removes the ones it does not need; ADAM and L-BFGS optimize a fixed set of lights"),
+        choice("preset", &Settings::preset,
+               {{"relative", "Relative to the Scene"}, {"thesis", "Thesis (Absolute)"}},
+               {"Setting Units", "Method"},
+               "what light levels, powers and lengths of the settings are measured in: relative: "
+               "the scene's largest weighted target, that times the length unit squared, and an "
+               "eighth of the scene's diagonal, so the defaults suit any scale and light level; "
+               "thesis: W/(m² sr), W and m, the thesis's absolute numbers"),
         number<uint64_t>("seed", &Settings::seed, 0, std::numeric_limits<uint64_t>::max(),
-                         "seed of the candidate selection; same seed, same lights"),
-        choice("up", &Settings::up, {"x", "y", "z"},
-               "the up axis, for the height penalty (glTF: y, Blender: z)"),
-        number("adam.step", &Settings::adam_step, 1e-12, inf, "ADAM step size"),
-        number("adam.iterations", &Settings::adam_iterations, 0, big,
-               "ADAM iterations of phase 2 in each effective iteration"),
-        number("adam.beta1", &Settings::adam_beta1, 0.0, 0.999999, "ADAM first-moment decay"),
-        number("adam.beta2", &Settings::adam_beta2, 0.0, 0.999999999,
+                         {"Seed", "Method", "count"},
+                         "seed of the candidate selection; the same seed gives the same lights"),
+        choice("up", &Settings::up, {{"x", "X"}, {"y", "Y"}, {"z", "Z"}}, {"Up Axis", "Scene"},
+               "the up axis, for the same-height penalty and the starting grid (glTF: Y, Blender: Z)"),
+        number("iterations", &Settings::iterations, 0, big, {"Iterations", "Method", "count"},
+               "iterations of ADAM or L-BFGS when they run alone"),
+        number("grid.power", &Settings::grid_power, 0.0, inf, {"Grid Power", "Method", "power", "W"},
+               "power of each light of a starting grid for ADAM or L-BFGS, W"),
+        number("adam.step", &Settings::adam_step, 1e-12, inf, {"ADAM Step", "ADAM"},
+               "how far ADAM moves the lights per iteration, in the setting units (position: "
+               "length units, power: the square root of power units)"),
+        number("adam.iterations", &Settings::adam_iterations, 0, big, {"ADAM Iterations", "ADAM", "count"},
+               "ADAM iterations that optimize every light after each new light (phase 2)"),
+        number("adam.beta1", &Settings::adam_beta1, 0.0, 0.999999, {"ADAM Beta 1", "ADAM", "fraction"},
+               "ADAM first-moment decay"),
+        number("adam.beta2", &Settings::adam_beta2, 0.0, 0.999999999, {"ADAM Beta 2", "ADAM", "fraction"},
                "ADAM second-moment decay"),
-        number("adam.epsilon", &Settings::adam_epsilon, 1e-300, 1.0,
+        number("adam.epsilon", &Settings::adam_epsilon, 1e-300, 1.0, {"ADAM Epsilon", "ADAM"},
                "ADAM epsilon, on the gradient times adam.step (scale-free)"),
-        choice("adam.schedule", &Settings::adam_schedule, {"constant", "cosine"},
-               "ADAM step schedule in each phase: constant, or cosine-annealed (SGDR)"),
+        choice("adam.schedule", &Settings::adam_schedule, {{"constant", "Constant"}, {"cosine", "Cosine"}},
+               {"ADAM Schedule", "ADAM"},
+               "ADAM step schedule in each phase: constant, or cosine-annealed (large steps to move, "
+               "small ones to land)"),
         number("adam.final_step", &Settings::adam_final_step, 0.0, 1.0,
+               {"ADAM Final Step", "ADAM", "fraction"},
                "with the cosine schedule, the last step as a fraction of adam.step"),
-        flag("adam.keep_moments", &Settings::adam_keep_moments,
-             "keep ADAM's moments across effective iterations instead of resetting them"),
-        number("lbfgs.step", &Settings::lbfgs_step, 1e-12, inf,
-               "length of L-BFGS's first step"),
+        flag("adam.keep_moments", &Settings::adam_keep_moments, {"Keep ADAM Moments", "ADAM"},
+             "keep ADAM's momentum across new lights instead of resetting it"),
+        number("lbfgs.step", &Settings::lbfgs_step, 1e-12, inf, {"L-BFGS Step", "L-BFGS"},
+               "length of L-BFGS's first step, in the setting units (as adam.step)"),
         number("lbfgs.iterations", &Settings::lbfgs_iterations, 1, big,
-               "L-BFGS iterations of phase 1 (the new light's power)"),
-        number("lbfgs.memory", &Settings::lbfgs_memory, 1, 1000, "L-BFGS history size m"),
+               {"L-BFGS Iterations", "L-BFGS", "count"},
+               "L-BFGS iterations that set a new light's power (phase 1)"),
+        number("lbfgs.memory", &Settings::lbfgs_memory, 1, 1000, {"L-BFGS Memory", "L-BFGS", "count"},
+               "L-BFGS history size m"),
         number("lbfgs.max_linesearch", &Settings::lbfgs_max_linesearch, 1, 1000,
-               "most line-search steps per L-BFGS iteration"),
-        number("lbfgs.epsilon", &Settings::lbfgs_epsilon, 0.0, inf,
-               "L-BFGS stops when the gradient norm falls below this"),
-        number("lbfgs.delta", &Settings::lbfgs_delta, 0.0, inf,
-               "L-BFGS stops when the objective improves by less than this"),
-        number("iterations", &Settings::iterations, 0, big,
-               "iterations of the baselines (method adam or lbfgs)"),
+               {"L-BFGS Line Search Steps", "L-BFGS", "count"}, "most line-search steps per L-BFGS iteration"),
+        number("lbfgs.epsilon", &Settings::lbfgs_epsilon, 0.0, inf, {"L-BFGS Epsilon", "L-BFGS"},
+               "L-BFGS stops when the gradient norm of the normalized objective falls below this"),
+        number("lbfgs.delta", &Settings::lbfgs_delta, 0.0, inf, {"L-BFGS Delta", "L-BFGS", "fraction"},
+               "L-BFGS stops when the normalized objective improves by less than this"),
         number("dynamic.iterations", &Settings::effective_iterations, 0, big,
-               "most effective iterations (insert, phase 1, phase 2, clean-up)"),
-        flag("dynamic.settle", &Settings::settle,
-             "run phase 2 again after a clean-up that merged or removed lights"),
+               {"Effective Iterations", "ADAM Dynamic", "count"},
+               "most new lights to try, one per effective iteration (insert, optimize, clean up)"),
+        flag("dynamic.settle", &Settings::settle, {"Settle After Clean-up", "ADAM Dynamic"},
+             "optimize every light again after a clean-up that merged or removed lights"),
+        number("max_lights", &Settings::max_lights, 1, big, {"Most Lights", "ADAM Dynamic", "count"},
+               "most lights a run may hold"),
         number("insert.threshold", &Settings::insert_threshold, 0.0, inf,
-               "weighted radiance difference a vertex needs to become a candidate"),
+               {"Insertion Threshold", "Insertion", "fraction"},
+               "how much light a target vertex must miss (weighted, mean of the channels) to get a "
+               "light of its own, as a fraction of the largest weighted target (thesis preset: in "
+               "W/(m² sr)); higher: fewer lights"),
         number("insert.power", &Settings::insert_power, 1e-12, inf,
-               "power of a newly inserted light, W"),
+               {"Insertion Power", "Insertion", "fraction"},
+               "power of a new light in power units (thesis preset: W), which sets how far from its "
+               "vertex it is placed (eq. 3.4); a light placed nearer starts dimmer"),
         number("candidates.count", &Settings::candidate_count, 1, big,
-               "most candidates kept (the min-heap's size)"),
+               {"Candidates", "Insertion", "count"}, "most candidate vertices kept"),
         number("candidates.distance_factor", &Settings::candidate_distance_factor, 1e-12, inf,
-               "C of eq. 3.4: how far along the normal a candidate light sits"),
-        choice("candidates.selection", &Settings::selection, {"roulette", "best"},
-               "roulette wheel (probability proportional to delta) or the largest delta"),
+               {"Distance Factor", "Insertion"},
+               "C of eq. 3.4: a new light gives its vertex 1/C of the light it misses"),
+        choice("candidates.selection", &Settings::selection, {{"roulette", "Roulette"}, {"best", "Best"}},
+               {"Candidate Selection", "Insertion"},
+               "roulette wheel (chance proportional to the missing light) or always the vertex "
+               "missing most"),
         number("candidates.shown", &Settings::candidates_shown, 0, big,
-               "candidates sampled for display (plus the selected one)"),
-        number("max_lights", &Settings::max_lights, 1, big, "most lights a run may hold"),
-        choice("color", &Settings::color, {"auto", "on", "off"},
-               "optimise the lights' colour in phase 2; auto: only when the target has colour"),
-        choice("shadows", &Settings::shadows, {"auto", "on", "off"},
+               {"Candidates Shown", "Insertion", "count"}, "candidates drawn as arrows (plus the selected one)"),
+        flag("targets.keep_unlit", &Settings::keep_unlit_targets, {"Keep Unlightable Targets", "Targets"},
+             "keep target vertices that no light can reach (faces lying on another surface, faces "
+             "inside closed objects) in the objective; by default they are left out"),
+        choice("color", &Settings::color, kAutoOnOff, {"Color", "Effects"},
+               "optimize the lights' color; auto: only when the target has color"),
+        choice("shadows", &Settings::shadows, kAutoOnOff, {"Shadows", "Effects"},
                "shadows of the direct light; auto: no shadow ray where nothing can block it "
                "or where it changes less than effects.tolerance"),
-        choice("indirect", &Settings::indirect, {"auto", "on", "off"},
+        choice("indirect", &Settings::indirect, kAutoOnOff, {"Indirect Light", "Effects"},
                "light reflected between surfaces; auto: as many bounces as effects.tolerance asks "
                "for, up to indirect.bounces; on: exactly indirect.bounces"),
-        number("indirect.bounces", &Settings::indirect_bounces, 0, 10000,
+        number("indirect.bounces", &Settings::indirect_bounces, 0, 10000, {"Most Bounces", "Effects", "count"},
                "most bounces of indirect light; 0 for direct light only"),
         number("indirect.samples", &Settings::indirect_samples, 1, 1 << 16,
+               {"Indirect Samples", "Effects", "count"},
                "directions per vertex of the last bounce into each vertex (traced once per scene)"),
         number("indirect.bounce_samples", &Settings::indirect_bounce_samples, 1, 1 << 16,
+               {"Bounce Samples", "Effects", "count"},
                "directions per vertex of the bounces before the last (smooth light needs few); "
                "at or above indirect.samples, the same directions serve both"),
         number("effects.tolerance", &Settings::effects_tolerance, 0.0, 1.0,
+               {"Effects Tolerance", "Effects", "fraction"},
                "what a skipped effect may change: the bounces not simulated carry at most this "
                "fraction of the brightest direct radiance, the shadow rays not traced change "
                "a vertex by at most this fraction of the largest target radiance"),
-        choice("accumulate", &Settings::accumulate, {"double", "float"},
-               "type of the gradient's sums over vertices (float: faster, less exact)"),
-        flag("merge.enabled", &Settings::merge, "merge dim lights into bright ones"),
+        choice("accumulate", &Settings::accumulate, {{"double", "Double"}, {"float", "Float"}},
+               {"Accumulate In", "Effects"}, "type of the gradient's sums over vertices (float: faster, less exact)"),
+        flag("merge.enabled", &Settings::merge, {"Merge", "Clean-up"}, "merge dim lights into bright ones"),
         number("merge.threshold", &Settings::merge_threshold, 0.0, inf,
-               "lights below this power (W) are dim"),
-        number("merge.range", &Settings::merge_range, 0.0, inf,
-               "most distance of a merge, m; 0 for any distance"),
-        flag("remove.dim", &Settings::remove_dim,
-             "remove lights at or below the insertion power"),
-        flag("remove.stuck", &Settings::remove_stuck,
-             "remove lights whose derivatives vanish (stuck inside geometry)"),
+               {"Merge Threshold", "Clean-up", "fraction"},
+               "lights below this power are merged into a bright one nearby, in power units "
+               "(thesis preset: W)"),
+        number("merge.range", &Settings::merge_range, 0.0, inf, {"Merge Range", "Clean-up", "fraction"},
+               "most distance of a merge, in length units (thesis preset: m); 0 for any distance"),
+        flag("remove.dim", &Settings::remove_dim, {"Remove Dim Lights", "Clean-up"},
+             "remove lights that give no target vertex as much as the insertion threshold (thesis "
+             "preset: lights at or below the insertion power)"),
+        flag("remove.stuck", &Settings::remove_stuck, {"Remove Stuck Lights", "Clean-up"},
+             "remove lights whose changes change nothing"),
         number("remove.stuck_gradient", &Settings::stuck_gradient, 0.0, inf,
+               {"Stuck Gradient", "Clean-up", "fraction"},
                "relative derivative below which a light counts as stuck"),
-        flag("remove.out_of_bounds", &Settings::remove_out_of_bounds,
-             "remove lights outside the scene's bounding box"),
-        number("penalty.height", &Settings::height_penalty, 0.0, inf,
-               "alpha of the same-height penalty"),
-        number("penalty.power", &Settings::power_penalty, 0.0, inf,
-               "alpha of the same-power penalty"),
+        flag("remove.out_of_bounds", &Settings::remove_out_of_bounds, {"Remove Lights Outside", "Clean-up"},
+             "remove lights outside free space (inside objects, outside the scene) or lighting "
+             "nothing after each clean-up; a result never holds one either way"),
+        number("penalty.height", &Settings::height_penalty, 0.0, inf, {"Same Height", "Constraints"},
+               "how strongly lights are pulled to the same height"),
+        number("penalty.power", &Settings::power_penalty, 0.0, inf, {"Same Power", "Constraints"},
+               "how strongly lights are pulled to the same power"),
         number("penalty.falloff", &Settings::penalty_falloff, 0.0, inf,
-               "horizontal distance (m) over which a pair's penalty fades; 0 for none"),
+               {"Penalty Falloff", "Constraints", "fraction"},
+               "horizontal distance over which a pair's pull fades, in length units (thesis preset: "
+               "m); 0 for none"),
     };
     return options;
 }

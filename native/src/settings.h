@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -65,8 +66,10 @@ struct Settings {
     double lbfgs_epsilon = 1e-6;
     double lbfgs_delta = 1e-6;
 
-    // The baselines (method adam or lbfgs) run this many iterations.
+    // The baselines (method adam or lbfgs) run this many iterations, from a
+    // starting grid of lights of this power each (W; light_grid.h).
     int iterations = 160;
+    double grid_power = 0.5;
 
     // ADAM Dynamic (thesis 3.1-3.4)
     int effective_iterations = 10;
@@ -81,6 +84,10 @@ struct Settings {
     Selection selection = Selection::Roulette;
     int candidates_shown = 100;
     int max_lights = 256;
+    // Weighted target vertices no light can reach (free_space.h) stay in the
+    // objective; by default they are left out, so that the lights are not
+    // pulled toward the bottom of a sofa standing on the floor.
+    bool keep_unlit_targets = false;
     Toggle color = Toggle::Auto;  // optimise colour in phase 2 (effects.h)
 
     // Effects the objective simulates (effects.h), and the accuracy asked for.
@@ -116,10 +123,21 @@ struct Settings {
     double penalty_falloff = 0.0;  // length; 0 = every pair counts fully
 };
 
+struct ChoiceInfo {
+    std::string value, label;
+};
+
+// What a panel, a CLI or a script needs to show and check an option.
 struct OptionInfo {
     std::string name;
     std::string default_value;
     std::string help;
+    std::string type;      // number, integer, bool, choice, seed (unsigned 64-bit, as text)
+    std::string unit;      // display unit: "W", "m", "" ...
+    std::string quantity;  // power, length, radiance, fraction, count, none
+    std::optional<double> min, max;  // for number and integer; max empty when unbounded
+    std::vector<ChoiceInfo> choices;
+    std::string group, label;  // US English
 };
 
 const std::vector<OptionInfo> &optionInfos();

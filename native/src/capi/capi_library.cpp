@@ -3,6 +3,7 @@
 
 #include "capi/handles.h"
 #include "effects.h"
+#include "settings_json.h"
 
 using namespace lightopt;
 using lightopt::capi::guarded;
@@ -35,6 +36,16 @@ void fromLights(const LightSet &lights, size_t capacity, lo_light *out, size_t *
         out[i].power = lights[i].power;
         out[i].flags = lights[i].flags;
     }
+}
+
+void copyText(const std::string &text, char *buffer, size_t size, size_t *needed, const char *what) {
+    requirePointer(needed, "needed");
+    *needed = text.size() + 1;
+    if (!buffer) return;
+    if (size < *needed)
+        fail(LO_ERROR_INVALID_ARGUMENT, "buffer of ", size, " bytes is too small for ", what, " (", *needed,
+             " needed)");
+    std::memcpy(buffer, text.c_str(), *needed);
 }
 
 const Settings &settingsOf(const lo_options *options) {
@@ -81,6 +92,10 @@ lo_status lo_option_describe(size_t index, const char **name, const char **defau
     if (default_value) *default_value = info.default_value.c_str();
     if (help) *help = info.help.c_str();
     return LO_OK;
+}
+
+lo_status lo_options_json(char *buffer, size_t size, size_t *needed) {
+    return guarded(nullptr, [&] { capi::copyText(optionsJson(), buffer, size, needed, "the options"); });
 }
 
 lo_status lo_options_create(lo_context *ctx, lo_options **out) {

@@ -121,13 +121,8 @@ lo_status lo_scene_plan(lo_scene *scene, const lo_options *options, char *buffer
         requirePointer(needed, "needed");
         const Settings &settings = capi::settingsOf(options);
         const auto transport = capi::transportOf(*scene, settings);
-        const std::string text = planJson(planEffects(*scene->scene, settings, transport.get())).dump();
-        *needed = text.size() + 1;
-        if (!buffer) return;
-        if (size < *needed)
-            fail(LO_ERROR_INVALID_ARGUMENT, "buffer of ", size, " bytes is too small for the plan (", *needed,
-                 " needed)");
-        std::memcpy(buffer, text.c_str(), *needed);
+        capi::copyText(planJson(planEffects(*scene->scene, settings, transport.get())).dump(), buffer, size,
+                       needed, "the plan");
     });
 }
 

@@ -70,6 +70,10 @@ void requirePointer(const Pointer *pointer, const char *name) {
 LightSet toLights(size_t count, const lo_light *lights);
 void fromLights(const LightSet &lights, size_t capacity, lo_light *out, size_t *count);
 const Settings &settingsOf(const lo_options *options);
+// The buffer protocol of the text functions (lo_scene_plan and its kind):
+// *needed gets the size with the terminating NUL; a NULL buffer only asks for
+// it, a smaller one is an error naming `what`.
+void copyText(const std::string &text, char *buffer, size_t size, size_t *needed, const char *what);
 // The scene's cached transport operator when the settings may need one (it
 // is built and cached on first use), else null.
 std::shared_ptr<const Transport> transportOf(lo_scene &scene, const Settings &settings);

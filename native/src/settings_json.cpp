@@ -1,0 +1,37 @@
+#include "settings_json.h"
+
+#include <nlohmann/json.hpp>
+
+#include "settings.h"
+
+namespace lightopt {
+
+namespace {
+
+nlohmann::json bound(const std::optional<double> &value) {
+    return value ? nlohmann::json(*value) : nlohmann::json(nullptr);
+}
+
+}  // namespace
+
+std::string optionsJson() {
+    nlohmann::json options = nlohmann::json::array();
+    for (const OptionInfo &info : optionInfos()) {
+        nlohmann::json choices = nlohmann::json::array();
+        for (const ChoiceInfo &c : info.choices) choices.push_back({{"value", c.value}, {"label", c.label}});
+        options.push_back({{"name", info.name},
+                           {"type", info.type},
+                           {"default", info.default_value},
+                           {"min", bound(info.min)},
+                           {"max", bound(info.max)},
+                           {"unit", info.unit},
+                           {"quantity", info.quantity},
+                           {"choices", choices},
+                           {"group", info.group},
+                           {"label", info.label},
+                           {"help", info.help}});
+    }
+    return nlohmann::json{{"options", options}}.dump();
+}
+
+}  // namespace lightopt
