@@ -22,6 +22,8 @@ add_executable(native_tests
   native/test_cli_convert.cpp
   native/test_indirect.cpp
   native/test_effects_plan.cpp
+  native/test_free_space.cpp
+  native/test_units.cpp
 )
 target_link_libraries(native_tests PRIVATE lightopt_test_scenes GTest::gtest_main)
 # test_cli_convert.cpp runs the real command-line tool.

@@ -229,6 +229,16 @@ LO_API lo_status lo_scene_evaluate(lo_scene *scene, const lo_options *options,
 LO_API lo_status lo_scene_plan(lo_scene *scene, const lo_options *options, char *buffer,
                                size_t size, size_t *needed);
 
+/* Weighted target vertices that no point of free space can light, found
+ * before a run (which leaves them out of the objective unless the option
+ * targets.keep_unlit is on). Per vertex (vertex_count entries each; either
+ * may be NULL): reason 0 = lightable or unweighted, 1 = faces a surface `gap`
+ * scene units (metres) away, too close for any light (a sofa's bottom on the
+ * floor: 0), 2 = inside a closed mesh: sees no free space; gap is 0 unless
+ * reason is 1. options may be NULL. */
+LO_API lo_status lo_scene_unlit_targets(lo_scene *scene, const lo_options *options, uint8_t *reason,
+                                        float *gap);
+
 /* ---- candidates ("Find Candidates" in the thesis's UI) ---------------------- */
 LO_API lo_status lo_scene_find_candidates(lo_scene *scene, const lo_options *options,
                                           size_t light_count, const lo_light *lights,

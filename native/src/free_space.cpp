@@ -59,6 +59,22 @@ Bounds FreeSpace::enclosure() const {
     return out;
 }
 
+std::unique_ptr<Scene> withoutTargets(const Scene &scene, const UnlitTargets &unlit) {
+    std::vector<float> weight = scene.weight();
+    for (size_t v = 0; v < weight.size(); ++v)
+        if (unlit.reason[v] != Unlit::Lightable) weight[v] = 0.0f;
+    MeshArrays arrays;
+    arrays.vertex_count = scene.vertexCount();
+    arrays.positions = &scene.positions()[0].x;
+    arrays.normals = &scene.normals()[0].x;
+    arrays.albedo = &scene.albedo()[0].x;
+    arrays.target = &scene.target()[0].x;
+    arrays.weight = weight.data();
+    arrays.triangle_count = scene.triangleCount();
+    arrays.triangles = &scene.triangles()[0].x;
+    return std::make_unique<Scene>(arrays);
+}
+
 bool FreeSpace::insideEnclosure(const glm::dvec3 &p) const {
     const Bounds box = enclosure();
     for (int k = 0; k < 3; ++k)
@@ -77,18 +93,32 @@ double FreeSpace::leaveEnclosure(const glm::dvec3 &from, const glm::dvec3 &direc
     return std::max(0.0, t);
 }
 
+FreeSpace::Ray FreeSpace::walk(const glm::dvec3 &p, const glm::vec3 &direction) const {
+    constexpr int kMostCrossings = 32;
+    const float far = std::numeric_limits<float>::infinity();
+    int depth = 0;  // closed meshes entered along the ray and not yet left
+    float t = 0.0f;
+    for (int crossing = 0; crossing < kMostCrossings; ++crossing) {
+        const Hit hit = scene_.rays().intersect(glm::vec3(p), direction, t, far);
+        if (!hit.found) return crossing == 0 ? Ray::Escapes : Ray::Free;
+        const float facing = glm::dot(scene_.rays().faceNormal(hit.triangle), direction);
+        // A face without area (facing 0) is passed over.
+        if (facing > 0.0f && depth-- == 0) return Ray::Solid;  // left a mesh it never entered
+        if (facing < 0.0f) ++depth;
+        t = std::nextafter(hit.distance, far);
+    }
+    return Ray::Free;
+}
+
 bool FreeSpace::contains(const glm::dvec3 &p) const {
     if (!insideEnclosure(p)) return false;
-    int front = 0, back = 0;
-    const float far = std::numeric_limits<float>::infinity();
+    int solid = 0, free = 0;
     for (const glm::vec3 &direction : probeDirections()) {
-        const Hit hit = scene_.rays().intersect(glm::vec3(p), direction, 0.0f, far);
-        if (!hit.found) continue;
-        const float facing = glm::dot(scene_.rays().faceNormal(hit.triangle), direction);
-        if (facing < 0.0f) ++front;
-        else if (facing > 0.0f) ++back;
+        const Ray ray = walk(p, direction);
+        if (ray == Ray::Solid) ++solid;
+        else if (ray == Ray::Free) ++free;
     }
-    return back <= front;
+    return solid <= free;
 }
 
 glm::dvec3 FreeSpace::stopAtSurface(const glm::dvec3 &from, const glm::dvec3 &to) const {
@@ -125,20 +155,30 @@ double FreeSpace::clearance() const {
     return std::max(1e-3 * scene_.lengthScale(), 4.0 * scene_.rayOffset());
 }
 
+double FreeSpace::faceGap(uint32_t v) const {
+    // From just behind the vertex, so that a surface flush with its face (a
+    // sofa's bottom on the floor) is met at 0; the face itself, seen from
+    // behind that near, is passed over by the ray tracer (ray_tracer.h).
+    const glm::dvec3 n(scene_.normals()[v]);
+    const double offset = scene_.rayOffset();
+    const glm::dvec3 behind = glm::dvec3(scene_.positions()[v]) - offset * n;
+    const Hit hit = scene_.rays().intersect(glm::vec3(behind), glm::vec3(n), 0.0f,
+                                            float(scene_.lengthScale()));
+    return hit.found ? std::max(0.0, double(hit.distance) - offset) : scene_.lengthScale();
+}
+
 Unlit FreeSpace::judgeVertex(uint32_t v, float &gap) const {
     const glm::dvec3 n(scene_.normals()[v]);
     if (n == glm::dvec3(0.0)) return Unlit::Lightable;  // nothing to judge by: keep it
     const glm::dvec3 origin = glm::dvec3(scene_.positions()[v]) + scene_.rayOffset() * n;
     const double reach = scene_.lengthScale();
-    double widest = 0.0;
     for (const glm::dvec3 &direction : hemisphere(n)) {
         const Hit hit = scene_.rays().intersect(glm::vec3(origin), glm::vec3(direction), 0.0f, float(reach));
         const double open = hit.found ? double(hit.distance) : reach;
-        if (direction == n) gap = float(open);
-        widest = std::max(widest, open);
         if (0.5 * open >= clearance() && contains(origin + 0.5 * open * direction)) return Unlit::Lightable;
     }
-    return 0.5 * widest < clearance() ? Unlit::TooClose : Unlit::Enclosed;
+    gap = float(faceGap(v));
+    return gap < 2.0 * clearance() ? Unlit::TooClose : Unlit::Enclosed;
 }
 
 UnlitTargets FreeSpace::unlitTargets() const {

@@ -16,6 +16,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -38,6 +39,12 @@ struct UnlitTargets {
     size_t count() const;       // of vertices that are not Lightable
 };
 
+class FreeSpace;
+
+// The scene with the weight of every unlit vertex set to 0: what a run
+// optimises when unlit targets are left out (targets.keep_unlit).
+std::unique_ptr<Scene> withoutTargets(const Scene &scene, const UnlitTargets &unlit);
+
 class FreeSpace {
 public:
     explicit FreeSpace(const Scene &scene) : scene_(scene) {}
@@ -57,18 +64,23 @@ public:
     // For every weighted vertex, whether any point of free space lights it:
     // tried along its normal and 16 further directions of its hemisphere, at
     // half the distance to the first surface each meets (as eq. 3.6 places a
-    // candidate).
+    // candidate). One that none lights is TooClose when the surface its face
+    // looks at is nearer than twice the clearance (the gap), else Enclosed.
     UnlitTargets unlitTargets() const;
 
 private:
     static constexpr double kEnclosureMargin = 0.1;  // of the scene's size
 
+    enum class Ray { Escapes, Free, Solid };
+    Ray walk(const glm::dvec3 &p, const glm::vec3 &direction) const;
     Bounds enclosure() const;
     bool insideEnclosure(const glm::dvec3 &p) const;
     // How far from `from` along the unit direction the enclosure reaches,
     // at most length (all of it when `from` is already outside).
     double leaveEnclosure(const glm::dvec3 &from, const glm::dvec3 &direction, double length) const;
     Unlit judgeVertex(uint32_t v, float &gap) const;
+    // Distance along v's normal to the surface its face looks at.
+    double faceGap(uint32_t v) const;
 
     const Scene &scene_;
 };

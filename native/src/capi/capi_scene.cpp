@@ -3,6 +3,7 @@
 #include <cstring>
 
 #include "capi/handles.h"
+#include "free_space.h"
 #include "io/scene_file.h"
 #include "effects.h"
 #include "objective.h"
@@ -123,6 +124,18 @@ lo_status lo_scene_plan(lo_scene *scene, const lo_options *options, char *buffer
         const auto transport = capi::transportOf(*scene, settings);
         capi::copyText(planJson(planEffects(*scene->scene, settings, transport.get())).dump(), buffer, size,
                        needed, "the plan");
+    });
+}
+
+lo_status lo_scene_unlit_targets(lo_scene *scene, const lo_options * /*options: none decides it yet*/,
+                                 uint8_t *reason, float *gap) {
+    if (!scene) return LO_ERROR_INVALID_ARGUMENT;
+    return guarded(scene->context, [&] {
+        const UnlitTargets unlit = FreeSpace(*scene->scene).unlitTargets();
+        for (size_t v = 0; v < unlit.reason.size(); ++v) {
+            if (reason) reason[v] = uint8_t(unlit.reason[v]);
+            if (gap) gap[v] = unlit.gap[v];
+        }
     });
 }
 

@@ -75,6 +75,7 @@ std::optional<Placement> placeAlongNormal(const Scene &scene, const FreeSpace &s
     const double offset = scene.rayOffset();
     const Hit hit = scene.rays().intersect(glm::vec3(x + offset * n), glm::vec3(n), 0.0f, float(r));
     if (hit.found && hit.distance < r) r = 0.5 * (offset + hit.distance);
+    if (r < space.clearance()) return std::nullopt;  // it faces a surface too close for any light
     const Placement placement{x + n * r, settings.preset == Preset::Thesis
                                              ? settings.insert_power
                                              : missing * r * r / (mean_albedo * factor)};

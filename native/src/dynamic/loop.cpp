@@ -5,15 +5,16 @@
 #include "dynamic/phases.h"
 #include "dynamic/removal.h"
 #include "error.h"
+#include "free_space.h"
 #include "setting_units.h"
 
 namespace lightopt {
 
 LightOptimization::LightOptimization(const Scene &scene, const Settings &settings, LightSet initial,
                                      std::shared_ptr<const Transport> transport)
-    : scene_(scene),
+    : scene_(goalFor(scene, settings)),
       options_(settings),
-      settings_(resolveUnits(scene, settings)),
+      settings_(resolveUnits(scene_, settings)),
       objective_(scene, settings_, std::move(transport)),
       context_(objective_, cancel_, settings.method == Method::Dynamic ? settings.effective_iterations : 1),
       random_(settings.seed),
@@ -23,6 +24,14 @@ LightOptimization::LightOptimization(const Scene &scene, const Settings &setting
         fail(LO_ERROR_INVALID_ARGUMENT, "the run starts with ", lights_.size(),
              " lights, more than max_lights = ", settings.max_lights);
     for (Light &light : lights_) light.id = next_id_++;
+}
+
+const Scene &LightOptimization::goalFor(const Scene &scene, const Settings &settings) {
+    if (settings.keep_unlit_targets) return scene;
+    const UnlitTargets unlit = FreeSpace(scene).unlitTargets();
+    if (unlit.count() == 0) return scene;
+    goal_ = withoutTargets(scene, unlit);
+    return *goal_;
 }
 
 RunResult LightOptimization::run(ProgressFunction progress) {

@@ -90,6 +90,11 @@ private:
     // rescored when any were.
     Snapshot checkedResult(Snapshot best);
 
+    // The scene the run optimises: the given one or, unless targets.keep_unlit,
+    // a copy without the weighted vertices no light can reach (free_space.h).
+    const Scene &goalFor(const Scene &scene, const Settings &settings);
+
+    std::unique_ptr<Scene> goal_;
     const Scene &scene_;
     Settings options_;
     Settings settings_;

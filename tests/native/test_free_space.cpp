@@ -1,0 +1,83 @@
+// Free space (free_space.h): which points a light may occupy, segments that
+// stop at surfaces, and the target vertices no light can reach, on real
+// Embree rays through closed and open meshes.
+#include <gtest/gtest.h>
+
+#include "free_space.h"
+#include "scenes.h"
+
+namespace lightopt {
+namespace {
+
+// The one-table room with a sofa (a closed box standing on the floor, painted
+// all over, bottom included, and the floor under it with it) and a crate shut
+// inside a larger closed box.
+test::Mesh furnishedRoom() {
+    test::Mesh mesh = test::roomWithOneTable();
+    mesh.addBox({0.5f, 2.8f, 0.0f}, {2.5f, 3.6f, 0.8f}, 4, false, glm::vec3(0.5f));  // the sofa
+    mesh.paintTarget({0.5f, 2.8f, 0.0f}, {2.5f, 3.6f, 0.8f}, glm::vec3(0.1f));
+    mesh.addBox({4.5f, 0.3f, 0.0f}, {5.5f, 1.3f, 1.0f}, 2, false, glm::vec3(0.5f));    // a cupboard
+    mesh.addBox({4.7f, 0.5f, 0.2f}, {5.3f, 1.1f, 0.6f}, 2, false, glm::vec3(0.5f));    // shut in it
+    mesh.paintTarget({4.7f, 0.5f, 0.2f}, {5.3f, 1.1f, 0.6f}, glm::vec3(0.1f));
+    return mesh;
+}
+
+TEST(FreeSpace, TellsTheRoomFromSolidAndOutside) {
+    const Scene scene = furnishedRoom().scene();
+    const FreeSpace space(scene);
+    EXPECT_TRUE(space.contains({3.0, 2.0, 2.0}));    // in the room
+    EXPECT_TRUE(space.contains({3.0, 2.0, 0.4}));    // under the table
+    EXPECT_FALSE(space.contains({1.5, 3.2, 0.4}));   // inside the sofa
+    EXPECT_FALSE(space.contains({5.0, 0.8, 0.4}));   // inside the crate inside the cupboard
+    EXPECT_FALSE(space.contains({5.0, 0.8, 0.8}));   // inside the cupboard, above the crate
+    EXPECT_FALSE(space.contains({3.0, 2.0, 3.2}));   // above the ceiling
+    EXPECT_FALSE(space.contains({3.0, 2.0, 30.0}));  // far outside
+}
+
+TEST(FreeSpace, AStepThroughASurfaceStopsBeforeIt) {
+    const Scene scene = furnishedRoom().scene();
+    const FreeSpace space(scene);
+    const glm::dvec3 stop = space.stopAtSurface({3.0, 2.0, 2.0}, {3.0, 2.0, 4.0});  // through the ceiling
+    EXPECT_LT(stop.z, 3.0);
+    EXPECT_GT(stop.z, 3.0 - 10.0 * scene.rayOffset());
+    EXPECT_TRUE(space.contains(stop));
+    const glm::dvec3 free_step{3.5, 2.0, 2.2};
+    EXPECT_EQ(space.stopAtSurface({3.0, 2.0, 2.0}, free_step), free_step);
+}
+
+TEST(FreeSpace, FindsTheTargetsNoLightCanReach) {
+    const test::Mesh mesh = furnishedRoom();
+    const Scene scene = mesh.scene();
+    const UnlitTargets unlit = FreeSpace(scene).unlitTargets();
+    size_t bottom = 0, shut = 0, lit_sofa = 0;
+    for (size_t v = 0; v < scene.vertexCount(); ++v) {
+        const glm::vec3 p = scene.positions()[v], n = scene.normals()[v];
+        if (!(scene.weight()[v] > 0.0f)) {
+            EXPECT_EQ(unlit.reason[v], Unlit::Lightable) << "unweighted vertex " << v;
+            continue;
+        }
+        const bool in_cupboard = p.x > 4.6f && p.x < 5.4f;
+        if (in_cupboard) {
+            EXPECT_EQ(unlit.reason[v], Unlit::Enclosed) << "vertex " << v;
+            ++shut;
+        } else if (n.z < -0.5f) {  // the sofa's bottom, on the floor
+            EXPECT_EQ(unlit.reason[v], Unlit::TooClose) << "vertex " << v;
+            EXPECT_LT(unlit.gap[v], 1e-3f) << "vertex " << v;
+            ++bottom;
+        } else if (n.z > 0.5f && p.z < 0.01f) {  // the floor under the sofa
+            const bool under = p.x > 0.51f && p.x < 2.49f && p.y > 2.81f && p.y < 3.59f;
+            if (under) EXPECT_NE(unlit.reason[v], Unlit::Lightable) << "vertex " << v;
+        } else if (n.z > 0.5f || std::abs(p.z - 0.4f) < 0.05f) {  // its top, and its sides half-way up
+            EXPECT_EQ(unlit.reason[v], Unlit::Lightable) << "vertex " << v;
+            ++lit_sofa;
+        }
+    }
+    EXPECT_GT(bottom, 0u);
+    EXPECT_GT(shut, 0u);
+    EXPECT_GT(lit_sofa, 0u);
+    EXPECT_EQ(unlit.count(), size_t(std::count_if(unlit.reason.begin(), unlit.reason.end(),
+                                                  [](Unlit r) { return r != Unlit::Lightable; })));
+}
+
+}  // namespace
+}  // namespace lightopt
