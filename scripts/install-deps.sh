@@ -11,6 +11,7 @@ packages=(
   clang libclang-rt-14-dev
   blender python3 python3-numpy python3-pytest python3-matplotlib
   xvfb xauth libgl1-mesa-dri imagemagick
+  openarena-081-maps  # a real level for the free-space test (tests/native/test_openarena.cpp)
 )
 
 missing=()

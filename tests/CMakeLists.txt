@@ -24,6 +24,7 @@ add_executable(native_tests
   native/test_effects_plan.cpp
   native/test_free_space.cpp
   native/test_units.cpp
+  native/test_openarena.cpp
 )
 target_link_libraries(native_tests PRIVATE lightopt_test_scenes GTest::gtest_main)
 # test_cli_convert.cpp runs the real command-line tool.

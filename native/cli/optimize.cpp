@@ -2,6 +2,7 @@
 // ADAM Dynamic or a baseline on a glTF scene, the optimised lights written
 // back into a copy of the scene.
 #include <cstdio>
+#include <cstdlib>
 #include <regex>
 
 #include "commands.h"
@@ -44,7 +45,6 @@ public:
         subcommand->add_option("--report", report_path_, "the run's report as JSON");
         subcommand->add_option("--log", log_path_, "every evaluation as CSV");
         subcommand->add_option("--grid", grid_text_, "start from NxM lights on a grid instead of the scene's own");
-        subcommand->add_option("--grid-power", grid_power_, "power of each grid light, W")->default_val(0.5);
         subcommand->add_flag("--dark", dark_, "start from no light at all instead of the scene's own");
         subcommand->add_flag("--keep-scene-lights", keep_, "never remove or merge the scene's own lights");
     }
@@ -79,8 +79,13 @@ private:
         std::vector<lo_light> lights;
         if (!grid_text_.empty()) {
             const Grid grid = parseGrid(grid_text_);
+            // The option grid.power (--grid-power), so the CLI, the add-on and
+            // the study share its default.
+            char power[64];
+            library.check(lo_options_get(options, "grid.power", power, sizeof power));
             lights = fetchAll<lo_light>(library, [&](size_t capacity, lo_light *out, size_t *count) {
-                return lo_scene_grid_lights(scene, options, grid.nx, grid.ny, grid_power_, capacity, out, count);
+                return lo_scene_grid_lights(scene, options, grid.nx, grid.ny, std::strtod(power, nullptr),
+                                            capacity, out, count);
             });
         } else if (!dark_) {
             lights = fileLights(library, scene);
@@ -112,7 +117,6 @@ private:
     }
 
     std::string out_path_, report_path_, log_path_, grid_text_;
-    double grid_power_ = 0.5;
     bool dark_ = false, keep_ = false;
 };
 
