@@ -32,6 +32,7 @@ add_library(lightopt_core STATIC
   src/dynamic/merge.cpp
   src/dynamic/removal.cpp
   src/dynamic/loop.cpp
+  src/dynamic/explanation.cpp
   src/light_grid.cpp
   src/io/report.cpp
   src/io/atomic_file.cpp

@@ -69,6 +69,7 @@ public:
         if (!report_path_.empty()) library.check(lo_run_write_report(run.get(), report_path_.c_str()));
         if (!log_path_.empty()) library.check(lo_run_write_log(run.get(), log_path_.c_str()));
         printSummary(summary, lights);
+        std::printf("%s\n", runExplanation(library, run.get()).c_str());
         // The plan the run followed; its transport is the scene's by now.
         printPlan(scenePlan(library, scene.get(), options.get()));
         return 0;
@@ -92,6 +93,13 @@ private:
         }
         for (lo_light &light : lights) light.flags = LO_LIGHT_FREE_ALL | (keep_ && grid_text_.empty() ? LO_LIGHT_KEEP : 0u);
         return lights;
+    }
+
+    static std::string runExplanation(const Library &library, const lo_run *run) {
+        const std::vector<char> text = fetchAll<char>(library, [run](size_t size, char *buffer, size_t *needed) {
+            return lo_run_explanation(run, buffer, size, needed);
+        });
+        return text.data();
     }
 
     static std::vector<lo_light> resultLights(const Library &library, const lo_run *run) {

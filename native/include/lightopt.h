@@ -281,6 +281,12 @@ LO_API lo_status lo_run_log(const lo_run *run, size_t capacity, lo_log_row *rows
 /* The log as CSV and the report as JSON, each written whole or not at all. */
 LO_API lo_status lo_run_write_log(const lo_run *run, const char *path);
 LO_API lo_status lo_run_write_report(const lo_run *run, const char *path);
+/* Why the run ended as it did, in plain words: first the outcome (with, for
+ * a run that ends with no light, the reason: "Every light it tried was
+ * removed as too dim: ..."), then one line per effective iteration (lights
+ * inserted, merged, removed as dim, stuck, outside free space or lighting
+ * nothing; why L-BFGS stopped). Buffer protocol as lo_scene_plan's. */
+LO_API lo_status lo_run_explanation(const lo_run *run, char *buffer, size_t size, size_t *needed);
 LO_API void lo_run_destroy(lo_run *run);
 
 #ifdef __cplusplus

@@ -3,6 +3,7 @@
 #include <optional>
 
 #include "capi/handles.h"
+#include "dynamic/explanation.h"
 #include "dynamic/loop.h"
 #include "io/atomic_file.h"
 #include "io/report.h"
@@ -198,7 +199,15 @@ lo_status lo_run_write_report(const lo_run *run, const char *path) {
     return guarded(run->context, [&] {
         requirePointer(path, "path");
         writeTextAtomically(path, reportJson(finished(run), run->optimization->log(), *run->scene->scene,
-                                             run->optimization->settings()));
+                                             run->optimization->options(), run->optimization->settings()));
+    });
+}
+
+lo_status lo_run_explanation(const lo_run *run, char *buffer, size_t size, size_t *needed) {
+    if (!run) return LO_ERROR_INVALID_ARGUMENT;
+    return guarded(run->context, [&] {
+        capi::copyText(explanation(finished(run), run->optimization->settings()), buffer, size, needed,
+                       "the explanation");
     });
 }
 

@@ -136,6 +136,7 @@ bool LightOptimization::cleanUp(Evaluation &current, IterationEvents &events) {
 
 void LightOptimization::checkpoint(RunResult &result, const Evaluation &evaluation) {
     result.checkpoints.push_back(checkedResult(context_.snapshot(lights_, evaluation)));
+    context_.recordCheckpoint(result.checkpoints.back().normalized);
     context_.startCheckpointInterval();
 }
 

@@ -1,5 +1,6 @@
 #include "dynamic/run_context.h"
 
+#include <cmath>
 #include <limits>
 
 namespace lightopt {
@@ -53,10 +54,12 @@ Evaluation RunContext::evaluate(const LightSet &lights, lo_phase phase, bool all
     row.elapsed = elapsedSeconds();
     log_.push_back(row);
     if (!best_ || result.total() < best_->total()) best_ = snapshot(lights, result);
-    best_normalized_ = std::min(best_normalized_, row.normalized);
+    // The best checkpoint so far: what the run would hand back (and its
+    // report state) if it ended now; before the first, this evaluation.
+    const double best = std::isfinite(best_normalized_) ? best_normalized_ : row.normalized;
     const lo_progress report{log_.size(),      effective_iteration_, max_effective_iterations_,
                              int32_t(phase),   row.light_count,      row.objective,
-                             row.normalized,   best_normalized_,     row.elapsed};
+                             row.normalized,   best,                 row.elapsed};
     {
         std::lock_guard<std::mutex> lock(current_mutex_);
         latest_ = report;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <atomic>
+#include <algorithm>
 #include <chrono>
 #include <functional>
 #include <mutex>
@@ -69,6 +70,9 @@ public:
     // startCheckpointInterval, if any.
     const std::optional<Snapshot> &bestSinceCheckpoint() const { return best_; }
     void startCheckpointInterval() { best_.reset(); }
+    // A checkpoint of this normalised objective was taken: progress reports
+    // the best of them as "best".
+    void recordCheckpoint(double normalized) { best_normalized_ = std::min(best_normalized_, normalized); }
     Snapshot snapshot(const LightSet &lights, const Evaluation &evaluation) const;
 
     LightSet currentLights() const;  // thread-safe

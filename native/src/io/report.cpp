@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "dynamic/explanation.h"
 #include "io/gltf.h"
 
 namespace lightopt {
@@ -55,6 +56,31 @@ json settingsJson(const Settings &settings) {
     return out;
 }
 
+json removedJson(const RemovalCounts &r) {
+    return {{"dim", r.dim}, {"stuck", r.stuck}, {"outside", r.outside}, {"dead", r.dead}};
+}
+
+json iterationsJson(const RunResult &result) {
+    json out = json::array();
+    const std::vector<std::string> lines = iterationLines(result);
+    for (size_t i = 0; i < result.events.size(); ++i) {
+        const IterationEvents &e = result.events[i];
+        out.push_back({{"effective_iteration", e.iteration},
+                       {"inserted", e.inserted},
+                       {"inserted_power_watts", e.inserted_power},
+                       {"power_after_phase1_watts", e.phase1_power},
+                       {"merged", e.merged},
+                       {"removed", removedJson(e.removed)},
+                       {"lbfgs_stop", e.lbfgs_stop},
+                       {"text", lines[i]}});
+    }
+    return out;
+}
+
+json unitsJson(const SettingUnits &units) {
+    return {{"length_m", units.length}, {"radiance_w_m2_sr", units.radiance}, {"power_w", units.power}};
+}
+
 json phaseCounts(const std::vector<LogRow> &log) {
     json out = json::object();
     for (const LogRow &row : log) {
@@ -77,12 +103,12 @@ std::string logCsv(const std::vector<LogRow> &log) {
 }
 
 std::string reportJson(const RunResult &result, const std::vector<LogRow> &log, const Scene &scene,
-                       const Settings &settings) {
+                       const Settings &options, const Settings &resolved) {
     json checkpoints = json::array();
     for (const Snapshot &s : result.checkpoints) checkpoints.push_back(snapshotJson(s));
     const json report = {
         {"lightopt_version", LIGHTOPT_VERSION},
-        {"method", methodName(settings.method)},
+        {"method", methodName(options.method)},
         {"scene",
          {{"vertices", scene.vertexCount()},
           {"triangles", scene.triangleCount()},
@@ -96,7 +122,12 @@ std::string reportJson(const RunResult &result, const std::vector<LogRow> &log, 
         {"wall_seconds", result.wall_seconds},
         {"checkpoints", checkpoints},
         {"candidates", candidatesJson(result.candidates)},
-        {"settings", settingsJson(settings)},
+        {"settings", settingsJson(options)},
+        {"setting_units", unitsJson(resolved.units)},
+        {"removed_at_start", removedJson(result.removed_at_start)},
+        {"iterations", iterationsJson(result)},
+        {"outcome", outcome(result, resolved)},
+        {"explanation", explanation(result, resolved)},
     };
     return report.dump(2) + "\n";
 }
