@@ -118,7 +118,7 @@ def quake_experiments(scene, seeds, quick):
     dyn = flags(method="dynamic", dynamic_iterations=effective, adam_step=1, lbfgs_step=1, insert_threshold=0.05,
                 color="on", candidates_selection="roulette", merge_enabled=False)
     base = lambda method: flags(method=method, iterations=iterations, adam_step=1, lbfgs_step=1, color="on",
-                                merge_enabled=False) + ["--grid", "4x5", "--grid-power", "0.5"]
+                                merge_enabled=False) + ["--grid", "4x5"]  # grid.power's default
     e = Experiment("quake", "methods", f"Quake {scene.title.split()[-1]}: {effective} effective iterations (Fig. 5.7, 5.8)")
     for s in seeds:
         e.runs.append(Run(scene, "ADAM Dynamic", s, [dyn + ["--dark"]]))
@@ -172,8 +172,10 @@ class Runner:
     def stage(self, scene_path, args, seed, folder):
         folder.mkdir(parents=True, exist_ok=True)
         out, report, log = folder / "result.glb", folder / "report.json", folder / "log.csv"
+        # The study measures the thesis's method with the thesis's absolute
+        # numbers (and the thresholds chosen for them above).
         command = [str(self.cli), "optimize", str(scene_path), "--out", str(out), "--report", str(report),
-                   "--log", str(log), "--seed", str(seed)] + args
+                   "--log", str(log), "--seed", str(seed), "--preset", "thesis"] + args
         stamp = folder / "command.json"
         key = {"command": command, "scene_mtime": Path(scene_path).stat().st_mtime,
                "cli_mtime": self.cli.stat().st_mtime}

@@ -44,9 +44,9 @@ TABLE_TOP_CELL = 0.05
 LEG = 0.05
 TABLES = {"Table.Left": (-1.5, 0.5), "Table.Right": (1.5, -0.5)}
 TARGET_LUX = 500.0
-# The thesis's insertion threshold, 0.15, is 15% of a full target of 1
-# W/(m^2 sr); 15% of this scene's 0.14 W/(m^2 sr) is 0.02.
-INSERT_THRESHOLD = 0.02
+# The default: 15% of the largest weighted target (the relative preset; the
+# thesis's absolute 0.15 W/(m^2 sr) would be all of this scene's 0.14).
+INSERT_THRESHOLD = 0.15
 ALBEDO = {"Wall": 0.7, "Floor": 0.3, "Ceiling": 0.8, "Table": 0.6}
 
 
