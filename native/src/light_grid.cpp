@@ -23,6 +23,10 @@ LightSet gridLights(const Scene &scene, Axis up, int nx, int ny, double power) {
     const int a = (u + 1) % 3, b = (u + 2) % 3;  // the horizontal axes, in cyclic order
     const Bounds &box = scene.bounds();
     const FreeSpace space(scene);
+    // A flat scene (a floor alone) has no height to be three quarters up:
+    // there the grid spans half the scene's size above its plane.
+    const double extent = box.max[u] - box.min[u];
+    const double height_span = extent > 1e-3 * scene.lengthScale() ? extent : 0.5 * scene.lengthScale();
     LightSet lights;
     for (int j = 0; j < ny; ++j)
         for (int i = 0; i < nx; ++i) {
@@ -31,7 +35,7 @@ LightSet gridLights(const Scene &scene, Axis up, int nx, int ny, double power) {
             light.position[b] = box.min[b] + (box.max[b] - box.min[b]) * (j + 0.5) / ny;
             light.power = power;
             for (const double height : kHeights) {
-                light.position[u] = box.min[u] + height * (box.max[u] - box.min[u]);
+                light.position[u] = box.min[u] + height * height_span;
                 if (space.contains(light.position) && space.lightsAnyTarget(light.position)) {
                     lights.push_back(light);
                     break;

@@ -28,16 +28,14 @@ struct Display {
 
 OptionInfo describe(const char *name, std::string default_value, const char *help, const char *type,
                     const Display &display) {
-    OptionInfo info;
-    info.name = name;
-    info.default_value = std::move(default_value);
-    info.help = help;
-    info.type = type;
-    info.unit = display.unit;
-    info.quantity = display.quantity;
-    info.group = display.group;
-    info.label = display.label;
-    return info;
+    return {.name = name,
+            .default_value = std::move(default_value),
+            .help = help,
+            .type = type,
+            .unit = display.unit,
+            .quantity = display.quantity,
+            .group = display.group,
+            .label = display.label};
 }
 
 [[noreturn]] void badValue(const std::string &name, const std::string &value,

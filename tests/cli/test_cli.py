@@ -289,8 +289,9 @@ def test_a_file_that_is_no_scene_gets_an_error_naming_it(lightopt, tmp_path, nam
 @pytest.mark.parametrize("args, message", [
     (["--grid", "0x3"], "--grid '0x3' is not of the form NxM"),
     (["--grid", "2x-1"], "--grid '2x-1' is not of the form NxM"),
-    (["--grid", "2x2", "--grid-power", "-1"], "grid power -1 W is not a finite, non-negative number"),
-    (["--grid", "2x2", "--grid-power", "nan"], "grid power nan W is not a finite, non-negative number"),
+    # --grid-power is the option grid.power, checked by the registry.
+    (["--grid", "2x2", "--grid-power", "-1"], "option grid.power: '-1' is not a number in [0, inf]"),
+    (["--grid", "2x2", "--grid-power", "nan"], "option grid.power: 'nan' is not a number in [0, inf]"),
     (["--adam-step", "nan"], "option adam.step: 'nan' is not a number in [1e-12, inf]"),
     (["--adam-step", "inf"], "option adam.step: 'inf' is not a number"),
     (["--max-lights", "0"], "option max_lights: '0' is not an integer in [1, 1073741824]"),

@@ -147,6 +147,7 @@ _FUNCTIONS = {
     "lo_option_count": (c_size_t, []),
     "lo_option_describe": (_status, [c_size_t, POINTER(c_char_p), POINTER(c_char_p),
                                      POINTER(c_char_p)]),
+    "lo_options_json": (_status, [c_char_p, c_size_t, POINTER(c_size_t)]),
     "lo_options_create": (_status, [_ctx, POINTER(c_void_p)]),
     "lo_options_destroy": (None, [_opt]),
     "lo_options_set": (_status, [_opt, c_char_p, c_char_p]),
@@ -166,6 +167,7 @@ _FUNCTIONS = {
     "lo_scene_evaluate": (_status, [_scene, _opt, c_size_t, POINTER(LoLight), _f32,
                                     POINTER(LoEvaluation), _f64]),
     "lo_scene_plan": (_status, [_scene, _opt, c_char_p, c_size_t, POINTER(c_size_t)]),
+    "lo_scene_unlit_targets": (_status, [_scene, _opt, POINTER(ctypes.c_uint8), _f32]),
     "lo_scene_find_candidates": (_status, [_scene, _opt, c_size_t, POINTER(LoLight),
                                            POINTER(c_void_p)]),
     "lo_candidates_counts": (_status, [_cand, POINTER(c_size_t), POINTER(c_size_t)]),
@@ -184,6 +186,7 @@ _FUNCTIONS = {
     "lo_run_log": (_status, [_run, c_size_t, POINTER(LoLogRow), POINTER(c_size_t)]),
     "lo_run_write_log": (_status, [_run, c_char_p]),
     "lo_run_write_report": (_status, [_run, c_char_p]),
+    "lo_run_explanation": (_status, [_run, c_char_p, c_size_t, POINTER(c_size_t)]),
     "lo_run_destroy": (None, [_run]),
 }
 

@@ -25,7 +25,7 @@ def test_enabling_registers_the_panel_operators_and_settings():
     solver = bpy.context.scene.lightopt_solver
     assert solver.method == "dynamic"
     assert abs(solver.adam_step - 0.15) < 1e-7  # the library's default, as float32
-    assert solver.bl_rna.properties["adam_step"].description.startswith("ADAM step size")
+    assert solver.bl_rna.properties["adam_step"].description.startswith("how far ADAM moves the lights")
     assert set(OPERATORS) >= {"lightopt.optimize", "lightopt.cancel", "lightopt.find_candidates"}
 
 
