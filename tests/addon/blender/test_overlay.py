@@ -119,6 +119,9 @@ def test_a_run_draws_its_last_candidates():
     # Direct light only: with the walls' bounce the office's last search can
     # come back empty, and this test is about drawing the candidates found.
     scene.lightopt_solver.indirect = "off"
+    # One light does not light the whole office: its last search finds where
+    # the next would go (with the default ten the office can end met).
+    scene.lightopt_solver.dynamic_iterations = 1
     bpy.ops.lightopt.optimize()
     candidates = session.last_run.run.candidates()
     assert 0 < len(candidates) <= 31
