@@ -63,6 +63,10 @@ if(NOT LIGHTOPT_SANITIZE)
   # The struct layouts a C compiler makes of lightopt.h, for the ctypes mirror.
   add_executable(abi_layout addon/abi_layout.c)
   target_link_libraries(abi_layout PRIVATE lightopt)
+  # Every test that starts Debian's Blender starts through launch.py, which
+  # drops other Pythons' folders from PATH (Blender would take its Python
+  # from them: a pyenv shim of ctest puts one first).
+  set(LIGHTOPT_LAUNCH ${LIGHTOPT_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/addon/lightopt/core/launch.py)
   set(LIGHTOPT_ADDON_ENV
     "LIGHTOPT_LIBRARY=$<TARGET_FILE:lightopt>"
     "LIGHTOPT_ABI_LAYOUT=$<TARGET_FILE:abi_layout>"
@@ -79,8 +83,12 @@ if(NOT LIGHTOPT_SANITIZE)
          ${CMAKE_CURRENT_SOURCE_DIR}/addon/blender/test_*.py)
     foreach(test_file ${LIGHTOPT_BLENDER_TESTS})
       get_filename_component(test_name ${test_file} NAME_WE)
+      # -b has no GPU: the Xvfb window test below draws the preview on 3.4.
+      if(test_name STREQUAL "test_preview")
+        continue()
+      endif()
       add_test(NAME addon_blender_${test_name}
-        COMMAND ${LIGHTOPT_BLENDER} -b --factory-startup --python-exit-code 1
+        COMMAND ${LIGHTOPT_LAUNCH} ${LIGHTOPT_BLENDER} -b --factory-startup --python-exit-code 1
                 --python ${CMAKE_CURRENT_SOURCE_DIR}/addon/run_pytest.py -- -q ${test_file})
       set_tests_properties(addon_blender_${test_name} PROPERTIES ENVIRONMENT "${LIGHTOPT_ADDON_ENV}")
     endforeach()
@@ -88,13 +96,51 @@ if(NOT LIGHTOPT_SANITIZE)
     find_program(LIGHTOPT_XVFB_RUN xvfb-run)
     if(LIGHTOPT_XVFB_RUN)
       add_test(NAME addon_gui_window
-        COMMAND ${LIGHTOPT_XVFB_RUN} -a -s "-screen 0 1600x900x24"
+        COMMAND ${LIGHTOPT_LAUNCH} ${LIGHTOPT_XVFB_RUN} -a -s "-screen 0 1600x900x24"
                 ${LIGHTOPT_BLENDER} --factory-startup --enable-event-simulate
                 --python ${CMAKE_CURRENT_SOURCE_DIR}/addon/gui/window_check.py)
       set_tests_properties(addon_gui_window PROPERTIES ENVIRONMENT "${LIGHTOPT_ADDON_ENV}"
                            TIMEOUT 600)
     endif()
   endif()
+
+  # The same files on each bpy wheel of requirements/bpy.txt (Blender as a
+  # Python module, in BUILD/venv-bpy-X.Y made by scripts/setup-bpy.sh):
+  # addon_bpy45_*, addon_bpy50_*. On the newest, addon_bpy50_extension_* run
+  # them again on the extension zip installed through Blender's extension
+  # machinery; addon_extension_zip builds and validates that zip first.
+  # test_export_job runs its job through the pipeline's blender runner, which
+  # starts a Blender binary: the wheels have none (and 3.4 cannot open their
+  # .blend files), so it runs on 3.4 only.
+  file(GLOB LIGHTOPT_BPY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/addon/blender/test_*.py)
+  list(FILTER LIGHTOPT_BPY_TESTS EXCLUDE REGEX "/test_export_job\\.py$")
+  file(STRINGS ${PROJECT_SOURCE_DIR}/requirements/bpy.txt LIGHTOPT_BPY_PINS REGEX "^bpy==")
+  set(LIGHTOPT_EXTENSION_ZIP ${CMAKE_BINARY_DIR}/lightopt-extension.zip)
+  add_test(NAME addon_extension_zip
+    COMMAND ${PROJECT_SOURCE_DIR}/scripts/build-extension.sh ${LIGHTOPT_EXTENSION_ZIP})
+  set_tests_properties(addon_extension_zip PROPERTIES FIXTURES_SETUP lightopt_extension
+    ENVIRONMENT "LIGHTOPT_LIBRARY=$<TARGET_FILE:lightopt>;LIGHTOPT_BUILD_DIR=${CMAKE_BINARY_DIR}")
+  foreach(pin ${LIGHTOPT_BPY_PINS})
+    string(REGEX REPLACE "^bpy==([0-9]+)\\.([0-9]+).*" "\\1.\\2" version ${pin})
+    string(REPLACE "." "" tag ${version})
+    set(LIGHTOPT_BPY_NEWEST ${tag})
+    set(venv ${CMAKE_BINARY_DIR}/venv-bpy-${version})
+    foreach(test_file ${LIGHTOPT_BPY_TESTS})
+      get_filename_component(test_name ${test_file} NAME_WE)
+      add_test(NAME addon_bpy${tag}_${test_name}
+        COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/addon/run_bpy_pytest.sh ${venv} ${test_file})
+      set_tests_properties(addon_bpy${tag}_${test_name} PROPERTIES
+        ENVIRONMENT "${LIGHTOPT_ADDON_ENV}" SKIP_RETURN_CODE 77)
+    endforeach()
+  endforeach()
+  foreach(test_file ${LIGHTOPT_BPY_TESTS})
+    get_filename_component(test_name ${test_file} NAME_WE)
+    set(name addon_bpy${LIGHTOPT_BPY_NEWEST}_extension_${test_name})
+    add_test(NAME ${name} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/addon/run_bpy_pytest.sh ${venv}
+                                  ${test_file} ${LIGHTOPT_EXTENSION_ZIP})
+    set_tests_properties(${name} PROPERTIES ENVIRONMENT "${LIGHTOPT_ADDON_ENV}"
+                         SKIP_RETURN_CODE 77 FIXTURES_REQUIRED lightopt_extension)
+  endforeach()
 
   # The batch pipeline: its Blender- and Dask-free logic with Debian's pytest;
   # then one ctest per scenario on a real local Dask cluster (glTF jobs through
@@ -119,6 +165,7 @@ if(NOT LIGHTOPT_SANITIZE)
   # The benchmark study's scene script (real headless Blender) and its results
   # file handling, with pytest from Debian's python.
   add_test(NAME study_tests
-    COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/study)
+    COMMAND ${LIGHTOPT_LAUNCH} /usr/bin/python3 -m pytest -q -p no:cacheprovider
+            ${CMAKE_CURRENT_SOURCE_DIR}/study)
   set_tests_properties(study_tests PROPERTIES ENVIRONMENT "LIGHTOPT_LIBRARY=$<TARGET_FILE:lightopt>")
 endif()

@@ -1,7 +1,9 @@
 """Scene building blocks for the Blender tests."""
+
 import bpy
 import numpy as np
 
+from launch import run_batch
 from lightopt.blender import gather, operators
 from small_office import material as diffuse_bsdf  # noqa: F401 (a Lambertian material)
 
@@ -61,3 +63,12 @@ def without_targets(scene):
             group = obj.vertex_groups.get(gather.WEIGHT_GROUP)
             if group:
                 obj.vertex_groups.remove(group)
+
+
+BATCH_TIMEOUT = 300
+
+
+def batch(repo, blend, *arguments):
+    """The batch on a saved .blend, as a pipeline runs it: blender -b with a
+    Blender binary, python -m lightopt.batch on the bpy wheel."""
+    return run_batch(repo, blend, arguments, BATCH_TIMEOUT)

@@ -14,12 +14,12 @@ from lightopt_pipeline import hashing, manifest, runner  # noqa: E402
 
 def panel_option(scene, name, value):
     group = scene.lightopt_solver
-    setattr(group, next(o.identifier for o in group.bound if o.spec.name == name), value)
+    setattr(group, next(o.identifier for o in group.options if o.name == name), value)
 
 
 def test_the_scene_exported_as_a_job_runs_with_the_panels_settings(tmp_path):
     scene = build()
-    panel_option(scene, "seed", 4)
+    panel_option(scene, "seed", "4")  # u64 decimal text
     panel_option(scene, "dynamic.iterations", 2)
     path = tmp_path / "jobs" / "farm.toml"
     assert bpy.ops.lightopt.export_job(filepath=str(path)) == {"FINISHED"}
