@@ -13,6 +13,9 @@ add_library(lightopt_core STATIC
   src/scene_validation.cpp
   src/ray_tracer.cpp
   src/settings.cpp
+  src/setting_units.cpp
+  src/settings_json.cpp
+  src/free_space.cpp
   src/constraints.cpp
   src/effects.cpp
   src/objective.cpp
@@ -29,6 +32,7 @@ add_library(lightopt_core STATIC
   src/dynamic/merge.cpp
   src/dynamic/removal.cpp
   src/dynamic/loop.cpp
+  src/dynamic/explanation.cpp
   src/light_grid.cpp
   src/io/report.cpp
   src/io/atomic_file.cpp
@@ -51,7 +55,6 @@ add_library(lightopt SHARED
   src/capi/capi_library.cpp
   src/capi/capi_scene.cpp
   src/capi/capi_run.cpp
-  src/capi/capi_stand_in.cpp  # TEMPORARY (panel branch): engineer C's units branch replaces it
 )
 target_link_libraries(lightopt PRIVATE lightopt_core)
 target_include_directories(lightopt PUBLIC include)

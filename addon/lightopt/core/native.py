@@ -193,6 +193,7 @@ _FUNCTIONS = {
     "lo_run_log": (_status, [_run, c_size_t, POINTER(LoLogRow), POINTER(c_size_t)]),
     "lo_run_write_log": (_status, [_run, c_char_p]),
     "lo_run_write_report": (_status, [_run, c_char_p]),
+    "lo_run_explanation": (_status, [_run, c_char_p, c_size_t, POINTER(c_size_t)]),
     "lo_run_destroy": (None, [_run]),
 }
 
