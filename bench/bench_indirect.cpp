@@ -130,7 +130,7 @@ void benchTransport(Report &report, const Scene &scene, int runs) {
                     fixed(1e9 * adjoint / v, 1), " ns per vertex | |");
     }
 
-    Objective objective(scene, settings, transport);
+    Objective objective(scene, settings);
     const LightSet lights = ceilingLights();
     const double evaluation = medianSeconds(runs, [&] { objective.evaluate(lights, true); });
     Objective direct_only(scene, with({{"indirect", "off"}}));
@@ -205,15 +205,30 @@ struct Measured {
     }
 };
 
+// The same scene on a new geometry: nothing traced on it yet.
+Scene untraced(const Scene &scene) {
+    const GeometryArrays arrays{scene.vertexCount(), &scene.positions()[0].x, &scene.normals()[0].x,
+                                &scene.albedo()[0].x, scene.triangleCount(),   &scene.triangles()[0].x};
+    return Scene(std::make_shared<const Geometry>(arrays), &scene.target()[0].x, scene.weight().data());
+}
+
 // The effect forced on against the plan that leaves it off (or shorter).
 // The two evaluate in turns, so that both see the same load on a shared
 // machine.
 void benchDecision(Report &report, const char *what, const Scene &scene,
                    std::initializer_list<std::pair<const char *, const char *>> forced, int runs,
                    const LightSet &lights = ceilingLights()) {
+    // A new geometry for each, so that both setups trace what their plan needs.
+    const Scene planned_scene = untraced(scene), on_scene = untraced(scene);
     Measured planned, on;
-    planned.setup = secondsOf([&] { planned.objective = std::make_unique<Objective>(scene, Settings{}); });
-    on.setup = secondsOf([&] { on.objective = std::make_unique<Objective>(scene, with(forced)); });
+    planned.setup = secondsOf([&] {
+        planned.objective = std::make_unique<Objective>(planned_scene, Settings{});
+        planned.objective->completePlan();
+    });
+    on.setup = secondsOf([&] {
+        on.objective = std::make_unique<Objective>(on_scene, with(forced));
+        on.objective->completePlan();
+    });
     for (int run = 0; run < runs; ++run)
         for (Measured *m : {&planned, &on})
             m->evaluations.push_back(secondsOf([&] { m->last = m->objective->evaluate(lights, true); }));
@@ -247,7 +262,7 @@ int run(const std::string &results, bool quick) {
     const test::Mesh small = furnishedRoom(40, 12, 8);
     const Scene small_scene = small.scene();
     const int reference = quick ? 512 : 4096;
-    const int small_bounces = Objective(small_scene, Settings{}).plan().bounces;
+    const int small_bounces = planEffects(small_scene, Settings{}).bounces;
     report.line("\n### Sampling error against ", reference, " samples per vertex, furnished room of ",
                 small_scene.vertexCount(), " vertices\n");
     report.line("Mean relative error, over the weighted vertices that receive light, of the total radiance "

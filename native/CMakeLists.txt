@@ -9,6 +9,7 @@ find_package(CLI11 REQUIRED)
 # native tests are made from it.
 add_library(lightopt_core STATIC
   src/light.cpp
+  src/geometry.cpp
   src/scene.cpp
   src/scene_validation.cpp
   src/ray_tracer.cpp
@@ -19,6 +20,7 @@ add_library(lightopt_core STATIC
   src/radiance/direct.cpp
   src/radiance/convex_interior.cpp
   src/radiance/transport.cpp
+  src/radiance/transport_cache.cpp
   src/radiance/indirect.cpp
   src/optim/parameter_space.cpp
   src/optim/adam.cpp
@@ -49,6 +51,7 @@ target_link_libraries(lightopt_core PUBLIC embree TBB::tbb glm::glm Eigen3::Eige
 # The shared library: only the lo_* functions of lightopt.h are exported.
 add_library(lightopt SHARED
   src/capi/capi_library.cpp
+  src/capi/capi_geometry.cpp
   src/capi/capi_scene.cpp
   src/capi/capi_run.cpp
 )

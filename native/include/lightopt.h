@@ -14,7 +14,11 @@
  *  - Arrays are caller-owned. Mesh arrays are float, light parameters double.
  *  - A context is used by one thread at a time. The exceptions are
  *    lo_run_cancel, lo_run_current_lights and lo_run_progress, which may be
- *    called from any thread while lo_run_execute runs on another.
+ *    called from any thread while lo_run_execute runs on another. A
+ *    geometry may be shared by scenes of several contexts and threads.
+ *  - Geometries are reference-counted (as Embree's rtcRetainScene /
+ *    rtcReleaseScene): created with a count of 1, freed when the last
+ *    reference is released; a scene holds one on its geometry.
  *  - Units: metres, watts (Blender's point-lamp "energy"), radiance in
  *    W / (m^2 sr), colours linear RGB in [0, 1].
  */
@@ -34,8 +38,12 @@
 extern "C" {
 #endif
 
-/* Bumped whenever a signature or a struct layout below changes. */
-#define LO_ABI_VERSION 1
+/* MAJOR: bumped when a signature or a struct layout below changes (a caller
+ * built for another major cannot use this library); MINOR: bumped when
+ * functions or enum values are added (a caller needing minor m works with any
+ * minor >= m). lo_version returns the library's own. */
+#define LO_VERSION_MAJOR 2
+#define LO_VERSION_MINOR 0
 
 typedef enum lo_status {
     LO_OK = 0,
@@ -48,6 +56,7 @@ typedef enum lo_status {
 
 typedef struct lo_context lo_context;
 typedef struct lo_options lo_options;
+typedef struct lo_geometry lo_geometry;
 typedef struct lo_scene lo_scene;
 typedef struct lo_candidates lo_candidates;
 typedef struct lo_run lo_run;
@@ -94,7 +103,8 @@ typedef enum lo_phase {
     LO_PHASE_LBFGS = 2,
     LO_PHASE_ADAM = 3,
     LO_PHASE_MERGE = 4,
-    LO_PHASE_REMOVE = 5
+    LO_PHASE_REMOVE = 5,
+    LO_PHASE_BUILD = 6 /* tracing the indirect-light transport (progress only, never logged) */
 } lo_phase;
 
 /* One objective evaluation of a run (thesis 4.2.1). */
@@ -122,6 +132,9 @@ typedef struct lo_progress {
      * clean-up), which can be higher. */
     double best_normalized_objective;
     double elapsed_seconds;
+    /* While phase is LO_PHASE_BUILD: the fraction of the build done, 0..1
+     * (the other fields keep the last evaluation's values). */
+    double build_fraction;
 } lo_progress;
 
 /* Return non-zero to cancel the run. Called on the thread that runs
@@ -141,7 +154,8 @@ typedef struct lo_run_summary {
 } lo_run_summary;
 
 /* ---- library ---------------------------------------------------------- */
-LO_API int lo_abi_version(void);
+/* LO_VERSION_MAJOR and LO_VERSION_MINOR of the library (either may be NULL). */
+LO_API void lo_version(int *major, int *minor);
 LO_API const char *lo_version_string(void);
 LO_API const char *lo_phase_name(int32_t phase);
 
@@ -163,14 +177,40 @@ LO_API lo_status lo_options_set(lo_options *options, const char *name, const cha
 LO_API lo_status lo_options_get(const lo_options *options, const char *name, char *buffer,
                                 size_t buffer_size);
 
-/* ---- scene ---------------------------------------------------------------- */
-/* positions, normals, albedo, target: 3 floats per vertex; weight: 1 float per
- * vertex; triangles: 3 indices per triangle. normals may be NULL (derived
- * from the faces). The arrays are copied. */
+/* ---- geometry: what the BVH and the indirect-light transport depend on ----- */
+/* positions, normals, albedo: 3 floats per vertex; triangles: 3 indices per
+ * triangle; normals may be NULL (derived from the faces). The arrays are
+ * copied and the BVH is built here; the transport is traced on first need
+ * (a run's or a plan's) and kept with the geometry, so every scene on it
+ * shares it. *out has a reference count of 1. */
+LO_API lo_status lo_geometry_create(lo_context *ctx, size_t vertex_count, const float *positions,
+                                    const float *normals, const float *albedo,
+                                    size_t triangle_count, const uint32_t *triangles,
+                                    lo_geometry **out);
+LO_API void lo_geometry_retain(lo_geometry *geometry);
+/* Frees the geometry when this was the last reference. */
+LO_API void lo_geometry_release(lo_geometry *geometry);
+LO_API lo_status lo_geometry_counts(const lo_geometry *geometry, size_t *vertex_count,
+                                    size_t *triangle_count);
+
+/* ---- scene: a lighting goal on a geometry ---------------------------------- */
+/* target: 3 floats per vertex, weight: 1 float per vertex, copied. The scene
+ * retains the geometry (the caller may release its own reference). */
+LO_API lo_status lo_scene_create_on_geometry(lo_context *ctx, lo_geometry *geometry,
+                                             const float *target, const float *weight,
+                                             lo_scene **out);
+/* The one-call form: a new geometry of the arrays (see lo_geometry_create)
+ * and the goal on it. */
 LO_API lo_status lo_scene_create(lo_context *ctx, size_t vertex_count, const float *positions,
                                  const float *normals, const float *albedo, const float *target,
                                  const float *weight, size_t triangle_count,
                                  const uint32_t *triangles, lo_scene **out);
+/* Replaces the goal in place (same layout as lo_scene_create_on_geometry);
+ * on error the old goal stays. Runs and candidate searches made before keep
+ * the goal they were made with. */
+LO_API lo_status lo_scene_set_goal(lo_scene *scene, const float *target, const float *weight);
+/* The scene's geometry, borrowed: retain it to keep it past the scene. */
+LO_API lo_status lo_scene_geometry(const lo_scene *scene, lo_geometry **out);
 /* Reads .gltf or .glb (see README for the conventions), or a Quake 3 map
  * (.bsp: metres, z up, baked vertex light as target; see io/bsp.h). */
 LO_API lo_status lo_scene_load(lo_context *ctx, const char *path, lo_scene **out);
@@ -217,8 +257,8 @@ LO_API lo_status lo_scene_evaluate(lo_scene *scene, const lo_options *options,
  * text: {"tolerance", "color", "shadows", "indirect": {"on", "reason", ...},
  * "lines": [one line of text per effect]}. *needed receives its size with the
  * terminating NUL; a NULL buffer only asks for it, a smaller buffer is an
- * error. Planning indirect light traces the scene's transport operator once;
- * the scene keeps it for lo_scene_evaluate. options may be NULL. */
+ * error. Planning indirect light traces the geometry's transport operator
+ * once; the geometry keeps it for every later call. options may be NULL. */
 LO_API lo_status lo_scene_plan(lo_scene *scene, const lo_options *options, char *buffer,
                                size_t size, size_t *needed);
 
@@ -235,7 +275,11 @@ LO_API lo_status lo_candidates_shown(const lo_candidates *candidates, size_t cap
 LO_API void lo_candidates_destroy(lo_candidates *candidates);
 
 /* ---- runs: ADAM Dynamic, ADAM or L-BFGS (option "method") ---------------- */
-/* The scene must outlive the run. The options are copied. */
+/* The options and the scene's goal are copied and its geometry retained: the
+ * scene may be changed or destroyed while the run lives. Nothing is traced
+ * here: the transport, when the plan needs one and the geometry has none
+ * yet, is traced by lo_run_execute when the first light is evaluated,
+ * reporting LO_PHASE_BUILD progress; a cancel stops it. */
 LO_API lo_status lo_run_create(lo_scene *scene, const lo_options *options, size_t light_count,
                                const lo_light *initial_lights, lo_run **out);
 /* Blocks until the run ends. A cancelled run returns LO_OK with its best

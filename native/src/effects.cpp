@@ -166,21 +166,32 @@ bool mayNeedTransport(const Scene &scene, const Settings &settings) {
 }
 
 std::shared_ptr<const Transport> transportFor(const Scene &scene, const Settings &settings,
-                                              std::shared_ptr<const Transport> cached) {
+                                              const BuildProgress &progress) {
     if (!mayNeedTransport(scene, settings)) return nullptr;
-    if (cached && cached->gather().samples() == settings.indirect_samples &&
-        cached->bounce().samples() == bounceSamples(settings))
-        return cached;
-    return std::make_shared<const Transport>(scene, settings.indirect_samples,
-                                             settings.indirect_bounce_samples);
+    return scene.geometry().transports().get(scene.geometry(), settings.indirect_samples,
+                                             settings.indirect_bounce_samples, progress);
 }
 
-EffectsPlan planEffects(const Scene &scene, const Settings &settings, const Transport *transport) {
+EffectsPlan planWithoutLight(const Scene &scene, const Settings &settings) {
     EffectsPlan plan;
     plan.tolerance = settings.effects_tolerance;
     plan.color = decideColor(scene, settings.color);
+    const std::string pending = "decided when the first light is evaluated (no light bounces or casts a shadow)";
+    plan.indirect = {false, pending};
+    plan.shadows = {false, pending};
+    return plan;
+}
+
+void completePlan(const Scene &scene, const Settings &settings, const Transport *transport,
+                  EffectsPlan &plan) {
     decideIndirect(scene, settings, transport, plan);
     decideShadows(scene, settings, plan);
+    plan.complete = true;
+}
+
+EffectsPlan planEffects(const Scene &scene, const Settings &settings, const Transport *transport) {
+    EffectsPlan plan = planWithoutLight(scene, settings);
+    completePlan(scene, settings, transport, plan);
     return plan;
 }
 
@@ -201,6 +212,7 @@ nlohmann::json planJson(const EffectsPlan &plan) {
     auto decision = [](const EffectDecision &d) { return nlohmann::json{{"on", d.on}, {"reason", d.reason}}; };
     nlohmann::json json;
     json["tolerance"] = plan.tolerance;
+    json["complete"] = plan.complete;
     json["color"] = decision(plan.color);
     json["shadows"] = decision(plan.shadows);
     json["shadows"]["clear_region_planes"] = plan.clear_region ? plan.clear_region->planeCount() : 0;

@@ -33,6 +33,9 @@ struct EffectDecision {
 
 struct EffectsPlan {
     double tolerance = 0.0;
+    // False until indirect light and shadows are decided (completePlan):
+    // they wait for the first light, as no light casts nothing.
+    bool complete = false;
 
     // Colour: optimised only where the target has colour. White lights can
     // match a grey target (relative to the albedo) exactly, so colour would
@@ -67,13 +70,22 @@ struct EffectsPlan {
 // must be built: not forced off, some bounce allowed, some albedo not black.
 bool mayNeedTransport(const Scene &scene, const Settings &settings);
 
-// The operator the plan and the objective use: the cached one when it was
-// built with the same samples, a new one when the plan may need it, else null.
+// The operator the plan and the objective use when the plan may need it:
+// the geometry's, traced now (reporting to progress) when it keeps none with
+// these samples; else null.
 std::shared_ptr<const Transport> transportFor(const Scene &scene, const Settings &settings,
-                                              std::shared_ptr<const Transport> cached = nullptr);
+                                              const BuildProgress &progress = {});
 
-// transport: from transportFor; when it is null and mayNeedTransport, one is
-// built for the plan and dropped.
+// The decisions that need no light: colour. Indirect light and shadows are
+// left undecided (with that reason) until completePlan: a scene with no light
+// has no light to bounce and no shadow, so the transport is traced only when
+// a light first appears.
+EffectsPlan planWithoutLight(const Scene &scene, const Settings &settings);
+// Decides indirect light and shadows. transport: from transportFor; when it
+// is null and mayNeedTransport, the geometry's is used (traced if need be).
+void completePlan(const Scene &scene, const Settings &settings, const Transport *transport,
+                  EffectsPlan &plan);
+// Both at once.
 EffectsPlan planEffects(const Scene &scene, const Settings &settings,
                         const Transport *transport = nullptr);
 

@@ -28,19 +28,26 @@ double weightedSquaredError(const Scene &scene, const std::vector<glm::dvec3> &r
 
 }  // namespace
 
-Objective::Objective(const Scene &scene, const Settings &settings,
-                     std::shared_ptr<const Transport> transport)
-    : scene_(scene), settings_(settings), direct_(scene, settings.accumulate) {
-    transport = transportFor(scene_, settings_, std::move(transport));
-    plan_ = planEffects(scene_, settings_, transport.get());
-    // Shadows off with a clear region: still traced for lights outside it.
-    direct_.setShadowRays({plan_.shadows.on || plan_.clear_region != nullptr, plan_.clear_region,
-                           plan_.negligible_radiance});
-    if (plan_.indirect.on) indirect_.emplace(scene_, std::move(transport), plan_.bounces);
+Objective::Objective(const Scene &scene, const Settings &settings)
+    : scene_(scene),
+      settings_(settings),
+      plan_(planWithoutLight(scene, settings)),
+      direct_(scene, settings.accumulate) {
     phi0_ = weightedSquaredError(scene_, std::vector<glm::dvec3>(scene_.vertexCount()), nullptr);
 }
 
+void Objective::completePlan() {
+    if (plan_.complete) return;
+    const auto transport = transportFor(scene_, settings_, build_progress_);
+    lightopt::completePlan(scene_, settings_, transport.get(), plan_);
+    // Shadows off with a clear region: still traced for lights outside it.
+    direct_.setShadowRays({plan_.shadows.on || plan_.clear_region != nullptr, plan_.clear_region,
+                           plan_.negligible_radiance});
+    if (plan_.indirect.on) indirect_.emplace(scene_, transport, plan_.bounces);
+}
+
 Evaluation Objective::evaluate(const LightSet &lights, bool with_gradient, bool all_vertices) {
+    if (!lights.empty()) completePlan();
     Evaluation result;
     result.phi0 = phi0_;
     // Indirect light needs the direct light of every vertex: unweighted walls

@@ -42,11 +42,14 @@ struct Evaluation {
 
 class Objective {
 public:
-    // Plans the effects and follows the plan. transport: a transport operator
-    // already built for this scene (see transportFor); without one, it is
-    // built here when the plan may need indirect light.
-    Objective(const Scene &scene, const Settings &settings,
-              std::shared_ptr<const Transport> transport = nullptr);
+    // Plans what needs no light (colour) now; indirect light and shadows
+    // when the first light is evaluated, so a scene without light traces no
+    // transport (effects.h, planWithoutLight).
+    Objective(const Scene &scene, const Settings &settings);
+
+    // Told the fraction of a transport build, on the evaluating thread; may
+    // throw to abandon it (a cancelled run). Set before the first evaluation.
+    void setBuildProgress(BuildProgress progress) { build_progress_ = std::move(progress); }
 
     // all_vertices: radiance for every vertex, not only those the objective
     // weighs (which is all it needs when there is no indirect light).
@@ -55,13 +58,18 @@ public:
     double darkObjective() const { return phi0_; }
     const Scene &scene() const { return scene_; }
     const Settings &settings() const { return settings_; }
+    // Complete once a light has been evaluated or completePlan was called.
     const EffectsPlan &plan() const { return plan_; }
+    // Decides indirect light and shadows now (tracing the transport when the
+    // plan may need it); nothing when they are decided already.
+    void completePlan();
     const DirectLighting &direct() const { return direct_; }
 
 private:
     const Scene &scene_;
     Settings settings_;
     EffectsPlan plan_;
+    BuildProgress build_progress_;
     DirectLighting direct_;
     std::optional<IndirectLighting> indirect_;
     double phi0_ = 0.0;

@@ -1,6 +1,7 @@
-// The scene: per-vertex arrays (position, normal, albedo, target radiance,
-// weight), triangles, and what is derived from them once: unit normals,
-// vertex areas, bounds, the scale that ray offsets follow, and the Embree BVH.
+// The scene: a geometry (geometry.h: positions, normals, albedo, triangles,
+// with their BVH and transport) and the lighting goal on it, the target
+// radiance and the weight of every vertex. Scenes on one geometry share it:
+// a new goal, or a copy of the scene for a run, traces nothing again.
 #pragma once
 
 #include <cstddef>
@@ -10,13 +11,12 @@
 
 #include <glm/vec3.hpp>
 
-#include "ray_tracer.h"
+#include "geometry.h"
 
 namespace lightopt {
 
-// Caller-owned input arrays, as they arrive through the C ABI or a reader.
-// normals may be null; everything else must hold vertex_count (or
-// triangle_count) entries.
+// Caller-owned input arrays, as they arrive through the C ABI or a reader:
+// a geometry's arrays and the goal's, target and weight.
 struct MeshArrays {
     size_t vertex_count = 0;
     const float *positions = nullptr;  // xyz
@@ -26,6 +26,10 @@ struct MeshArrays {
     const float *weight = nullptr;     // >= 0
     size_t triangle_count = 0;
     const uint32_t *triangles = nullptr;  // vertex index triples
+
+    GeometryArrays geometry() const {
+        return {vertex_count, positions, normals, albedo, triangle_count, triangles};
+    }
 };
 
 // Arrays of that layout owned in vectors, as a reader or a test builds them.
@@ -38,54 +42,43 @@ struct MeshVectors {
 };
 
 // Throws Error naming the array, the element and the value of the first
-// problem found. Zero-area triangles and zero-length normals are allowed.
+// problem found: the geometry's arrays first, then the goal's.
 void validateMeshArrays(const MeshArrays &mesh);
-
-struct Bounds {
-    glm::dvec3 min{0.0};
-    glm::dvec3 max{0.0};
-    double diagonal() const;
-    bool contains(const glm::dvec3 &p, double margin) const;
-};
+// target: 3 floats per vertex, weight 1; both must be given.
+void validateGoalArrays(size_t vertex_count, const float *target, const float *weight);
 
 class Scene {
 public:
-    explicit Scene(const MeshArrays &mesh);  // validates, then copies
+    explicit Scene(const MeshArrays &mesh);  // validates, then copies; its own geometry
+    // A goal on a shared geometry; target and weight are validated and copied.
+    Scene(std::shared_ptr<const Geometry> geometry, const float *target, const float *weight);
 
-    size_t vertexCount() const { return positions_.size(); }
-    size_t triangleCount() const { return triangles_.size(); }
+    // Replaces the goal (validated first: on error the old one stays).
+    void setGoal(const float *target, const float *weight);
 
-    const std::vector<glm::vec3> &positions() const { return positions_; }
-    const std::vector<glm::vec3> &normals() const { return normals_; }  // unit or zero
-    const std::vector<glm::vec3> &albedo() const { return albedo_; }
+    const Geometry &geometry() const { return *geometry_; }
+    const std::shared_ptr<const Geometry> &sharedGeometry() const { return geometry_; }
+
+    size_t vertexCount() const { return geometry_->vertexCount(); }
+    size_t triangleCount() const { return geometry_->triangleCount(); }
+
+    const std::vector<glm::vec3> &positions() const { return geometry_->positions(); }
+    const std::vector<glm::vec3> &normals() const { return geometry_->normals(); }  // unit or zero
+    const std::vector<glm::vec3> &albedo() const { return geometry_->albedo(); }
     const std::vector<glm::vec3> &target() const { return target_; }
     const std::vector<float> &weight() const { return weight_; }
-    const std::vector<double> &area() const { return area_; }  // 1/3 of adjacent triangles
-    const std::vector<glm::uvec3> &triangles() const { return triangles_; }
+    const std::vector<double> &area() const { return geometry_->area(); }
+    const std::vector<glm::uvec3> &triangles() const { return geometry_->triangles(); }
 
-    const Bounds &bounds() const { return bounds_; }
-    // A length that grows with the scene (its bounding-box diagonal): every
-    // tolerance in space is a fraction of it, so millimetre and kilometre
-    // models behave alike.
-    double lengthScale() const { return length_scale_; }
-    // How far shadow rays start off the surface: scene-relative, and never
-    // below what float coordinates this far from the origin can resolve.
-    double rayOffset() const { return ray_offset_; }
-
-    const RayTracer &rays() const { return *rays_; }
+    const Bounds &bounds() const { return geometry_->bounds(); }
+    double lengthScale() const { return geometry_->lengthScale(); }  // see Geometry
+    double rayOffset() const { return geometry_->rayOffset(); }
+    const RayTracer &rays() const { return geometry_->rays(); }
 
 private:
-    void deriveNormals(const float *normals);
-    void deriveAreasAndBounds();
-
-    std::vector<glm::vec3> positions_, normals_, albedo_, target_;
+    std::shared_ptr<const Geometry> geometry_;
+    std::vector<glm::vec3> target_;
     std::vector<float> weight_;
-    std::vector<double> area_;
-    std::vector<glm::uvec3> triangles_;
-    Bounds bounds_;
-    double length_scale_ = 1.0;
-    double ray_offset_ = 0.0;
-    std::unique_ptr<RayTracer> rays_;
 };
 
 }  // namespace lightopt

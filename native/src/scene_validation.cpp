@@ -1,6 +1,7 @@
 // Validation of the mesh arrays with messages that name the array, the
 // element and the value, so a user can find the bad vertex in their model.
 #include <cmath>
+#include <initializer_list>
 
 #include "error.h"
 #include "scene.h"
@@ -70,30 +71,37 @@ void requireIndices(const uint32_t *triangles, size_t triangle_count, size_t ver
         }
 }
 
+struct NamedArray {
+    const char *name;
+    const void *data;
+};
+
+void requirePointers(std::initializer_list<NamedArray> arrays) {
+    for (const NamedArray &array : arrays)
+        if (array.data == nullptr) fail(LO_ERROR_INVALID_ARGUMENT, array.name, " is NULL");
+}
+
 }  // namespace
 
-void validateMeshArrays(const MeshArrays &mesh) {
-    if (mesh.vertex_count == 0) fail(LO_ERROR_INVALID_SCENE, "the scene has no vertices");
-    if (mesh.triangle_count == 0) fail(LO_ERROR_INVALID_SCENE, "the scene has no triangles");
-    if (mesh.vertex_count > UINT32_MAX)
-        fail(LO_ERROR_INVALID_SCENE, "the scene has ", mesh.vertex_count,
+void validateGeometryArrays(const GeometryArrays &arrays) {
+    if (arrays.vertex_count == 0) fail(LO_ERROR_INVALID_SCENE, "the scene has no vertices");
+    if (arrays.triangle_count == 0) fail(LO_ERROR_INVALID_SCENE, "the scene has no triangles");
+    if (arrays.vertex_count > UINT32_MAX)
+        fail(LO_ERROR_INVALID_SCENE, "the scene has ", arrays.vertex_count,
              " vertices; at most 4294967295 are supported");
-    const struct {
-        const char *name;
-        const void *data;
-    } required[] = {{"positions", mesh.positions}, {"albedo", mesh.albedo},
-                    {"target", mesh.target},       {"weight", mesh.weight},
-                    {"triangles", mesh.triangles}};
-    for (const auto &array : required)
-        if (array.data == nullptr) fail(LO_ERROR_INVALID_ARGUMENT, array.name, " is NULL");
+    requirePointers({{"positions", arrays.positions}, {"albedo", arrays.albedo},
+                     {"triangles", arrays.triangles}});
+    requireFinite("positions", arrays.positions, arrays.vertex_count, kXyz);
+    requireTraceable(arrays.positions, arrays.vertex_count);
+    if (arrays.normals) requireFinite("normals", arrays.normals, arrays.vertex_count, kXyz);
+    requireInRange("albedo", arrays.albedo, arrays.vertex_count, 1.0f);
+    requireIndices(arrays.triangles, arrays.triangle_count, arrays.vertex_count);
+}
 
-    requireFinite("positions", mesh.positions, mesh.vertex_count, kXyz);
-    requireTraceable(mesh.positions, mesh.vertex_count);
-    if (mesh.normals) requireFinite("normals", mesh.normals, mesh.vertex_count, kXyz);
-    requireInRange("albedo", mesh.albedo, mesh.vertex_count, 1.0f);
-    requireInRange("target", mesh.target, mesh.vertex_count, INFINITY);
-    requireWeights(mesh.weight, mesh.vertex_count);
-    requireIndices(mesh.triangles, mesh.triangle_count, mesh.vertex_count);
+void validateGoalArrays(size_t vertex_count, const float *target, const float *weight) {
+    requirePointers({{"target", target}, {"weight", weight}});
+    requireInRange("target", target, vertex_count, INFINITY);
+    requireWeights(weight, vertex_count);
 }
 
 }  // namespace lightopt

@@ -64,6 +64,7 @@ double objectiveChangeBound(const Scene &scene, const std::vector<glm::dvec3> &r
 TEST(EffectsPlan, ABareConvexRoomNeedsNoShadowRay) {
     const Scene scene = bareRoom().scene();
     Objective objective(scene, Settings{});
+    objective.completePlan();
     ASSERT_FALSE(objective.plan().shadows.on) << objective.plan().shadows.reason;
     ASSERT_NE(objective.plan().clear_region, nullptr);
     EXPECT_EQ(objective.plan().clear_region->planeCount(), 6u);
@@ -97,6 +98,7 @@ TEST(EffectsPlan, FurnitureMakesShadowsNecessary) {
     mesh.addBox({1.5f, 1.0f, 0.0f}, {2.5f, 2.0f, 0.7f}, 2, false);
     const Scene scene = mesh.scene();
     Objective objective(scene, Settings{});
+    objective.completePlan();
     EXPECT_TRUE(objective.plan().shadows.on);
     EXPECT_EQ(objective.plan().clear_region, nullptr);
     EXPECT_NE(objective.plan().shadows.reason.find("behind the plane of triangle"), std::string::npos)
@@ -115,6 +117,7 @@ TEST(EffectsPlan, UntracedNegligibleShadowRaysStayWithinTheTolerance) {
     const LightSet lights = {Light{{1.0, 2.0, 2.5}, 60.0, {1, 1, 1}}};
     const Settings coarse = with({{"effects.tolerance", "0.2"}});
     Objective objective(scene, coarse);
+    objective.completePlan();
     const double epsilon = 0.2 * double(0.02f);  // the tolerance times the largest target
     EXPECT_NEAR(objective.plan().negligible_radiance * objective.plan().bounce_gain, epsilon, 1e-12);
     uint64_t planned_rays = 0, forced_rays = 0;
@@ -130,6 +133,7 @@ TEST(EffectsPlan, UntracedNegligibleShadowRaysStayWithinTheTolerance) {
 TEST(EffectsPlan, ADarkRoomSkipsTheBouncesWithinTheTolerance) {
     const Scene scene = bareRoom(0.005f).scene();
     Objective objective(scene, Settings{});
+    objective.completePlan();
     EXPECT_FALSE(objective.plan().indirect.on) << objective.plan().indirect.reason;
     EXPECT_EQ(objective.plan().bounces, 0);
     EXPECT_LE(objective.plan().bounce_tail, objective.plan().tolerance);
@@ -144,6 +148,7 @@ TEST(EffectsPlan, ADarkRoomSkipsTheBouncesWithinTheTolerance) {
 TEST(EffectsPlan, AGreyRoomGetsBouncesUntilTheRestIsWithinTheTolerance) {
     const Scene scene = bareRoom(0.5f).scene();
     Objective objective(scene, Settings{});
+    objective.completePlan();
     const EffectsPlan &plan = objective.plan();
     ASSERT_TRUE(plan.indirect.on) << plan.indirect.reason;
     // The closed room's norms are 0.5^b: the fewest bounces with

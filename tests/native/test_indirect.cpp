@@ -49,7 +49,7 @@ double dot(const std::vector<glm::dvec3> &a, const std::vector<glm::dvec3> &b) {
 
 TEST(Indirect, PullBackIsTheExactTransposeOfTheBounces) {
     const Scene scene = roomWithABlock().scene();
-    const auto transport = std::make_shared<const Transport>(scene, 32, 8);
+    const auto transport = std::make_shared<const Transport>(scene.geometry(), 32, 8);
     const IndirectLighting indirect(scene, transport, 5);
     const std::vector<glm::dvec3> x = randomField(scene.vertexCount(), 1);
     const std::vector<glm::dvec3> y = randomField(scene.vertexCount(), 2);
@@ -90,7 +90,7 @@ TEST(Indirect, AClosedBoxSumsTheGeometricSeries) {
     test::Mesh mesh;
     mesh.addBox({0, 0, 0}, {3, 2, 2.5f}, 8, true, glm::vec3(float(a)));
     const Scene scene = mesh.scene();
-    const auto transport = std::make_shared<const Transport>(scene, 64, 16);
+    const auto transport = std::make_shared<const Transport>(scene.geometry(), 64, 16);
     const int count = 7;
     const IndirectLighting indirect(scene, transport, count);
     std::vector<glm::dvec3> radiance(scene.vertexCount(), glm::dvec3(0.25));
@@ -139,7 +139,7 @@ TEST(Indirect, TwoFacingSquaresMatchTheFormFactor) {
     mesh.addGrid({-s, -s, h}, {0, 2 * s, 0}, {2 * s, 0, 0}, 16, 16, glm::vec3(0.5f));  // down
     const Scene scene = mesh.scene();
     const int samples = 256;
-    const auto transport = std::make_shared<const Transport>(scene, samples, samples);
+    const auto transport = std::make_shared<const Transport>(scene.geometry(), samples, samples);
     const IndirectLighting indirect(scene, transport, 1);
     std::vector<glm::dvec3> radiance(scene.vertexCount(), glm::dvec3(0.0));
     for (size_t v = lower; v < scene.vertexCount(); ++v) radiance[v] = glm::dvec3(1.0);  // upper
@@ -185,13 +185,15 @@ TEST(Indirect, UnweightedWallsLightTheWeightedVertices) {
 }
 
 TEST(Indirect, TheSameSceneGivesTheSameBitsTwiceAndForAnyThreadCount) {
-    const Scene scene = roomWithABlock().scene();
+    const test::Mesh mesh = roomWithABlock();
     const LightSet lights = {Light{{0.9, 0.7, 2.1}, 20.0, {1.0, 0.7, 0.4}},
                              Light{{3.1, 2.2, 1.9}, 12.0, {0.6, 0.8, 1.0}}};
     auto evaluate = [&] {
-        Objective objective(scene, Settings{});  // traces its own transport
+        const Scene scene = mesh.scene();  // a new geometry: its own transport is traced
+        Objective objective(scene, Settings{});
+        Evaluation evaluation = objective.evaluate(lights, true, true);
         EXPECT_TRUE(objective.plan().indirect.on);
-        return objective.evaluate(lights, true, true);
+        return evaluation;
     };
     const Evaluation first = evaluate();
     const Evaluation again = evaluate();
@@ -240,7 +242,7 @@ TEST(Indirect, BlackVerticesGatherNothing) {
     const size_t first_black = mesh.vertexCount();
     mesh.addBox({1, 0.5f, 0.5f}, {2, 1.5f, 1.5f}, 2, false, glm::vec3(0.0f));
     const Scene scene = mesh.scene();
-    const TransportMatrix t(scene, 16);
+    const TransportMatrix t(scene.geometry(), 16);
     std::vector<glm::dvec3> ones(scene.vertexCount(), glm::dvec3(1.0)), gathered;
     t.apply(ones, gathered);
     for (size_t v = first_black; v < scene.vertexCount(); ++v) ASSERT_EQ(gathered[v], glm::dvec3(0.0));

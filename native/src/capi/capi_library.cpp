@@ -2,7 +2,6 @@
 #include <cstring>
 
 #include "capi/handles.h"
-#include "effects.h"
 
 using namespace lightopt;
 using lightopt::capi::guarded;
@@ -42,23 +41,20 @@ const Settings &settingsOf(const lo_options *options) {
     return options ? options->settings : defaults;
 }
 
-std::shared_ptr<const Transport> transportOf(lo_scene &scene, const Settings &settings) {
-    auto transport = transportFor(*scene.scene, settings, scene.transport);
-    if (transport) scene.transport = transport;
-    return transport;
-}
-
 }  // namespace lightopt::capi
 
 extern "C" {
 
-int lo_abi_version(void) { return LO_ABI_VERSION; }
+void lo_version(int *major, int *minor) {
+    if (major) *major = LO_VERSION_MAJOR;
+    if (minor) *minor = LO_VERSION_MINOR;
+}
 
 const char *lo_version_string(void) { return LIGHTOPT_VERSION; }
 
 const char *lo_phase_name(int32_t phase) {
-    static const char *const names[] = {"start", "insert", "lbfgs", "adam", "merge", "remove"};
-    return phase >= 0 && phase < 6 ? names[phase] : "unknown";
+    static const char *const names[] = {"start", "insert", "lbfgs", "adam", "merge", "remove", "build"};
+    return phase >= 0 && phase < 7 ? names[phase] : "unknown";
 }
 
 lo_status lo_context_create(lo_context **out) {

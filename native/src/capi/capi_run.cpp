@@ -19,7 +19,9 @@ struct lo_candidates {
 
 struct lo_run {
     lo_context *context;
-    const lo_scene *scene;
+    // The run's own copy of the goal, on the scene's geometry; declared
+    // before the optimisation that reads it, so it is destroyed after it.
+    std::unique_ptr<const Scene> scene;
     std::unique_ptr<LightOptimization> optimization;
     std::optional<RunResult> result;
 };
@@ -69,7 +71,7 @@ lo_status lo_scene_find_candidates(lo_scene *scene, const lo_options *options, s
     *out = nullptr;
     return guarded(scene->context, [&] {
         const Settings &settings = capi::settingsOf(options);
-        Objective objective(*scene->scene, settings, capi::transportOf(*scene, settings));
+        Objective objective(*scene->scene, settings);
         const Evaluation evaluation = objective.evaluate(capi::toLights(light_count, lights), false);
         Random random(settings.seed);
         *out = new lo_candidates{scene->context,
@@ -97,11 +99,10 @@ lo_status lo_run_create(lo_scene *scene, const lo_options *options, size_t light
     if (!scene || !out) return LO_ERROR_INVALID_ARGUMENT;
     *out = nullptr;
     return guarded(scene->context, [&] {
-        const Settings &settings = capi::settingsOf(options);
-        auto optimization =
-            std::make_unique<LightOptimization>(*scene->scene, settings, capi::toLights(light_count, initial_lights),
-                                                capi::transportOf(*scene, settings));
-        *out = new lo_run{scene->context, scene, std::move(optimization), std::nullopt};
+        auto copy = std::make_unique<const Scene>(*scene->scene);
+        auto optimization = std::make_unique<LightOptimization>(*copy, capi::settingsOf(options),
+                                                                capi::toLights(light_count, initial_lights));
+        *out = new lo_run{scene->context, std::move(copy), std::move(optimization), std::nullopt};
     });
 }
 
@@ -197,7 +198,7 @@ lo_status lo_run_write_report(const lo_run *run, const char *path) {
     if (!run) return LO_ERROR_INVALID_ARGUMENT;
     return guarded(run->context, [&] {
         requirePointer(path, "path");
-        writeTextAtomically(path, reportJson(finished(run), run->optimization->log(), *run->scene->scene,
+        writeTextAtomically(path, reportJson(finished(run), run->optimization->log(), *run->scene,
                                              run->optimization->settings()));
     });
 }

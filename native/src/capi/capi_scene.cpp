@@ -13,6 +13,17 @@ using lightopt::capi::requirePointer;
 
 extern "C" {
 
+lo_status lo_scene_create_on_geometry(lo_context *ctx, lo_geometry *geometry, const float *target,
+                                      const float *weight, lo_scene **out) {
+    if (!ctx || !out) return LO_ERROR_INVALID_ARGUMENT;
+    *out = nullptr;
+    return guarded(ctx, [&] {
+        requirePointer(geometry, "geometry");
+        auto scene = std::make_unique<Scene>(geometry->geometry, target, weight);
+        *out = new lo_scene{ctx, capi::referenceTo(geometry), std::move(scene), {}, {}};
+    });
+}
+
 lo_status lo_scene_create(lo_context *ctx, size_t vertex_count, const float *positions,
                           const float *normals, const float *albedo, const float *target,
                           const float *weight, size_t triangle_count, const uint32_t *triangles,
@@ -22,8 +33,9 @@ lo_status lo_scene_create(lo_context *ctx, size_t vertex_count, const float *pos
     return guarded(ctx, [&] {
         const MeshArrays mesh{vertex_count, positions, normals, albedo, target,
                               weight,       triangle_count, triangles};
-        auto handle = std::make_unique<lo_scene>(lo_scene{ctx, std::make_unique<Scene>(mesh), {}, {}, {}});
-        *out = handle.release();
+        auto scene = std::make_unique<Scene>(mesh);
+        auto geometry = capi::referenceTo(scene->sharedGeometry());
+        *out = new lo_scene{ctx, std::move(geometry), std::move(scene), {}, {}};
     });
 }
 
@@ -34,11 +46,23 @@ lo_status lo_scene_load(lo_context *ctx, const char *path, lo_scene **out) {
         requirePointer(path, "path");
         const SceneFile file = readSceneFile(path);
         auto scene = std::make_unique<Scene>(file.arrays());
-        *out = new lo_scene{ctx, std::move(scene), file.lights, file.document, {}};
+        auto geometry = capi::referenceTo(scene->sharedGeometry());
+        *out = new lo_scene{ctx, std::move(geometry), std::move(scene), file.lights, file.document};
     });
 }
 
 void lo_scene_destroy(lo_scene *scene) { delete scene; }
+
+lo_status lo_scene_set_goal(lo_scene *scene, const float *target, const float *weight) {
+    if (!scene) return LO_ERROR_INVALID_ARGUMENT;
+    return guarded(scene->context, [&] { scene->scene->setGoal(target, weight); });
+}
+
+lo_status lo_scene_geometry(const lo_scene *scene, lo_geometry **out) {
+    if (!scene || !out) return LO_ERROR_INVALID_ARGUMENT;
+    *out = scene->geometry.get();
+    return LO_OK;
+}
 
 lo_status lo_scene_counts(const lo_scene *scene, size_t *vertex_count, size_t *triangle_count,
                           size_t *file_light_count) {
@@ -98,7 +122,7 @@ lo_status lo_scene_evaluate(lo_scene *scene, const lo_options *options, size_t l
     return guarded(scene->context, [&] {
         const LightSet set = capi::toLights(light_count, lights);
         const Settings &settings = capi::settingsOf(options);
-        Objective objective(*scene->scene, settings, capi::transportOf(*scene, settings));
+        Objective objective(*scene->scene, settings);
         const Evaluation result = objective.evaluate(set, gradient != nullptr, radiance != nullptr);
         if (radiance)
             for (size_t v = 0; v < result.radiance.size(); ++v)
@@ -120,7 +144,7 @@ lo_status lo_scene_plan(lo_scene *scene, const lo_options *options, char *buffer
     return guarded(scene->context, [&] {
         requirePointer(needed, "needed");
         const Settings &settings = capi::settingsOf(options);
-        const auto transport = capi::transportOf(*scene, settings);
+        const auto transport = transportFor(*scene->scene, settings);
         const std::string text = planJson(planEffects(*scene->scene, settings, transport.get())).dump();
         *needed = text.size() + 1;
         if (!buffer) return;

@@ -2,13 +2,13 @@
 // every exception into a status and the context's last-error message.
 #pragma once
 
+#include <atomic>
 #include <memory>
 #include <new>
 #include <string>
 
 #include "error.h"
 #include "io/gltf.h"
-#include "radiance/transport.h"
 #include "lightopt.h"
 #include "scene.h"
 #include "settings.h"
@@ -22,13 +22,31 @@ struct lo_options {
     lightopt::Settings settings;
 };
 
+struct lo_geometry {
+    std::atomic<size_t> references{1};
+    std::shared_ptr<const lightopt::Geometry> geometry;
+};
+
+namespace lightopt::capi {
+
+struct GeometryRelease {
+    void operator()(lo_geometry *geometry) const { lo_geometry_release(geometry); }
+};
+// A reference held on a geometry, released with its holder.
+using GeometryReference = std::unique_ptr<lo_geometry, GeometryRelease>;
+
+// A new handle (count 1) on the geometry, or a new reference to handle.
+GeometryReference referenceTo(std::shared_ptr<const Geometry> geometry);
+GeometryReference referenceTo(lo_geometry *handle);
+
+}  // namespace lightopt::capi
+
 struct lo_scene {
     lo_context *context;
+    lightopt::capi::GeometryReference geometry;  // the same as scene's
     std::unique_ptr<lightopt::Scene> scene;
     lightopt::LightSet file_lights;
     std::shared_ptr<const lightopt::GltfDocument> document;
-    // Traced once and kept while the samples asked for stay the same.
-    std::shared_ptr<const lightopt::Transport> transport;
 };
 
 namespace lightopt::capi {
@@ -70,8 +88,5 @@ void requirePointer(const Pointer *pointer, const char *name) {
 LightSet toLights(size_t count, const lo_light *lights);
 void fromLights(const LightSet &lights, size_t capacity, lo_light *out, size_t *count);
 const Settings &settingsOf(const lo_options *options);
-// The scene's cached transport operator when the settings may need one (it
-// is built and cached on first use), else null.
-std::shared_ptr<const Transport> transportOf(lo_scene &scene, const Settings &settings);
 
 }  // namespace lightopt::capi

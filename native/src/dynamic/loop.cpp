@@ -8,11 +8,10 @@
 
 namespace lightopt {
 
-LightOptimization::LightOptimization(const Scene &scene, const Settings &settings, LightSet initial,
-                                     std::shared_ptr<const Transport> transport)
+LightOptimization::LightOptimization(const Scene &scene, const Settings &settings, LightSet initial)
     : scene_(scene),
       settings_(settings),
-      objective_(scene, settings, std::move(transport)),
+      objective_(scene, settings),
       context_(objective_, cancel_, settings.method == Method::Dynamic ? settings.effective_iterations : 1),
       random_(settings.seed),
       lights_(std::move(initial)) {
@@ -21,6 +20,7 @@ LightOptimization::LightOptimization(const Scene &scene, const Settings &setting
         fail(LO_ERROR_INVALID_ARGUMENT, "the run starts with ", lights_.size(),
              " lights, more than max_lights = ", settings.max_lights);
     for (Light &light : lights_) light.id = next_id_++;
+    objective_.setBuildProgress([this](double fraction) { context_.reportBuild(fraction); });
 }
 
 RunResult LightOptimization::run(ProgressFunction progress) {
@@ -35,6 +35,7 @@ RunResult LightOptimization::run(ProgressFunction progress) {
     } catch (const RunCancelled &) {
         result.cancelled = true;
     }
+    result.plan = objective_.plan();  // complete now, unless no light was ever evaluated
     result.best = bestResult(result);
     result.wall_seconds = context_.elapsedSeconds();
     return result;

@@ -41,9 +41,9 @@ struct RunResult {
 
 class LightOptimization {
 public:
-    // transport: one the scene already traced (see Objective), or null.
-    LightOptimization(const Scene &scene, const Settings &settings, LightSet initial,
-                      std::shared_ptr<const Transport> transport = nullptr);
+    // The transport is traced, if the plan needs it, when the run first
+    // evaluates a light; the build reports progress and can be cancelled.
+    LightOptimization(const Scene &scene, const Settings &settings, LightSet initial);
 
     // Runs to the end; call once. progress may be empty.
     RunResult run(ProgressFunction progress);

@@ -56,13 +56,28 @@ Evaluation RunContext::evaluate(const LightSet &lights, lo_phase phase, bool all
     best_normalized_ = std::min(best_normalized_, row.normalized);
     const lo_progress report{log_.size(),      effective_iteration_, max_effective_iterations_,
                              int32_t(phase),   row.light_count,      row.objective,
-                             row.normalized,   best_normalized_,     row.elapsed};
+                             row.normalized,   best_normalized_,     row.elapsed, 0.0};
+    publish(report);
+    return result;
+}
+
+void RunContext::reportBuild(double fraction) {
+    throwIfCancelled();
+    lo_progress report = latestProgress();
+    report.effective_iteration = effective_iteration_;
+    report.max_effective_iterations = max_effective_iterations_;
+    report.phase = LO_PHASE_BUILD;
+    report.build_fraction = fraction;
+    report.elapsed_seconds = elapsedSeconds();
+    publish(report);
+}
+
+void RunContext::publish(const lo_progress &report) {
     {
         std::lock_guard<std::mutex> lock(current_mutex_);
         latest_ = report;
     }
     if (progress_ && progress_(report)) throw RunCancelled{};
-    return result;
 }
 
 }  // namespace lightopt

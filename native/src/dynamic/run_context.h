@@ -60,6 +60,9 @@ public:
 
     // Evaluates, logs, reports progress, and throws RunCancelled when asked to stop.
     Evaluation evaluate(const LightSet &lights, lo_phase phase, bool all_vertices = false);
+    // Reports a fraction of the transport build (phase LO_PHASE_BUILD) and
+    // throws RunCancelled when asked to stop: the objective's BuildProgress.
+    void reportBuild(double fraction);
     void throwIfCancelled() const;
 
     void setEffectiveIteration(int iteration) { effective_iteration_ = iteration; }
@@ -78,6 +81,9 @@ public:
     Objective &objective() { return objective_; }
 
 private:
+    // Publishes report for lo_run_progress, then hands it to the callback.
+    void publish(const lo_progress &report);
+
     Objective &objective_;
     ProgressFunction progress_;
     EvaluationFilter filter_;

@@ -51,7 +51,7 @@ void duffFrame(const glm::dvec3 &n, glm::dvec3 &s, glm::dvec3 &t) {
 
 // For every vertex, the vertex after it in the first triangle that holds it
 // (or itself when none does): the mesh's own direction at the vertex.
-std::vector<uint32_t> firstEdges(const Scene &scene) {
+std::vector<uint32_t> firstEdges(const Geometry &scene) {
     std::vector<uint32_t> next(scene.vertexCount());
     std::vector<bool> seen(scene.vertexCount(), false);
     for (uint32_t v = 0; v < next.size(); ++v) next[v] = v;
@@ -90,7 +90,7 @@ struct RowBlock {
 
 class RowTracer {
 public:
-    RowTracer(const Scene &scene, int samples)
+    RowTracer(const Geometry &scene, int samples)
         : scene_(scene), samples_(samples), first_edges_(firstEdges(scene)) {}
 
     // Appends row v's entries to block.entries and returns how many.
@@ -155,26 +155,47 @@ private:
         return int32_t(out - first);
     }
 
-    const Scene &scene_;
+    const Geometry &scene_;
     int samples_;
     std::vector<uint32_t> first_edges_;
 };
 
+// Row blocks traced between two progress reports: enough to keep every
+// thread busy, few enough that a cancel is seen within about 1/64 of the build.
+size_t blocksPerStep(size_t blocks) { return std::max<size_t>(16, blocks / 64); }
+
+// progress for the part [from, to] of a build.
+BuildProgress partOf(const BuildProgress &progress, double from, double to) {
+    if (!progress) return {};
+    return [progress, from, to](double fraction) { progress(from + (to - from) * fraction); };
+}
+
+double gatherShare(int gather_samples, int bounce_samples) {
+    if (bounce_samples >= gather_samples) return 1.0;
+    return double(gather_samples) / double(gather_samples + bounce_samples);
+}
+
 }  // namespace
 
-TransportMatrix::TransportMatrix(const Scene &scene, int samples) : samples_(samples) {
+TransportMatrix::TransportMatrix(const Geometry &scene, int samples, const BuildProgress &progress)
+    : samples_(samples) {
     if (samples < 1)
         fail(LO_ERROR_INVALID_ARGUMENT, "a transport estimate needs at least 1 sample, not ", samples);
     const size_t count = scene.vertexCount();
     const RowTracer tracer(scene, samples);
     std::vector<RowBlock> blocks((count + kGrainRows - 1) / kGrainRows);
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, blocks.size(), 1), [&](const auto &range) {
-        for (size_t b = range.begin(); b != range.end(); ++b) {
-            RowBlock &block = blocks[b];
-            const size_t end = std::min(count, (b + 1) * kGrainRows);
-            for (size_t v = b * kGrainRows; v < end; ++v) block.counts.push_back(tracer.traceRow(v, block));
-        }
-    });
+    const size_t step = blocksPerStep(blocks.size());
+    for (size_t first = 0; first < blocks.size(); first += step) {
+        const size_t last = std::min(blocks.size(), first + step);
+        tbb::parallel_for(tbb::blocked_range<size_t>(first, last, 1), [&](const auto &range) {
+            for (size_t b = range.begin(); b != range.end(); ++b) {
+                RowBlock &block = blocks[b];
+                const size_t end = std::min(count, (b + 1) * kGrainRows);
+                for (size_t v = b * kGrainRows; v < end; ++v) block.counts.push_back(tracer.traceRow(v, block));
+            }
+        });
+        if (progress) progress(double(last) / double(blocks.size()));
+    }
 
     // Fill the Eigen matrix's compressed arrays in place, rows offsets first,
     // then every block its own range, in parallel: setFromTriplets would sort
@@ -228,9 +249,13 @@ void TransportMatrix::applyTransposed(const std::vector<glm::dvec3> &y, std::vec
     applyTransposedEach(y, [&](size_t v, const glm::dvec3 &gathered) { out[v] = gathered; });
 }
 
-Transport::Transport(const Scene &scene, int gather_samples, int bounce_samples)
-    : gather_(scene, gather_samples) {
-    if (bounce_samples < gather_samples) bounce_.emplace(scene, bounce_samples);
+// The gather's share of the build is its share of the rays.
+Transport::Transport(const Geometry &geometry, int gather_samples, int bounce_samples,
+                     const BuildProgress &progress)
+    : gather_(geometry, gather_samples, partOf(progress, 0.0, gatherShare(gather_samples, bounce_samples))) {
+    if (bounce_samples < gather_samples)
+        bounce_.emplace(geometry, bounce_samples,
+                        partOf(progress, gatherShare(gather_samples, bounce_samples), 1.0));
 }
 
 size_t Transport::memoryBytes() const {

@@ -1,5 +1,6 @@
 // The vertex-to-vertex transport operator T of diffuse interreflection,
-// built once per scene and independent of the lights.
+// built once per geometry (kept in its TransportCache) and independent of the
+// lights and of the goal.
 //
 // Row v of T estimates what vertex v gathers from the rest of the scene: N
 // cosine-weighted directions over v's hemisphere, each traced to its closest
@@ -52,14 +53,16 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
-#include "scene.h"
+#include "geometry.h"
+#include "radiance/transport_cache.h"
 
 namespace lightopt {
 
-// One estimate of T, with `samples` directions per vertex.
+// One estimate of T, with `samples` directions per vertex. progress is told
+// the fraction of rows traced, on this thread, and may throw to stop.
 class TransportMatrix {
 public:
-    TransportMatrix(const Scene &scene, int samples);
+    TransportMatrix(const Geometry &geometry, int samples, const BuildProgress &progress = {});
 
     int samples() const { return samples_; }
     size_t nonZeros() const { return size_t(forward_.nonZeros()); }
@@ -106,7 +109,8 @@ private:
 
 struct Transport {
     // bounce_samples >= gather_samples: one estimate serves both.
-    Transport(const Scene &scene, int gather_samples, int bounce_samples);
+    Transport(const Geometry &geometry, int gather_samples, int bounce_samples,
+              const BuildProgress &progress = {});
 
     const TransportMatrix &gather() const { return gather_; }
     const TransportMatrix &bounce() const { return bounce_ ? *bounce_ : gather_; }

@@ -1,0 +1,52 @@
+// Geometry entry points: creation and the reference count (as Embree's
+// rtcRetainScene / rtcReleaseScene).
+#include "capi/handles.h"
+
+using namespace lightopt;
+using lightopt::capi::guarded;
+
+namespace lightopt::capi {
+
+GeometryReference referenceTo(std::shared_ptr<const Geometry> geometry) {
+    auto handle = std::make_unique<lo_geometry>();
+    handle->geometry = std::move(geometry);
+    return GeometryReference(handle.release());
+}
+
+GeometryReference referenceTo(lo_geometry *handle) {
+    lo_geometry_retain(handle);
+    return GeometryReference(handle);
+}
+
+}  // namespace lightopt::capi
+
+extern "C" {
+
+lo_status lo_geometry_create(lo_context *ctx, size_t vertex_count, const float *positions,
+                             const float *normals, const float *albedo, size_t triangle_count,
+                             const uint32_t *triangles, lo_geometry **out) {
+    if (!ctx || !out) return LO_ERROR_INVALID_ARGUMENT;
+    *out = nullptr;
+    return guarded(ctx, [&] {
+        const GeometryArrays arrays{vertex_count, positions, normals, albedo, triangle_count, triangles};
+        *out = capi::referenceTo(std::make_shared<const Geometry>(arrays)).release();
+    });
+}
+
+void lo_geometry_retain(lo_geometry *geometry) {
+    if (geometry) geometry->references.fetch_add(1, std::memory_order_relaxed);
+}
+
+void lo_geometry_release(lo_geometry *geometry) {
+    // acq_rel: whatever other holders wrote happens before the delete.
+    if (geometry && geometry->references.fetch_sub(1, std::memory_order_acq_rel) == 1) delete geometry;
+}
+
+lo_status lo_geometry_counts(const lo_geometry *geometry, size_t *vertex_count, size_t *triangle_count) {
+    if (!geometry) return LO_ERROR_INVALID_ARGUMENT;
+    if (vertex_count) *vertex_count = geometry->geometry->vertexCount();
+    if (triangle_count) *triangle_count = geometry->geometry->triangleCount();
+    return LO_OK;
+}
+
+}  // extern "C"

@@ -1,0 +1,36 @@
+#include "radiance/transport_cache.h"
+
+#include <algorithm>
+
+#include "radiance/transport.h"
+
+namespace lightopt {
+
+namespace {
+
+// Transport serves the gather's directions to the bounces where they are no
+// more than these (Transport's constructor).
+bool hasSamples(const Transport &transport, int gather_samples, int bounce_samples) {
+    return transport.gather().samples() == gather_samples &&
+           transport.bounce().samples() == std::min(gather_samples, bounce_samples);
+}
+
+}  // namespace
+
+std::shared_ptr<const Transport> TransportCache::get(const Geometry &geometry, int gather_samples,
+                                                     int bounce_samples, const BuildProgress &progress) {
+    // Held through the build: a second caller waits for it rather than
+    // tracing the same operator twice.
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (kept_ && hasSamples(*kept_, gather_samples, bounce_samples)) return kept_;
+    kept_.reset();  // before the build: the old operator's memory is free for the new one
+    kept_ = std::make_shared<const Transport>(geometry, gather_samples, bounce_samples, progress);
+    return kept_;
+}
+
+std::shared_ptr<const Transport> TransportCache::find(int gather_samples, int bounce_samples) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return kept_ && hasSamples(*kept_, gather_samples, bounce_samples) ? kept_ : nullptr;
+}
+
+}  // namespace lightopt
