@@ -12,11 +12,9 @@
 //  3. the time each effects-plan decision saves: the effect forced on
 //     against the plan.
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <functional>
 #include <memory>
 #include <sstream>
@@ -27,81 +25,20 @@
 
 #include "mesh_builder.h"
 #include "objective.h"
+#include "bench_support.h"
 #include "results_file.h"
 
 namespace lightopt {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double secondsOf(const std::function<void()> &work) {
-    const auto start = Clock::now();
-    work();
-    return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
-// The median of a few runs: steadier than one on a shared machine.
-double medianSeconds(int runs, const std::function<void()> &work) {
-    std::vector<double> times;
-    for (int i = 0; i < runs; ++i) times.push_back(secondsOf(work));
-    std::sort(times.begin(), times.end());
-    return times[times.size() / 2];
-}
-
-// The 1, 5 and 15 minute load averages, as /proc/loadavg gives them.
-std::string loadAverage() {
-    std::ifstream in("/proc/loadavg");
-    std::string one, five, fifteen;
-    in >> one >> five >> fifteen;
-    return one + " " + five + " " + fifteen;
-}
-
-// A 6 x 3 x 4 m room (y up) with walls of albedo 0.7 and `boxes` pieces of
-// furniture of albedo (0.6, 0.45, 0.3); a desk-sized patch of the floor and
-// the top of every box carry the target.
-test::Mesh furnishedRoom(int wall_subdivisions, int boxes, int box_subdivisions) {
-    test::Mesh mesh;
-    mesh.addBox({0, 0, 0}, {6, 3, 4}, wall_subdivisions, true, glm::vec3(0.7f));
-    for (int i = 0; i < boxes; ++i) {
-        const float x = 0.4f + 1.3f * float(i % 4), z = 0.5f + 1.2f * float(i / 4);
-        const float h = 0.4f + 0.15f * float(i % 3);
-        mesh.addBox({x, 0.0f, z}, {x + 0.8f, h, z + 0.6f}, box_subdivisions, false,
-                    {0.6f, 0.45f, 0.3f});
-    }
-    mesh.paintTarget({1.5f, -0.01f, 1.0f}, {4.5f, 0.01f, 3.0f}, glm::vec3(0.15f));
-    mesh.paintTarget({0.0f, 0.39f, 0.0f}, {6.0f, 0.71f, 4.0f}, glm::vec3(0.25f));
-    return mesh;
-}
-
-LightSet ceilingLights() {
-    LightSet lights;
-    for (int i = 0; i < 8; ++i)
-        lights.push_back(Light{{0.75 + 1.5 * (i % 4), 2.6, 1.0 + 2.0 * (i / 4)}, 40.0, {1, 1, 1}});
-    return lights;
-}
-
-Settings with(std::initializer_list<std::pair<const char *, const char *>> options) {
-    Settings settings;
-    for (const auto &[name, value] : options) setOption(settings, name, value);
-    return settings;
-}
-
-struct Report {
-    std::ostringstream markdown;
-    template <typename... Parts>
-    void line(const Parts &...parts) {
-        std::ostringstream text;
-        (text << ... << parts);
-        std::printf("%s\n", text.str().c_str());
-        markdown << text.str() << "\n";
-    }
-};
-
-std::string fixed(double value, int digits) {
-    char text[64];
-    std::snprintf(text, sizeof text, "%.*f", digits, value);
-    return text;
-}
+using bench::ceilingLights;
+using bench::fixed;
+using bench::furnishedRoom;
+using bench::loadAverage;
+using bench::medianSeconds;
+using bench::Report;
+using bench::secondsOf;
+using bench::with;
 
 void benchTransport(Report &report, const Scene &scene, int runs) {
     const Settings settings;

@@ -22,6 +22,7 @@ add_executable(native_tests
   native/test_cli_convert.cpp
   native/test_indirect.cpp
   native/test_effects_plan.cpp
+  native/test_geometry.cpp
 )
 target_link_libraries(native_tests PRIVATE lightopt_test_scenes GTest::gtest_main)
 # test_cli_convert.cpp runs the real command-line tool.
@@ -36,6 +37,7 @@ add_executable(capi_tests
   native/test_capi_run.cpp
   native/test_capi_plan.cpp
   native/test_capi_bad_input.cpp
+  native/test_capi_geometry.cpp
 )
 target_link_libraries(capi_tests PRIVATE lightopt lightopt_test_scenes GTest::gtest_main)
 gtest_discover_tests(capi_tests DISCOVERY_TIMEOUT 60)

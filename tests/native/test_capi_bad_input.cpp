@@ -207,7 +207,8 @@ TEST_F(CapiBadInput, CoordinatesBeyondWhatRaysCanBeTracedIn) {
 TEST_F(CapiBadInput, IndicesOutOfRange) {
     EXPECT_EQ(lo_option_describe(lo_option_count(), nullptr, nullptr, nullptr), LO_ERROR_INVALID_ARGUMENT);
     EXPECT_STREQ(lo_phase_name(-1), "unknown");
-    EXPECT_STREQ(lo_phase_name(6), "unknown");
+    EXPECT_STREQ(lo_phase_name(LO_PHASE_BUILD), "build");
+    EXPECT_STREQ(lo_phase_name(7), "unknown");
     executeRun();
     lo_run_summary summary;
     ASSERT_EQ(lo_run_summary_get(run, &summary), LO_OK);

@@ -38,8 +38,9 @@ protected:
     lo_run *run = nullptr;
 };
 
-int countCalls(const lo_progress *, void *user) {
-    ++*static_cast<int *>(user);
+// Counts the calls after an evaluation (not those of the transport build).
+int countCalls(const lo_progress *progress, void *user) {
+    if (progress->phase != LO_PHASE_BUILD) ++*static_cast<int *>(user);
     return 0;
 }
 

@@ -1,11 +1,11 @@
 """State that lives as long as Blender runs and is not saved in the file:
-the loaded library, the run in progress and the last finished run (for its
-checkpoints, report and log)."""
+the loaded library, the run in progress, the last finished run (for its
+checkpoints, report and log) and the geometry of the last press."""
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from ..core import native, settings
+from ..core import geometry_cache, native, settings
 
 
 class UserError(Exception):
@@ -27,6 +27,9 @@ job = None  # core.job.Job of the modal run in progress
 last_run: LastRun | None = None
 progress_text = ""
 settings_error = ""  # why the solver settings could not be registered
+# The geometry (BVH, indirect-light transport) of the last press, kept while
+# the meshes stay the same.
+geometries = geometry_cache.GeometryCache()
 
 
 def library() -> native.Library:
@@ -47,6 +50,7 @@ def clear() -> None:
         job.cancel()
         job.wait()
     job, last_run, progress_text = None, None, ""
+    geometries.clear()
 
 
 def library_message() -> str:

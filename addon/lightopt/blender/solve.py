@@ -59,8 +59,10 @@ def gather_scene(context, original_meshes=frozenset()) -> gather.Gathered:
 
 
 def native_scene(library_context: native.Context, arrays) -> native.Scene:
+    """The arrays' goal on the geometry of the last press when the meshes are
+    unchanged (no BVH or transport built again), else on a new one."""
     try:
-        return library_context.scene(arrays)
+        return session.geometries.scene(library_context, arrays)
     except native.LightoptError as error:
         raise UserError(f"The scene cannot be used: {error}") from error
 

@@ -25,18 +25,25 @@ class Progress:
     normalized_objective: float = 1.0
     best_normalized_objective: float = 1.0
     elapsed_seconds: float = 0.0
+    build_fraction: float = 0.0  # of the indirect-light transport, while phase is "build"
 
     @classmethod
     def from_native(cls, p) -> "Progress":
-        if p.evaluations == 0:  # nothing evaluated yet: lo_progress is all zero
+        building = PHASES[p.phase] == "build" if 0 <= p.phase < len(PHASES) else False
+        if p.evaluations == 0 and not building:  # nothing yet: lo_progress is all zero
             return cls()
+        if p.evaluations == 0:  # the transport is traced before the first evaluation
+            return cls(phase="build", build_fraction=float(p.build_fraction),
+                       max_effective_iterations=int(p.max_effective_iterations),
+                       elapsed_seconds=float(p.elapsed_seconds))
         return cls(evaluations=int(p.evaluations), effective_iteration=int(p.effective_iteration),
                    max_effective_iterations=int(p.max_effective_iterations),
                    phase=PHASES[p.phase] if 0 <= p.phase < len(PHASES) else "unknown",
                    light_count=int(p.light_count),
                    normalized_objective=float(p.normalized_objective),
                    best_normalized_objective=float(p.best_normalized_objective),
-                   elapsed_seconds=float(p.elapsed_seconds))
+                   elapsed_seconds=float(p.elapsed_seconds),
+                   build_fraction=float(p.build_fraction))
 
     @property
     def fraction(self) -> float:
@@ -46,6 +53,9 @@ class Progress:
         return min(1.0, max(0.0, self.effective_iteration / self.max_effective_iterations))
 
     def describe(self) -> str:
+        if self.phase == "build":
+            return (f"tracing indirect light for the first light, "
+                    f"{100.0 * self.build_fraction:.0f}% (once per geometry)")
         return (f"{self.light_count} lights, iteration {self.effective_iteration}/"
                 f"{self.max_effective_iterations}, {self.phase}, objective "
                 f"{100.0 * self.normalized_objective:.2f}% (best "

@@ -29,7 +29,10 @@ from pathlib import Path
 
 import numpy as np
 
-ABI_VERSION = 1  # LO_ABI_VERSION of the header this file follows
+# The header this file follows: a library of the same major version with at
+# least this minor (lo_version) has every function and layout used here.
+VERSION_MAJOR = 2
+VERSION_MINOR = 0
 LIBRARY_NAME = "liblightopt.so"
 ENV_LIBRARY = "LIGHTOPT_LIBRARY"
 
@@ -40,7 +43,7 @@ LIGHT_FREE_COLOR = 4
 LIGHT_KEEP = 8
 LIGHT_FREE_ALL = LIGHT_FREE_POSITION | LIGHT_FREE_POWER | LIGHT_FREE_COLOR
 
-PHASES = ("start", "insert", "lbfgs", "adam", "merge", "remove")
+PHASES = ("start", "insert", "lbfgs", "adam", "merge", "remove", "build")
 
 
 # ---- errors ------------------------------------------------------------------
@@ -113,7 +116,7 @@ class LoProgress(Structure):
                 ("max_effective_iterations", c_int32), ("phase", c_int32),
                 ("light_count", c_uint32), ("objective", c_double),
                 ("normalized_objective", c_double), ("best_normalized_objective", c_double),
-                ("elapsed_seconds", c_double)]
+                ("elapsed_seconds", c_double), ("build_fraction", c_double)]
 
 
 class LoRunSummary(Structure):
@@ -132,13 +135,13 @@ LOG_ROW_DTYPE = np.dtype(LoLogRow)
 
 PROGRESS_FN = ctypes.CFUNCTYPE(c_int, POINTER(LoProgress), c_void_p)
 
-_ctx, _opt, _scene, _cand, _run = (c_void_p,) * 5
+_ctx, _opt, _geometry, _scene, _cand, _run = (c_void_p,) * 6
 _f32, _u32, _f64 = POINTER(c_float), POINTER(c_uint32), POINTER(c_double)
 _status = c_int
 
 # name: (restype, argtypes)
 _FUNCTIONS = {
-    "lo_abi_version": (c_int, []),
+    "lo_version": (None, [POINTER(c_int), POINTER(c_int)]),
     "lo_version_string": (c_char_p, []),
     "lo_phase_name": (c_char_p, [c_int32]),
     "lo_context_create": (_status, [POINTER(c_void_p)]),
@@ -151,6 +154,14 @@ _FUNCTIONS = {
     "lo_options_destroy": (None, [_opt]),
     "lo_options_set": (_status, [_opt, c_char_p, c_char_p]),
     "lo_options_get": (_status, [_opt, c_char_p, ctypes.c_char_p, c_size_t]),
+    "lo_geometry_create": (_status, [_ctx, c_size_t, _f32, _f32, _f32, c_size_t, _u32,
+                                     POINTER(c_void_p)]),
+    "lo_geometry_retain": (None, [_geometry]),
+    "lo_geometry_release": (None, [_geometry]),
+    "lo_geometry_counts": (_status, [_geometry, POINTER(c_size_t), POINTER(c_size_t)]),
+    "lo_scene_create_on_geometry": (_status, [_ctx, _geometry, _f32, _f32, POINTER(c_void_p)]),
+    "lo_scene_set_goal": (_status, [_scene, _f32, _f32]),
+    "lo_scene_geometry": (_status, [_scene, POINTER(c_void_p)]),
     "lo_scene_create": (_status, [_ctx, c_size_t, _f32, _f32, _f32, _f32, _f32, c_size_t, _u32,
                                   POINTER(c_void_p)]),
     "lo_scene_load": (_status, [_ctx, c_char_p, POINTER(c_void_p)]),
@@ -231,10 +242,12 @@ class Library:
             function.restype = restype
             function.argtypes = argtypes
             setattr(self, name, function)
-        abi = self.lo_abi_version()
-        if abi != ABI_VERSION:
-            raise LibraryNotFound(f"{self.path} has ABI version {abi}; this add-on needs "
-                                  f"{ABI_VERSION}. {FIX_HINT}")
+        major, minor = c_int(), c_int()
+        self.lo_version(ctypes.byref(major), ctypes.byref(minor))
+        if major.value != VERSION_MAJOR or minor.value < VERSION_MINOR:
+            raise LibraryNotFound(f"{self.path} has interface version {major.value}."
+                                  f"{minor.value}; this add-on needs {VERSION_MAJOR}.x with x >= "
+                                  f"{VERSION_MINOR}. {FIX_HINT}")
         self.version = self.lo_version_string().decode()
 
     def context(self) -> "Context":
@@ -344,6 +357,10 @@ class Context:
         """A scene from packing.SceneArrays."""
         return Scene.from_arrays(self, arrays)
 
+    def geometry(self, arrays) -> "Geometry":
+        """The geometry of packing.SceneArrays (its target and weight unused)."""
+        return Geometry.from_arrays(self, arrays)
+
     def load_scene(self, path) -> "Scene":
         return Scene.load(self, path)
 
@@ -414,7 +431,50 @@ class Evaluation:
         self.gradient = gradient
 
 
+class Geometry(_Handle):
+    """An lo_geometry: the BVH and, once traced, the indirect-light transport.
+    Every scene made on it shares them; closing it drops this reference
+    only (a scene keeps its own)."""
+
+    @classmethod
+    def from_arrays(cls, context: Context, arrays) -> "Geometry":
+        handle = c_void_p()
+        lib = context.library
+        context.check(lib.lo_geometry_create(
+            context.handle, arrays.vertex_count, _pointer(arrays.positions, c_float),
+            _pointer(arrays.normals, c_float), _pointer(arrays.albedo, c_float),
+            arrays.triangle_count, _pointer(arrays.triangles, c_uint32), ctypes.byref(handle)))
+        return cls(context, handle, lib.lo_geometry_release)
+
+    def counts(self) -> tuple[int, int]:
+        v, t = c_size_t(), c_size_t()
+        self.context.check(self.library.lo_geometry_counts(self.handle, ctypes.byref(v),
+                                                           ctypes.byref(t)))
+        return v.value, t.value
+
+
 class Scene(_Handle):
+    @classmethod
+    def on_geometry(cls, context: Context, geometry: Geometry, target, weight) -> "Scene":
+        """A goal (target (n, 3), weight (n,) float32) on a geometry."""
+        handle = c_void_p()
+        lib = context.library
+        context.check(lib.lo_scene_create_on_geometry(
+            context.handle, geometry.handle, _pointer(target, c_float), _pointer(weight, c_float),
+            ctypes.byref(handle)))
+        return cls(context, handle, lib.lo_scene_destroy)
+
+    def set_goal(self, target, weight) -> None:
+        self.context.check(self.library.lo_scene_set_goal(
+            self.handle, _pointer(target, c_float), _pointer(weight, c_float)))
+
+    def geometry_handle(self) -> int:
+        """The address of the scene's lo_geometry (borrowed): equal for scenes
+        that share one."""
+        out = c_void_p()
+        self.context.check(self.library.lo_scene_geometry(self.handle, ctypes.byref(out)))
+        return out.value
+
     @classmethod
     def from_arrays(cls, context: Context, arrays) -> "Scene":
         handle = c_void_p()

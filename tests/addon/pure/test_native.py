@@ -78,8 +78,10 @@ def test_a_file_that_is_not_a_library_is_reported(monkeypatch, tmp_path, restore
         native.load(reload=True)
 
 
-def test_the_loaded_library_has_the_expected_abi(library):
-    assert library.lo_abi_version() == native.ABI_VERSION
+def test_the_loaded_library_has_the_expected_version(library):
+    major, minor = ctypes.c_int(), ctypes.c_int()
+    library.lo_version(ctypes.byref(major), ctypes.byref(minor))
+    assert major.value == native.VERSION_MAJOR and minor.value >= native.VERSION_MINOR
     assert re.fullmatch(r"\d+\.\d+\.\d+", library.version)
     assert library.phase_name(4) == "merge"
 
