@@ -35,7 +35,7 @@ int main(void) {
     FIELD(lo_progress, max_effective_iterations); FIELD(lo_progress, phase);
     FIELD(lo_progress, light_count); FIELD(lo_progress, objective);
     FIELD(lo_progress, normalized_objective); FIELD(lo_progress, best_normalized_objective);
-    FIELD(lo_progress, elapsed_seconds);
+    FIELD(lo_progress, elapsed_seconds); FIELD(lo_progress, build_fraction);
     STRUCT_END();
     STRUCT_BEGIN(lo_run_summary);
     FIELD(lo_run_summary, evaluations); FIELD(lo_run_summary, effective_iterations);
