@@ -8,7 +8,9 @@ alternating, on the small office:
 
 A first synchronous run makes the geometry that every later press keeps
 (the add-on's geometry cache), so each timed run does the same work: the
-same lights, seed and settings; only the path differs. Writes the
+same lights, seed and settings; only the path differs. Before each timed
+run the window draws what the last one changed, so that no run pays for
+the frames of the one before. Writes the
 panel_speed section of the results file. Blender's exit status does not
 follow exceptions in timers, so the script exits itself (1 on failure).
 """
@@ -35,6 +37,32 @@ addon_utils.enable("lightopt", default_set=True, handle_error=None)
 
 import small_office  # noqa: E402
 from lightopt.blender import session, solve  # noqa: E402
+
+
+viewport_draws = [0]
+
+
+def _count_draw():
+    viewport_draws[0] += 1
+
+
+bpy.types.SpaceView3D.draw_handler_add(_count_draw, (), "WINDOW", "POST_PIXEL")
+
+
+def settle():
+    """Waits until the window has drawn what the last run changed (with
+    software OpenGL, the first frame of new lamps costs seconds of CPU), so
+    that no run pays for the frames of the one before it."""
+    for area in bpy.context.window_manager.windows[0].screen.areas:
+        area.tag_redraw()
+    drawn = viewport_draws[0]
+    while viewport_draws[0] == drawn:
+        yield 0.1
+    while True:  # until no frame comes for two seconds
+        drawn = viewport_draws[0]
+        yield 2.0
+        if viewport_draws[0] == drawn:
+            return
 
 
 def log(*parts):
@@ -81,17 +109,17 @@ def steps():
     log(f"warm-up (new geometry): {warm_up[0]:.2f} s")
     panel, batch = [], []
     for pair in range(PAIRS):
+        yield from settle()
         start = time.perf_counter()
         with override():
             assert bpy.ops.lightopt.optimize("INVOKE_DEFAULT") == {"RUNNING_MODAL"}
         while session.job is not None:
             yield 0.01
         panel.append((time.perf_counter() - start, session.last_run.run.summary().wall_seconds))
-        yield 0.2
+        yield from settle()
         batch.append(synchronous_run())
         log(f"pair {pair + 1}: panel {panel[-1][0]:.2f} s (run {panel[-1][1]:.2f} s), "
             f"batch {batch[-1][0]:.2f} s (run {batch[-1][1]:.2f} s)")
-        yield 0.2
     p = statistics.median(t for t, _ in panel)
     b = statistics.median(t for t, _ in batch)
     ratio = p / b

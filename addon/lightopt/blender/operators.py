@@ -1,6 +1,8 @@
 """Operators of the panel. Every operator that changes the scene is one
 undo step; every failure is reported (self.report) and changes nothing."""
 
+import time
+
 import bpy
 import numpy as np
 from bpy.props import EnumProperty
@@ -204,6 +206,17 @@ class LIGHTOPT_OT_find_candidates(_SceneOperator):
         return f"{total} candidates above the threshold"
 
 
+# A run in progress shows its progress in the status bar this often, and
+# redraws the viewports (the sidebar's progress, the moving lights) so that
+# drawing takes at most this share of the time.
+STATUS_SECONDS = 0.5
+VIEWPORT_SHARE = 0.05
+# The first redraw with the moving lights waits this long: a short run shows
+# its lamps when it is done and costs no frame on the way (a frame of a
+# furnished room with software OpenGL costs about a CPU-second).
+PREVIEW_DELAY_SECONDS = 3.0
+
+
 class LIGHTOPT_OT_optimize(bpy.types.Operator):
     bl_idname = "lightopt.optimize"
     bl_label = "Optimise"
@@ -212,7 +225,8 @@ class LIGHTOPT_OT_optimize(bpy.types.Operator):
     bl_options = {"REGISTER", "UNDO"}
 
     _timer = None
-    _ticks = 0
+    _next_status = 0.0
+    _next_viewport = 0.0
 
     @classmethod
     def poll(cls, context):
@@ -244,6 +258,7 @@ class LIGHTOPT_OT_optimize(bpy.types.Operator):
             return self._fail(error)
         session.job = jobs.Job(run).start()
         session.progress_text = "Starting..."
+        self._next_viewport = time.monotonic() + PREVIEW_DELAY_SECONDS
         wm = context.window_manager
         self._timer = wm.event_timer_add(0.1, window=context.window)
         wm.modal_handler_add(self)
@@ -253,20 +268,28 @@ class LIGHTOPT_OT_optimize(bpy.types.Operator):
         return {"RUNNING_MODAL"}
 
     def _show_progress(self, context) -> None:
+        """The progress in the status bar now and then; the sidebar and the
+        moving lights, which redraw the viewports, rarely: a viewport redraw
+        takes CPU time from the solver's threads (all of it with software
+        OpenGL, about a CPU-second a frame of the small office under Xvfb:
+        redrawn at every tick, a run took 3.5 times as long as in batch;
+        docs/RESULTS.md)."""
+        now = time.monotonic()
+        if now < self._next_status:
+            return
+        self._next_status = now + STATUS_SECONDS
+        from . import preview
         job = session.job
-        progress = job.progress
-        session.progress_text = progress.describe()
-        context.window_manager.progress_update(int(1000 * progress.fraction))
+        session.progress_text = job.progress.describe()
+        context.window_manager.progress_update(int(1000 * job.progress.fraction))
         if context.workspace is not None:
             context.workspace.status_text_set(f"lightopt: {session.progress_text} "
                                               "(Esc to stop)")
-        self._ticks += 1
-        if self._ticks % 3 == 0:  # the lights, about three times a second
-            from . import preview
-            preview.set_lights(job.current_lights())
-        for area in context.screen.areas:
-            if area.type in {"VIEW_3D", "PROPERTIES"}:
-                area.tag_redraw()
+        if now >= self._next_viewport and preview.drawn():
+            # Spaced so that redrawing takes at most VIEWPORT_SHARE of the time.
+            self._next_viewport = now + max(STATUS_SECONDS,
+                                            preview.frame_seconds / VIEWPORT_SHARE)
+            preview.set_lights(job.current_lights())  # tags the viewports, sidebar included
 
     def modal(self, context, event):
         job = session.job

@@ -9,6 +9,7 @@ Only used in a window (never in blender -b).
 from __future__ import annotations
 
 import math
+import time
 
 import bpy
 import gpu
@@ -20,11 +21,18 @@ _points: np.ndarray = np.zeros((0, 3), np.float32)
 _colors: np.ndarray = np.zeros((0, 4), np.float32)
 _rings: list = []
 RING_SEGMENTS = 24
+_asked_at = None  # when set_lights asked for the redraw not drawn yet
+frame_seconds = 0.0  # how long the last redraw set_lights asked for took to come
+
+
+def drawn() -> bool:
+    """Whether the last redraw set_lights asked for has been drawn."""
+    return _asked_at is None
 
 
 def set_lights(lights) -> None:
     """lights: native.LIGHT_DTYPE array."""
-    global _points, _colors, _rings
+    global _points, _colors, _rings, _asked_at
     _points = np.asarray(lights["position"], np.float32).reshape(-1, 3)
     colors = np.ones((len(lights), 4), np.float32)
     colors[:, :3] = np.asarray(lights["color"], np.float32).reshape(-1, 3)
@@ -35,6 +43,7 @@ def set_lights(lights) -> None:
     circle = np.stack([np.cos(angles), np.sin(angles), np.zeros_like(angles)], axis=1)
     _rings = [(p + circle * 0.05 * max(float(w), 0.0) ** (1.0 / 3.0)).astype(np.float32)
               for p, w in zip(_points, lights["power"])]
+    _asked_at = time.monotonic()
     _redraw()
 
 
@@ -46,6 +55,9 @@ def _redraw() -> None:
 
 
 def _draw() -> None:
+    global _asked_at, frame_seconds
+    if _asked_at is not None:
+        frame_seconds, _asked_at = time.monotonic() - _asked_at, None
     if not len(_points):
         return
     shader = gpu.shader.from_builtin("3D_FLAT_COLOR")
@@ -67,7 +79,8 @@ def enable() -> None:
 
 
 def disable() -> None:
-    global _handle, _points, _rings
+    global _handle, _points, _rings, _asked_at
+    _asked_at = None
     if _handle is not None:
         bpy.types.SpaceView3D.draw_handler_remove(_handle, "WINDOW")
         _handle = None
