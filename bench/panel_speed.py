@@ -27,6 +27,7 @@ import bpy
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "addon"))
 sys.path.insert(0, str(REPO / "blender_scenes"))
+sys.path.insert(0, str(REPO / "bench"))
 arguments = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
 PAIRS = int(arguments[arguments.index("--pairs") + 1]) if "--pairs" in arguments else 3
 RESULTS = next((Path(a) for a in arguments if a.endswith(".md")), REPO / "docs" / "RESULTS.md")
@@ -35,6 +36,7 @@ BEGIN, END = "<!-- panel_speed:begin -->", "<!-- panel_speed:end -->"
 bpy.context.preferences.view.show_splash = False
 addon_utils.enable("lightopt", default_set=True, handle_error=None)
 
+import results_md  # noqa: E402
 import small_office  # noqa: E402
 from lightopt.blender import session, solve  # noqa: E402
 
@@ -81,16 +83,6 @@ def load_average() -> str:
     return " ".join(Path("/proc/loadavg").read_text().split()[:3])
 
 
-def write_section(lines) -> None:
-    section = "\n".join([BEGIN, *lines, END]) + "\n"
-    text = RESULTS.read_text() if RESULTS.exists() else ""
-    if BEGIN in text and END in text:
-        text = text[:text.index(BEGIN)] + section + text[text.index(END) + len(END):].lstrip("\n")
-    else:
-        text = text.rstrip("\n") + "\n\n" + section
-    RESULTS.write_text(text)
-
-
 def synchronous_run() -> tuple[float, float]:
     """(wall seconds of the press, the run's own seconds)."""
     start = time.perf_counter()
@@ -124,7 +116,7 @@ def steps():
     b = statistics.median(t for t, _ in batch)
     ratio = p / b
     log(f"median panel {p:.2f} s, batch {b:.2f} s, ratio {ratio:.2f}")
-    write_section([
+    results_md.write_section(RESULTS, BEGIN, END, "\n".join([BEGIN,
         "## The panel against the batch (panel_speed, issue 17)", "",
         f"`bench/panel_speed.py` in Debian's Blender {bpy.app.version_string} under Xvfb (software "
         f"OpenGL), on the small office ({vertices} vertices), default settings; load average "
@@ -136,7 +128,7 @@ def steps():
         "| path | press to result | the run itself |", "|---|---|---|",
         f"| panel (modal) | {p:.2f} s | {statistics.median(r for _, r in panel):.2f} s |",
         f"| batch (synchronous) | {b:.2f} s | {statistics.median(r for _, r in batch):.2f} s |",
-        f"| panel / batch | {ratio:.2f}x | |", ""])
+        f"| panel / batch | {ratio:.2f}x | |", "", END]) + "\n")
     log("written", RESULTS)
 
 
