@@ -14,7 +14,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <functional>
 #include <memory>
 #include <sstream>
@@ -250,9 +249,7 @@ int run(const std::string &results, bool quick) {
     benchDecision(report, "indirect light on an open floor", floor_scene,
                   {{"indirect", "on"}, {"indirect.bounces", "8"}}, runs);
     report.line("\nLoad average at the end: ", loadAverage(), ".\n");
-
-    bench::writeResultsSection(results, "bench_indirect", report.markdown.str());
-    std::printf("written: %s\n", results.c_str());
+    bench::writeReport(report, results, "bench_indirect");
     return 0;
 }
 
@@ -260,16 +257,11 @@ int run(const std::string &results, bool quick) {
 }  // namespace lightopt
 
 int main(int argc, char **argv) {
-    std::string results = "docs/RESULTS.md";
-    bool quick = false;  // small scenes, one run: to try the program, not to record
-    for (int i = 1; i < argc; ++i) {
-        if (std::strcmp(argv[i], "--quick") == 0) quick = true;
-        else results = argv[i];
-    }
+    const lightopt::bench::Arguments arguments = lightopt::bench::parseArguments(argc, argv);
     try {
-        return lightopt::run(results, quick);
+        return lightopt::run(arguments.results, arguments.quick);
     } catch (const std::exception &error) {
-        std::fprintf(stderr, "bench_indirect: %s\n", error.what());
+        std::fprintf(stderr, "%s: %s\n", argv[0], error.what());
         return 1;
     }
 }

@@ -9,7 +9,6 @@
 // its goal on the kept geometry and traces nothing. The two alternate, so
 // both see the same load on a shared machine; the figures are medians.
 #include <algorithm>
-#include <cstring>
 #include <memory>
 #include <string>
 #include <vector>
@@ -100,8 +99,7 @@ int run(const std::string &results, bool quick) {
     benchPress(report, room, {"Optimise (ADAM Dynamic, from no light)", Press::Button::Optimise, optimise, {}},
                runs);
     report.line("\nLoad average at the end: ", bench::loadAverage(), ".\n");
-    bench::writeResultsSection(results, "bench_reuse", report.markdown.str());
-    std::printf("written: %s\n", results.c_str());
+    bench::writeReport(report, results, "bench_reuse");
     return 0;
 }
 
@@ -109,11 +107,11 @@ int run(const std::string &results, bool quick) {
 }  // namespace lightopt
 
 int main(int argc, char **argv) {
-    std::string results = "docs/RESULTS.md";
-    bool quick = false;  // a small room, one run: to try the program, not to record
-    for (int i = 1; i < argc; ++i) {
-        if (std::strcmp(argv[i], "--quick") == 0) quick = true;
-        else results = argv[i];
+    const lightopt::bench::Arguments arguments = lightopt::bench::parseArguments(argc, argv);
+    try {
+        return lightopt::run(arguments.results, arguments.quick);
+    } catch (const std::exception &error) {
+        std::fprintf(stderr, "%s: %s\n", argv[0], error.what());
+        return 1;
     }
-    return lightopt::run(results, quick);
 }

@@ -1,7 +1,10 @@
 #include "bench_support.h"
 
+#include "results_file.h"
+
 #include <algorithm>
 #include <chrono>
+#include <cstring>
 #include <fstream>
 #include <vector>
 
@@ -31,6 +34,20 @@ std::string fixed(double value, int digits) {
     char text[64];
     std::snprintf(text, sizeof text, "%.*f", digits, value);
     return text;
+}
+
+Arguments parseArguments(int argc, char **argv) {
+    Arguments arguments;
+    for (int i = 1; i < argc; ++i) {
+        if (std::strcmp(argv[i], "--quick") == 0) arguments.quick = true;
+        else arguments.results = argv[i];
+    }
+    return arguments;
+}
+
+void writeReport(const Report &report, const std::string &results, const std::string &section) {
+    writeResultsSection(results, section, report.markdown.str());
+    std::printf("written: %s\n", results.c_str());
 }
 
 Settings with(std::initializer_list<std::pair<const char *, const char *>> options) {

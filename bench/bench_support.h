@@ -34,6 +34,16 @@ struct Report {
     }
 };
 
+// A benchmark's command line: [RESULTS.md] [--quick] (small scenes, one
+// run: to try the program, not to record).
+struct Arguments {
+    std::string results = "docs/RESULTS.md";
+    bool quick = false;
+};
+Arguments parseArguments(int argc, char **argv);
+// Writes the report as the named section of the results file.
+void writeReport(const Report &report, const std::string &results, const std::string &section);
+
 // The defaults with the given options set.
 Settings with(std::initializer_list<std::pair<const char *, const char *>> options);
 

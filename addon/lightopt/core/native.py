@@ -477,14 +477,9 @@ class Scene(_Handle):
 
     @classmethod
     def from_arrays(cls, context: Context, arrays) -> "Scene":
-        handle = c_void_p()
-        lib = context.library
-        context.check(lib.lo_scene_create(
-            context.handle, arrays.vertex_count, _pointer(arrays.positions, c_float),
-            _pointer(arrays.normals, c_float), _pointer(arrays.albedo, c_float),
-            _pointer(arrays.target, c_float), _pointer(arrays.weight, c_float),
-            arrays.triangle_count, _pointer(arrays.triangles, c_uint32), ctypes.byref(handle)))
-        return cls(context, handle, lib.lo_scene_destroy)
+        """The arrays' goal on a new geometry of them (which the scene holds)."""
+        with Geometry.from_arrays(context, arrays) as geometry:
+            return cls.on_geometry(context, geometry, arrays.target, arrays.weight)
 
     @classmethod
     def load(cls, context: Context, path) -> "Scene":
