@@ -33,6 +33,8 @@ Objective::Objective(const Scene &scene, const Settings &settings)
       settings_(settings),
       plan_(planWithoutLight(scene, settings)),
       direct_(scene, settings.accumulate) {
+    receivers_.resize(scene_.vertexCount());
+    for (size_t v = 0; v < receivers_.size(); ++v) receivers_[v] = scene_.weight()[v] > 0.0f ? 1 : 0;
     phi0_ = weightedSquaredError(scene_, std::vector<glm::dvec3>(scene_.vertexCount()), nullptr);
 }
 
@@ -43,16 +45,17 @@ void Objective::completePlan() {
     // Shadows off with a clear region: still traced for lights outside it.
     direct_.setShadowRays({plan_.shadows.on || plan_.clear_region != nullptr, plan_.clear_region,
                            plan_.negligible_radiance});
-    if (plan_.indirect.on) indirect_.emplace(scene_, transport, plan_.bounces);
+    if (plan_.indirect.on) {
+        indirect_.emplace(scene_, transport, plan_.bounces);
+        receivers_ = indirect_->reaching(std::move(receivers_));
+    }
 }
 
 Evaluation Objective::evaluate(const LightSet &lights, bool with_gradient, bool all_vertices) {
     if (!lights.empty()) completePlan();
     Evaluation result;
     result.phi0 = phi0_;
-    // Indirect light needs the direct light of every vertex: unweighted walls
-    // light the weighted ones.
-    direct_.radiance(lights, !all_vertices && !indirect_, result.radiance);
+    direct_.radiance(lights, all_vertices ? nullptr : &receivers_, result.radiance);
     if (indirect_) indirect_->addBounces(result.radiance);
     std::vector<glm::dvec3> dphi_dL;
     result.phi = weightedSquaredError(scene_, result.radiance, with_gradient ? &dphi_dL : nullptr);

@@ -72,6 +72,10 @@ private:
     BuildProgress build_progress_;
     DirectLighting direct_;
     std::optional<IndirectLighting> indirect_;
+    // The vertices whose direct light the objective needs: the weighted ones
+    // and, with indirect light, those whose light reaches them (the rest only
+    // occlude: no shadow ray of theirs is traced).
+    std::vector<uint8_t> receivers_;
     double phi0_ = 0.0;
 };
 

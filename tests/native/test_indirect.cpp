@@ -184,6 +184,31 @@ TEST(Indirect, UnweightedWallsLightTheWeightedVertices) {
     EXPECT_EQ(weighted.phi, all.phi);
 }
 
+// A box closed on every side outside the room: no sample ray of the room
+// reaches it, so its vertices only occlude. Its shadow rays are not traced,
+// and the weighted vertices' radiance, phi and the gradient keep every bit.
+TEST(Indirect, VerticesWhoseLightReachesNoWeightedOneTraceNoShadowRay) {
+    test::Mesh mesh;
+    mesh.addBox({0, 0, 0}, {4, 4, 3}, 8, true, glm::vec3(0.6f));
+    mesh.paintTarget({0.5f, 0.5f, -0.01f}, {3.5f, 3.5f, 0.01f}, glm::vec3(0.1f), {0, 0, 1});
+    mesh.addBox({6, 0, 0}, {8, 2, 2}, 12, false, glm::vec3(0.6f));  // outside, out of sight
+    const Scene scene = mesh.scene();
+    const LightSet lights = {Light{{2.0, 2.0, 2.5}, 30.0, {1, 1, 1}}, Light{{7.0, 1.0, 3.0}, 30.0, {1, 1, 1}}};
+    Objective needed(scene, bounces(3));
+    const Evaluation planned = needed.evaluate(lights, true);
+    Objective every(scene, bounces(3));
+    const Evaluation all = every.evaluate(lights, true, true);
+    ASSERT_TRUE(needed.plan().indirect.on);
+    EXPECT_LT(needed.direct().shadowRaysTraced(), every.direct().shadowRaysTraced() * 3 / 4);
+    EXPECT_EQ(planned.phi, all.phi);
+    for (size_t v = 0; v < scene.vertexCount(); ++v)
+        if (scene.weight()[v] > 0.0f) ASSERT_EQ(planned.radiance[v], all.radiance[v]) << "vertex " << v;
+    for (size_t l = 0; l < lights.size(); ++l) {
+        EXPECT_EQ(planned.gradient[l].position, all.gradient[l].position);
+        EXPECT_EQ(planned.gradient[l].power, all.gradient[l].power);
+    }
+}
+
 TEST(Indirect, TheSameSceneGivesTheSameBitsTwiceAndForAnyThreadCount) {
     const test::Mesh mesh = roomWithABlock();
     const LightSet lights = {Light{{0.9, 0.7, 2.1}, 20.0, {1.0, 0.7, 0.4}},

@@ -65,7 +65,6 @@ uint64_t DirectLighting::traceWord(size_t word, const Light &light, const Pass &
                                    double kernel[kWord]) const {
     const auto &x = scene_.positions();
     const auto &n = scene_.normals();
-    const auto &w = scene_.weight();
     const auto &rho = scene_.albedo();
     const glm::dvec3 emitted = light.color * (light.power * kDirectFactor);
     const size_t count = scene_.vertexCount();
@@ -85,7 +84,7 @@ uint64_t DirectLighting::traceWord(size_t word, const Light &light, const Pass &
         for (size_t lane = 0; lane < kPacket; ++lane) {
             valid[lane] = 0;
             const size_t v = first + lane;
-            if (v >= count || (pass.weighted_only && w[v] == 0.0f)) continue;
+            if (v >= count || (pass.receivers && !pass.receivers[v])) continue;
             const size_t bit = packet * kPacket + lane;
             kernel[bit] = makePair(x[v], n[v], light.position, epsilon2_).kernel;
             if (kernel[bit] == 0.0) continue;  // facing away
@@ -130,7 +129,7 @@ uint64_t DirectLighting::traceWord(size_t word, const Light &light, const Pass &
 
 // Light by light, so that consecutive packets share their end point and their
 // region of the BVH; each vertex sums its lights in the same order every time.
-void DirectLighting::radiance(const LightSet &lights, bool weighted_only,
+void DirectLighting::radiance(const LightSet &lights, const std::vector<uint8_t> *receivers,
                               std::vector<glm::dvec3> &out) {
     out.assign(scene_.vertexCount(), glm::dvec3(0.0));
     visible_.assign(lights.size() * words_, 0);
@@ -140,7 +139,8 @@ void DirectLighting::radiance(const LightSet &lights, bool weighted_only,
         const Light &light = lights[l];
         const glm::dvec3 emitted = light.color * (light.power * kDirectFactor);
         const bool in_the_clear = shadow_rays_.clear && shadow_rays_.clear->holds(light.position);
-        const Pass pass{weighted_only, shadow_rays_.trace && !in_the_clear, negligible};
+        const Pass pass{receivers ? receivers->data() : nullptr, shadow_rays_.trace && !in_the_clear,
+                        negligible};
         tbb::parallel_for(tbb::blocked_range<size_t>(0, words_, kGrainWords), [&](const auto &range) {
             double kernel[kWord];
             for (size_t word = range.begin(); word != range.end(); ++word) {

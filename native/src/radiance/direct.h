@@ -54,10 +54,12 @@ public:
 
     void setShadowRays(const ShadowRays &rays) { shadow_rays_ = rays; }
 
-    // The direct radiance of every vertex, or only of those with a non-zero
-    // weight when weighted_only is set (all the objective needs without
-    // indirect light). Keeps the visibility of each pair for gradient().
-    void radiance(const LightSet &lights, bool weighted_only, std::vector<glm::dvec3> &out);
+    // The direct radiance of every vertex, or, given receivers (one flag per
+    // vertex), only of the flagged ones: the others are left at zero and
+    // trace no shadow ray, they only occlude. Keeps the visibility of each
+    // pair for gradient().
+    void radiance(const LightSet &lights, const std::vector<uint8_t> *receivers,
+                  std::vector<glm::dvec3> &out);
 
     // The chain rule through radiance(): from dphi/dL_v to the gradient of
     // each light's position, power and colour. Uses the visibility of the
@@ -71,7 +73,7 @@ private:
     static constexpr size_t kWord = 64;  // vertices per visibility word
     // What one light's pass needs to know besides the light.
     struct Pass {
-        bool weighted_only;
+        const uint8_t *receivers;  // null: every vertex
         bool can_be_shadowed;
         double negligible;
     };

@@ -81,6 +81,17 @@ void IndirectLighting::pullBack(std::vector<glm::dvec3> &dphi) const {
     }
 }
 
+std::vector<uint8_t> IndirectLighting::reaching(std::vector<uint8_t> flagged) const {
+    if (bounces_ == 0) return flagged;
+    std::vector<uint8_t> frontier = transport_->gather().columnsOf(flagged);
+    for (int b = 1; b < bounces_; ++b) {
+        for (size_t v = 0; v < flagged.size(); ++v) flagged[v] |= frontier[v];
+        frontier = transport_->bounce().columnsOf(frontier);
+    }
+    for (size_t v = 0; v < flagged.size(); ++v) flagged[v] |= frontier[v];
+    return flagged;
+}
+
 double BounceBounds::tail() const {
     double worst = 0.0;
     for (int k = 0; k < 3; ++k) {

@@ -47,6 +47,12 @@ public:
     void addBounces(std::vector<glm::dvec3> &radiance) const;
     // dphi: dphi/dL in, dphi/dL_direct out: the transpose of addBounces.
     void pullBack(std::vector<glm::dvec3> &dphi) const;
+    // The vertices whose direct light reaches the flagged ones through the
+    // bounces (the flagged included): the columns of the last gather's rows,
+    // then of the bounces' rows, B - 1 times. The flagged vertices' total
+    // radiance, and the gradient of anything of it, need the direct light of
+    // these only, to the bit: every other entry multiplies a zero.
+    std::vector<uint8_t> reaching(std::vector<uint8_t> flagged) const;
 
 private:
     const Scene &scene_;

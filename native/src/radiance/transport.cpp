@@ -239,6 +239,21 @@ size_t TransportMatrix::memoryBytes() const {
     return bytes(forward_) + bytes(transposed_);
 }
 
+// Through the transposed rows, so each column is decided by one task (no
+// shared writes): column c is flagged when a flagged row holds it.
+std::vector<uint8_t> TransportMatrix::columnsOf(const std::vector<uint8_t> &rows) const {
+    std::vector<uint8_t> columns(size_t(transposed_.rows()), 0);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, columns.size(), kGrainRows), [&](const auto &range) {
+        for (size_t c = range.begin(); c != range.end(); ++c)
+            for (Matrix::InnerIterator it(transposed_, Eigen::Index(c)); it; ++it)
+                if (rows[size_t(it.index())]) {
+                    columns[c] = 1;
+                    break;
+                }
+    });
+    return columns;
+}
+
 void TransportMatrix::apply(const std::vector<glm::dvec3> &x, std::vector<glm::dvec3> &out) const {
     out.resize(size_t(forward_.rows()));
     applyEach(x, [&](size_t v, const glm::dvec3 &gathered) { out[v] = gathered; });

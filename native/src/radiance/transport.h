@@ -69,6 +69,9 @@ public:
     size_t memoryBytes() const;  // of both matrices
     uint64_t raysTraced() const { return rays_traced_; }
 
+    // Flags the columns of the flagged rows: the vertices they gather from.
+    std::vector<uint8_t> columnsOf(const std::vector<uint8_t> &rows) const;
+
     // out = T x and out = T^T y (one RGB triple per vertex).
     void apply(const std::vector<glm::dvec3> &x, std::vector<glm::dvec3> &out) const;
     void applyTransposed(const std::vector<glm::dvec3> &y, std::vector<glm::dvec3> &out) const;
