@@ -132,3 +132,17 @@ def test_a_failing_run_says_why_and_changes_nothing(break_scene, message):
         bpy.ops.lightopt.optimize()
     assert lamp_state() == before
     assert sorted(o.name for o in bpy.data.objects) == objects
+
+
+def test_a_second_press_on_unchanged_meshes_keeps_the_geometry_and_a_moved_mesh_does_not():
+    scene = build()
+    point_lamp("Desk Lamp", (2.5, 1.5, 1.2), 5.0)
+    assert bpy.ops.lightopt.find_candidates() == {"FINISHED"}
+    kept = session.geometries._geometry
+    assert bpy.ops.lightopt.optimize() == {"FINISHED"}  # the same meshes: the same geometry
+    assert session.geometries._geometry is kept
+    assert session.last_run.run.scene.geometry_handle() == kept.handle.value
+    table = next(o for o in scene.objects if o.type == "MESH" and "Table" in o.name)
+    table.location.x += 0.1
+    assert bpy.ops.lightopt.find_candidates() == {"FINISHED"}
+    assert session.geometries._geometry is not kept
