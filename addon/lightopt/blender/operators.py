@@ -206,10 +206,12 @@ class LIGHTOPT_OT_find_candidates(_SceneOperator):
         return f"{total} candidates above the threshold"
 
 
-# A run in progress shows its progress in the status bar this often, and
+# A run in progress shows its progress in the status bar this often, the
+# first time after as long (every window frame costs CPU time with software
+# OpenGL: at 0.5 s from the start, the panel took 1.8x the batch's time), and
 # redraws the viewports (the sidebar's progress, the moving lights) so that
 # drawing takes at most this share of the time.
-STATUS_SECONDS = 0.5
+STATUS_SECONDS = 2.0
 VIEWPORT_SHARE = 0.05
 # The first redraw with the moving lights waits this long: a short run shows
 # its lamps when it is done and costs no frame on the way (a frame of a
@@ -258,6 +260,7 @@ class LIGHTOPT_OT_optimize(bpy.types.Operator):
             return self._fail(error)
         session.job = jobs.Job(run).start()
         session.progress_text = "Starting..."
+        self._next_status = time.monotonic() + STATUS_SECONDS
         self._next_viewport = time.monotonic() + PREVIEW_DELAY_SECONDS
         wm = context.window_manager
         self._timer = wm.event_timer_add(0.1, window=context.window)
