@@ -5,8 +5,8 @@ import textwrap
 
 import bpy
 
-from ..core import native, settings, units
-from . import properties, session
+from ..core import native, units
+from . import properties, results, session
 
 
 def _wrapped(layout, text: str, icon: str = "NONE", width: int = 48) -> None:
@@ -15,6 +15,38 @@ def _wrapped(layout, text: str, icon: str = "NONE", width: int = 48) -> None:
     column.scale_y = 0.8
     for index, line in enumerate(lines):
         column.label(text=line, icon=icon if index == 0 else "BLANK1")
+
+
+def _details(layout, props, last) -> None:
+    """The effects plan in one line; its reasons and the run's story behind
+    a disclosure."""
+    row = layout.row()
+    row.prop(props, "show_details", text="", emboss=False,
+             icon="TRIA_DOWN" if props.show_details else "TRIA_RIGHT")
+    row.label(text=last.effects_line, icon="SHADING_RENDERED")
+    if props.show_details:
+        column = layout.column(align=True)
+        for line in last.effects + last.story:
+            _wrapped(column, line)
+
+
+def _achieved(layout, props) -> None:
+    """Achieved against target: the false-colour toggle, Evaluate, the table."""
+    box = layout.box()
+    row = box.row(align=True)
+    row.prop(props, "show_ratio", icon="COLOR")
+    row.operator("lightopt.evaluate", text="Evaluate", icon="FILE_REFRESH")
+    if results.shown is None:
+        return
+    for line in results.shown.unlit:
+        _wrapped(box, line, icon="ERROR")
+    for entry in results.shown.rows:
+        column = box.column(align=True)
+        column.label(text=entry.name, icon="MESH_DATA")
+        column.label(text=f"Target {entry.target_mean:.4g} {entry.unit} (min "
+                     f"{entry.target_min:.4g})")
+        column.label(text=f"Achieved {entry.achieved_mean:.4g} {entry.unit} (min "
+                     f"{entry.achieved_min:.4g}), U0 {entry.uniformity:.2f}")
 
 
 class _Panel:
@@ -76,10 +108,7 @@ class LIGHTOPT_PT_main(_Panel, bpy.types.Panel):
         for message in last.messages if last is not None else ():
             _wrapped(box, message, icon="ERROR")
         if last is not None:
-            effects = box.column(align=True)
-            effects.label(text="Effects simulated", icon="SHADING_RENDERED")
-            for line in last.effects:
-                _wrapped(effects, line)
+            _details(box, props, last)
         if last is not None and last.checkpoint_count > 1:
             row = box.row(align=True)
             shown = last.checkpoint if last.checkpoint >= 0 else last.checkpoint_count - 1
@@ -88,11 +117,34 @@ class LIGHTOPT_PT_main(_Panel, bpy.types.Panel):
                                ("NEXT", "TRIA_RIGHT"), ("LAST", "FF")):
                 row.operator("lightopt.checkpoint", text="", icon=icon).step = step
 
+        _achieved(layout, props)
+
         box = layout.box()
         row = box.row()
         row.prop(props, "show_candidates", icon="FORWARD")
         if props.has_selected_candidate:
             row.label(text=f"Selected Δ {props.selected_delta:.4g}")
+
+
+def _option_row(layout, group, option, target_units: str) -> None:
+    """An option's widget; in Illuminance mode a radiance setting in lux, and
+    a power beside its luminous flux (683 lm/W, white light)."""
+    if option.quantity == "radiance" and target_units == units.ILLUMINANCE:
+        layout.prop(group, properties.lux_identifier(option))
+        return
+    if option.quantity == "power":
+        row = layout.row(align=True)
+        row.prop(group, option.identifier)
+        row.label(text=f"{units.LUMENS_PER_WATT * getattr(group, option.identifier):.0f} lm")
+        return
+    layout.prop(group, option.identifier)
+
+
+def _options(layout, context, options) -> None:
+    group = context.scene.lightopt_solver
+    target_units = context.scene.lightopt.target_units
+    for option in options:
+        _option_row(layout, group, option, target_units)
 
 
 class LIGHTOPT_PT_settings(_Panel, bpy.types.Panel):
@@ -105,16 +157,10 @@ class LIGHTOPT_PT_settings(_Panel, bpy.types.Panel):
         return properties.solver_registered()
 
     def draw(self, context):
-        group = context.scene.lightopt_solver
         layout = self.layout
         layout.use_property_split = True
         layout.use_property_decorate = False
-        for name in settings.GROUPS:
-            column = layout.column(heading=name, align=True)
-            column.label(text=name)
-            for option in group.bound:
-                if option.spec.group == name:
-                    column.prop(group, option.identifier)
+        _options(layout.column(align=True), context, context.scene.lightopt_solver.shown)
 
 
 class LIGHTOPT_PT_advanced(_Panel, bpy.types.Panel):
@@ -124,11 +170,13 @@ class LIGHTOPT_PT_advanced(_Panel, bpy.types.Panel):
     bl_options = {"DEFAULT_CLOSED"}
 
     def draw(self, context):
-        group = context.scene.lightopt_solver
         layout = self.layout
-        layout.label(text="Empty fields keep the library's default")
-        for info in group.advanced:
-            layout.prop(group, settings.property_identifier(info.name))
+        layout.use_property_split = True
+        layout.use_property_decorate = False
+        for name, options in context.scene.lightopt_solver.advanced.items():
+            column = layout.column(align=True)
+            column.label(text=name)
+            _options(column, context, options)
 
 
 CLASSES = (LIGHTOPT_PT_main, LIGHTOPT_PT_settings, LIGHTOPT_PT_advanced)
