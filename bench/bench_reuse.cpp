@@ -106,12 +106,4 @@ int run(const std::string &results, bool quick) {
 }  // namespace
 }  // namespace lightopt
 
-int main(int argc, char **argv) {
-    const lightopt::bench::Arguments arguments = lightopt::bench::parseArguments(argc, argv);
-    try {
-        return lightopt::run(arguments.results, arguments.quick);
-    } catch (const std::exception &error) {
-        std::fprintf(stderr, "%s: %s\n", argv[0], error.what());
-        return 1;
-    }
-}
+int main(int argc, char **argv) { return lightopt::bench::benchmarkMain(argc, argv, lightopt::run); }

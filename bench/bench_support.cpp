@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstring>
 #include <fstream>
+#include <exception>
 #include <vector>
 
 namespace lightopt::bench {
@@ -43,6 +44,16 @@ Arguments parseArguments(int argc, char **argv) {
         else arguments.results = argv[i];
     }
     return arguments;
+}
+
+int benchmarkMain(int argc, char **argv, int (*run)(const std::string &results, bool quick)) {
+    const Arguments arguments = parseArguments(argc, argv);
+    try {
+        return run(arguments.results, arguments.quick);
+    } catch (const std::exception &error) {
+        std::fprintf(stderr, "%s: %s\n", argv[0], error.what());
+        return 1;
+    }
 }
 
 void writeReport(const Report &report, const std::string &results, const std::string &section) {

@@ -41,6 +41,9 @@ struct Arguments {
     bool quick = false;
 };
 Arguments parseArguments(int argc, char **argv);
+// A benchmark's main: run(results, quick) with the parsed command line; an
+// exception is printed and exits 1.
+int benchmarkMain(int argc, char **argv, int (*run)(const std::string &results, bool quick));
 // Writes the report as the named section of the results file.
 void writeReport(const Report &report, const std::string &results, const std::string &section);
 
