@@ -3,6 +3,7 @@
 #include <glm/geometric.hpp>
 
 #include "constraints.h"
+#include "setting_units.h"
 
 namespace lightopt {
 
@@ -30,8 +31,8 @@ double weightedSquaredError(const Scene &scene, const std::vector<glm::dvec3> &r
 
 Objective::Objective(const Scene &scene, const Settings &settings)
     : scene_(scene),
-      settings_(settings),
-      plan_(planWithoutLight(scene, settings)),
+      settings_(resolveUnits(scene, settings)),
+      plan_(planWithoutLight(scene, settings_)),
       direct_(scene, settings.accumulate) {
     receivers_.resize(scene_.vertexCount());
     for (size_t v = 0; v < receivers_.size(); ++v) receivers_[v] = scene_.weight()[v] > 0.0f ? 1 : 0;
