@@ -12,11 +12,8 @@
 //  3. the time each effects-plan decision saves: the effect forced on
 //     against the plan.
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
-#include <fstream>
 #include <functional>
 #include <memory>
 #include <sstream>
@@ -27,81 +24,20 @@
 
 #include "mesh_builder.h"
 #include "objective.h"
+#include "bench_support.h"
 #include "results_file.h"
 
 namespace lightopt {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double secondsOf(const std::function<void()> &work) {
-    const auto start = Clock::now();
-    work();
-    return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
-// The median of a few runs: steadier than one on a shared machine.
-double medianSeconds(int runs, const std::function<void()> &work) {
-    std::vector<double> times;
-    for (int i = 0; i < runs; ++i) times.push_back(secondsOf(work));
-    std::sort(times.begin(), times.end());
-    return times[times.size() / 2];
-}
-
-// The 1, 5 and 15 minute load averages, as /proc/loadavg gives them.
-std::string loadAverage() {
-    std::ifstream in("/proc/loadavg");
-    std::string one, five, fifteen;
-    in >> one >> five >> fifteen;
-    return one + " " + five + " " + fifteen;
-}
-
-// A 6 x 3 x 4 m room (y up) with walls of albedo 0.7 and `boxes` pieces of
-// furniture of albedo (0.6, 0.45, 0.3); a desk-sized patch of the floor and
-// the top of every box carry the target.
-test::Mesh furnishedRoom(int wall_subdivisions, int boxes, int box_subdivisions) {
-    test::Mesh mesh;
-    mesh.addBox({0, 0, 0}, {6, 3, 4}, wall_subdivisions, true, glm::vec3(0.7f));
-    for (int i = 0; i < boxes; ++i) {
-        const float x = 0.4f + 1.3f * float(i % 4), z = 0.5f + 1.2f * float(i / 4);
-        const float h = 0.4f + 0.15f * float(i % 3);
-        mesh.addBox({x, 0.0f, z}, {x + 0.8f, h, z + 0.6f}, box_subdivisions, false,
-                    {0.6f, 0.45f, 0.3f});
-    }
-    mesh.paintTarget({1.5f, -0.01f, 1.0f}, {4.5f, 0.01f, 3.0f}, glm::vec3(0.15f));
-    mesh.paintTarget({0.0f, 0.39f, 0.0f}, {6.0f, 0.71f, 4.0f}, glm::vec3(0.25f));
-    return mesh;
-}
-
-LightSet ceilingLights() {
-    LightSet lights;
-    for (int i = 0; i < 8; ++i)
-        lights.push_back(Light{{0.75 + 1.5 * (i % 4), 2.6, 1.0 + 2.0 * (i / 4)}, 40.0, {1, 1, 1}});
-    return lights;
-}
-
-Settings with(std::initializer_list<std::pair<const char *, const char *>> options) {
-    Settings settings;
-    for (const auto &[name, value] : options) setOption(settings, name, value);
-    return settings;
-}
-
-struct Report {
-    std::ostringstream markdown;
-    template <typename... Parts>
-    void line(const Parts &...parts) {
-        std::ostringstream text;
-        (text << ... << parts);
-        std::printf("%s\n", text.str().c_str());
-        markdown << text.str() << "\n";
-    }
-};
-
-std::string fixed(double value, int digits) {
-    char text[64];
-    std::snprintf(text, sizeof text, "%.*f", digits, value);
-    return text;
-}
+using bench::ceilingLights;
+using bench::fixed;
+using bench::furnishedRoom;
+using bench::loadAverage;
+using bench::medianSeconds;
+using bench::Report;
+using bench::secondsOf;
+using bench::with;
 
 void benchTransport(Report &report, const Scene &scene, int runs) {
     const Settings settings;
@@ -130,7 +66,7 @@ void benchTransport(Report &report, const Scene &scene, int runs) {
                     fixed(1e9 * adjoint / v, 1), " ns per vertex | |");
     }
 
-    Objective objective(scene, settings, transport);
+    Objective objective(scene, settings);
     const LightSet lights = ceilingLights();
     const double evaluation = medianSeconds(runs, [&] { objective.evaluate(lights, true); });
     Objective direct_only(scene, with({{"indirect", "off"}}));
@@ -205,15 +141,30 @@ struct Measured {
     }
 };
 
+// The same scene on a new geometry: nothing traced on it yet.
+Scene untraced(const Scene &scene) {
+    const GeometryArrays arrays{scene.vertexCount(), &scene.positions()[0].x, &scene.normals()[0].x,
+                                &scene.albedo()[0].x, scene.triangleCount(),   &scene.triangles()[0].x};
+    return Scene(std::make_shared<const Geometry>(arrays), &scene.target()[0].x, scene.weight().data());
+}
+
 // The effect forced on against the plan that leaves it off (or shorter).
 // The two evaluate in turns, so that both see the same load on a shared
 // machine.
 void benchDecision(Report &report, const char *what, const Scene &scene,
                    std::initializer_list<std::pair<const char *, const char *>> forced, int runs,
                    const LightSet &lights = ceilingLights()) {
+    // A new geometry for each, so that both setups trace what their plan needs.
+    const Scene planned_scene = untraced(scene), on_scene = untraced(scene);
     Measured planned, on;
-    planned.setup = secondsOf([&] { planned.objective = std::make_unique<Objective>(scene, Settings{}); });
-    on.setup = secondsOf([&] { on.objective = std::make_unique<Objective>(scene, with(forced)); });
+    planned.setup = secondsOf([&] {
+        planned.objective = std::make_unique<Objective>(planned_scene, Settings{});
+        planned.objective->completePlan();
+    });
+    on.setup = secondsOf([&] {
+        on.objective = std::make_unique<Objective>(on_scene, with(forced));
+        on.objective->completePlan();
+    });
     for (int run = 0; run < runs; ++run)
         for (Measured *m : {&planned, &on})
             m->evaluations.push_back(secondsOf([&] { m->last = m->objective->evaluate(lights, true); }));
@@ -247,7 +198,7 @@ int run(const std::string &results, bool quick) {
     const test::Mesh small = furnishedRoom(40, 12, 8);
     const Scene small_scene = small.scene();
     const int reference = quick ? 512 : 4096;
-    const int small_bounces = Objective(small_scene, Settings{}).plan().bounces;
+    const int small_bounces = planEffects(small_scene, Settings{}).bounces;
     report.line("\n### Sampling error against ", reference, " samples per vertex, furnished room of ",
                 small_scene.vertexCount(), " vertices\n");
     report.line("Mean relative error, over the weighted vertices that receive light, of the total radiance "
@@ -298,26 +249,11 @@ int run(const std::string &results, bool quick) {
     benchDecision(report, "indirect light on an open floor", floor_scene,
                   {{"indirect", "on"}, {"indirect.bounces", "8"}}, runs);
     report.line("\nLoad average at the end: ", loadAverage(), ".\n");
-
-    bench::writeResultsSection(results, "bench_indirect", report.markdown.str());
-    std::printf("written: %s\n", results.c_str());
+    bench::writeReport(report, results, "bench_indirect");
     return 0;
 }
 
 }  // namespace
 }  // namespace lightopt
 
-int main(int argc, char **argv) {
-    std::string results = "docs/RESULTS.md";
-    bool quick = false;  // small scenes, one run: to try the program, not to record
-    for (int i = 1; i < argc; ++i) {
-        if (std::strcmp(argv[i], "--quick") == 0) quick = true;
-        else results = argv[i];
-    }
-    try {
-        return lightopt::run(results, quick);
-    } catch (const std::exception &error) {
-        std::fprintf(stderr, "bench_indirect: %s\n", error.what());
-        return 1;
-    }
-}
+int main(int argc, char **argv) { return lightopt::bench::benchmarkMain(argc, argv, lightopt::run); }

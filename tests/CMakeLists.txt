@@ -22,6 +22,7 @@ add_executable(native_tests
   native/test_cli_convert.cpp
   native/test_indirect.cpp
   native/test_effects_plan.cpp
+  native/test_geometry.cpp
   native/test_free_space.cpp
   native/test_units.cpp
   native/test_openarena.cpp
@@ -39,6 +40,7 @@ add_executable(capi_tests
   native/test_capi_run.cpp
   native/test_capi_plan.cpp
   native/test_capi_bad_input.cpp
+  native/test_capi_geometry.cpp
   native/test_capi_explain.cpp
 )
 target_link_libraries(capi_tests PRIVATE lightopt lightopt_test_scenes GTest::gtest_main)

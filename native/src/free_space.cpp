@@ -63,16 +63,8 @@ std::unique_ptr<Scene> withoutTargets(const Scene &scene, const UnlitTargets &un
     std::vector<float> weight = scene.weight();
     for (size_t v = 0; v < weight.size(); ++v)
         if (unlit.reason[v] != Unlit::Lightable) weight[v] = 0.0f;
-    MeshArrays arrays;
-    arrays.vertex_count = scene.vertexCount();
-    arrays.positions = &scene.positions()[0].x;
-    arrays.normals = &scene.normals()[0].x;
-    arrays.albedo = &scene.albedo()[0].x;
-    arrays.target = &scene.target()[0].x;
-    arrays.weight = weight.data();
-    arrays.triangle_count = scene.triangleCount();
-    arrays.triangles = &scene.triangles()[0].x;
-    return std::make_unique<Scene>(arrays);
+    // The same geometry: its BVH and transport are not built again.
+    return std::make_unique<Scene>(scene.sharedGeometry(), &scene.target()[0].x, weight.data());
 }
 
 bool FreeSpace::insideEnclosure(const glm::dvec3 &p) const {

@@ -10,12 +10,11 @@
 
 namespace lightopt {
 
-LightOptimization::LightOptimization(const Scene &scene, const Settings &settings, LightSet initial,
-                                     std::shared_ptr<const Transport> transport)
+LightOptimization::LightOptimization(const Scene &scene, const Settings &settings, LightSet initial)
     : scene_(goalFor(scene, settings)),
       options_(settings),
       settings_(resolveUnits(scene_, settings)),
-      objective_(scene, settings_, std::move(transport)),
+      objective_(scene, settings_),
       context_(objective_, cancel_, settings.method == Method::Dynamic ? settings.effective_iterations : 1),
       random_(settings.seed),
       lights_(std::move(initial)) {
@@ -24,6 +23,7 @@ LightOptimization::LightOptimization(const Scene &scene, const Settings &setting
         fail(LO_ERROR_INVALID_ARGUMENT, "the run starts with ", lights_.size(),
              " lights, more than max_lights = ", settings.max_lights);
     for (Light &light : lights_) light.id = next_id_++;
+    objective_.setBuildProgress([this](double fraction) { context_.reportBuild(fraction); });
 }
 
 const Scene &LightOptimization::goalFor(const Scene &scene, const Settings &settings) {
@@ -49,6 +49,7 @@ RunResult LightOptimization::run(ProgressFunction progress) {
     } catch (const RunCancelled &) {
         result.cancelled = true;
     }
+    result.plan = objective_.plan();  // complete now, unless no light was ever evaluated
     result.best = checkedResult(bestResult(result));
     result.wall_seconds = context_.elapsedSeconds();
     return result;
