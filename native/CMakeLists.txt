@@ -8,6 +8,7 @@ find_package(CLI11 REQUIRED)
 # Everything but the C ABI, as a static library: the shared library and the
 # native tests are made from it.
 add_library(lightopt_core STATIC
+  src/error.cpp
   src/light.cpp
   src/scene.cpp
   src/scene_validation.cpp
@@ -33,6 +34,9 @@ add_library(lightopt_core STATIC
   src/io/report.cpp
   src/io/atomic_file.cpp
   src/io/bsp.cpp
+  src/io/confined_files.cpp
+  src/io/input_file.cpp
+  src/io/json_nesting.cpp
   src/io/gltf_reader.cpp
   src/io/gltf_writer.cpp
   src/io/scene_file.cpp
@@ -62,7 +66,7 @@ set_target_properties(lightopt PROPERTIES
 
 # The command-line tool: a client of the C ABI, like the add-on.
 add_executable(lightopt_cli cli/main.cpp cli/commands.cpp cli/convert.cpp cli/evaluate.cpp
-  cli/optimize.cpp src/io/atomic_file.cpp)
+  cli/optimize.cpp src/io/atomic_file.cpp src/error.cpp)
 target_include_directories(lightopt_cli PRIVATE src)
 set_target_properties(lightopt_cli PROPERTIES OUTPUT_NAME lightopt)
 target_link_libraries(lightopt_cli PRIVATE lightopt CLI11::CLI11 nlohmann_json::nlohmann_json)

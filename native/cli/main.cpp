@@ -4,6 +4,7 @@
 //   lightopt evaluate SCENE [--out radiance.csv]
 //   lightopt optimize SCENE --out RESULT.gltf [--report R.json] [--log L.csv] [options]
 //   lightopt options
+#include <csignal>
 #include <cstdio>
 #include <iostream>
 
@@ -14,6 +15,10 @@
 
 int main(int argc, char **argv) {
     using namespace lightopt::cli;
+    // Past a file-size limit (ulimit -f) a write then fails with EFBIG, which
+    // the writers report and clean up after, instead of SIGXFSZ killing the
+    // tool with a partial file left behind.
+    std::signal(SIGXFSZ, SIG_IGN);
     CLI::App app{"lightopt: automatic lighting design on per-vertex targets"};
     app.require_subcommand(1);
     app.set_version_flag("--version", lo_version_string());

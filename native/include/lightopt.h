@@ -9,7 +9,9 @@
  *  - Every function that can fail returns an lo_status. LO_OK is 0.
  *  - On failure, lo_last_error(ctx) returns one line naming what is wrong
  *    (which array, which index, which value). The text stays valid until the
- *    next call on the same context.
+ *    next call on the same context. A call that fails before it can reach a
+ *    context (a NULL handle) leaves its message in lo_last_error(NULL), per
+ *    thread. Messages are valid UTF-8.
  *  - No C++ exception ever leaves the library.
  *  - Arrays are caller-owned. Mesh arrays are float, light parameters double.
  *  - A context is used by one thread at a time. The exceptions are

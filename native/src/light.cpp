@@ -33,6 +33,9 @@ void validateLights(const LightSet &lights) {
         if (!std::isfinite(light.power) || light.power < 0.0)
             fail(LO_ERROR_INVALID_ARGUMENT, "lights[", i, "].power = ", light.power,
                  " W is not a finite, non-negative number");
+        if (light.power > kMaxLightPower)
+            fail(LO_ERROR_INVALID_ARGUMENT, "lights[", i, "].power = ", light.power, " W is above the ",
+                 kMaxLightPower, " W lightopt evaluates");
         if (light.flags & ~kKnownFlags)
             fail(LO_ERROR_INVALID_ARGUMENT, "lights[", i, "].flags = ", light.flags,
                  " has bits that are not LO_LIGHT_* flags (", kKnownFlags, " are)");

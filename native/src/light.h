@@ -32,8 +32,14 @@ struct LightGradient {
     glm::dvec3 color{0.0};
 };
 
+// A terawatt: a million stadium floodlights. Far brighter lights give
+// radiance whose squares overflow the objective to inf (1e300 cd did, with
+// status OK); lights and files above it are refused.
+inline constexpr double kMaxLightPower = 1e12;
+
 // Throws Error naming the light, the field and the value when a light is not
-// physical (non-finite numbers, negative power, colour outside [0, 1]), lies
+// physical (non-finite numbers, negative power or above kMaxLightPower,
+// colour outside [0, 1]), lies
 // beyond kMaxTraceableCoordinate (ray_tracer.h) or has flags other than
 // LO_LIGHT_*.
 void validateLights(const LightSet &lights);

@@ -37,8 +37,14 @@ struct MeshVectors {
     MeshArrays arrays() const;
 };
 
+// Float positions farther out than this are more than 7.8 mm apart (2^-7 m
+// at 2^16 m and beyond): a geo-referenced model 5e6 m out lost 17% of its
+// objective to rounding, one at 1e14 m all of it. Such scenes are refused.
+inline constexpr double kMaxPreciseCoordinate = 65536.0;
+
 // Throws Error naming the array, the element and the value of the first
-// problem found. Zero-area triangles and zero-length normals are allowed.
+// problem found (Error::vertex() says which vertex, where it is one).
+// Zero-area triangles and zero-length normals are allowed.
 void validateMeshArrays(const MeshArrays &mesh);
 
 struct Bounds {

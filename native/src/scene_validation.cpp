@@ -20,18 +20,22 @@ void requireFinite(const char *array, const float *values, size_t count,
         for (int k = 0; k < 3; ++k) {
             const float v = values[3 * i + k];
             if (!std::isfinite(v))
-                fail(LO_ERROR_INVALID_SCENE, array, "[", i, "].", component_names[k], " is ",
-                     describeNonFinite(v));
+                failAtVertex(LO_ERROR_INVALID_SCENE, i, array, "[", i, "].", component_names[k], " is ",
+                             describeNonFinite(v));
         }
 }
 
-void requireTraceable(const float *positions, size_t count) {
+// Refused rather than recentred: a caller's float positions are rounded
+// already, and recentring would move every light and output the caller sees.
+void requirePrecise(const float *positions, size_t count) {
     for (size_t i = 0; i < count; ++i)
         for (int k = 0; k < 3; ++k) {
             const float v = positions[3 * i + k];
-            if (std::abs(double(v)) > kMaxTraceableCoordinate)
-                fail(LO_ERROR_INVALID_SCENE, "positions[", i, "].", kXyz[k], " = ", v, " m is farther than ",
-                     kMaxTraceableCoordinate, " m from the origin, beyond what rays can be traced in");
+            if (std::abs(double(v)) > kMaxPreciseCoordinate)
+                failAtVertex(LO_ERROR_INVALID_SCENE, i, "positions[", i, "].", kXyz[k], " = ", v,
+                             " m is farther than ", kMaxPreciseCoordinate, " m from the origin, where float ",
+                             "positions are ", std::nextafter(std::abs(v), INFINITY) - std::abs(v),
+                             " m apart; move the model near the origin");
         }
 }
 
@@ -40,14 +44,14 @@ void requireInRange(const char *array, const float *values, size_t count, float 
         for (int k = 0; k < 3; ++k) {
             const float v = values[3 * i + k];
             if (!std::isfinite(v))
-                fail(LO_ERROR_INVALID_SCENE, array, "[", i, "].", kRgb[k], " is ",
-                     describeNonFinite(v));
+                failAtVertex(LO_ERROR_INVALID_SCENE, i, array, "[", i, "].", kRgb[k], " is ",
+                             describeNonFinite(v));
             if (v < 0.0f)
-                fail(LO_ERROR_INVALID_SCENE, array, "[", i, "].", kRgb[k], " = ", v,
-                     " is negative");
+                failAtVertex(LO_ERROR_INVALID_SCENE, i, array, "[", i, "].", kRgb[k], " = ", v,
+                             " is negative");
             if (v > upper)
-                fail(LO_ERROR_INVALID_SCENE, array, "[", i, "].", kRgb[k], " = ", v,
-                     " is above ", upper, " (albedo is a reflectance in [0, 1])");
+                failAtVertex(LO_ERROR_INVALID_SCENE, i, array, "[", i, "].", kRgb[k], " = ", v,
+                             " is above ", upper, " (albedo is a reflectance in [0, 1])");
         }
 }
 
@@ -55,8 +59,8 @@ void requireWeights(const float *weight, size_t count) {
     for (size_t i = 0; i < count; ++i) {
         const float w = weight[i];
         if (!std::isfinite(w))
-            fail(LO_ERROR_INVALID_SCENE, "weight[", i, "] is ", describeNonFinite(w));
-        if (w < 0.0f) fail(LO_ERROR_INVALID_SCENE, "weight[", i, "] = ", w, " is negative");
+            failAtVertex(LO_ERROR_INVALID_SCENE, i, "weight[", i, "] is ", describeNonFinite(w));
+        if (w < 0.0f) failAtVertex(LO_ERROR_INVALID_SCENE, i, "weight[", i, "] = ", w, " is negative");
     }
 }
 
@@ -78,6 +82,11 @@ void validateMeshArrays(const MeshArrays &mesh) {
     if (mesh.vertex_count > UINT32_MAX)
         fail(LO_ERROR_INVALID_SCENE, "the scene has ", mesh.vertex_count,
              " vertices; at most 4294967295 are supported");
+    // Embree numbers triangles with 32 bits; and 3 * triangle_count must
+    // not wrap (2^62 triangles read the caller's memory out of bounds).
+    if (mesh.triangle_count > UINT32_MAX)
+        fail(LO_ERROR_INVALID_SCENE, "the scene has ", mesh.triangle_count,
+             " triangles; at most 4294967295 are supported");
     const struct {
         const char *name;
         const void *data;
@@ -88,7 +97,7 @@ void validateMeshArrays(const MeshArrays &mesh) {
         if (array.data == nullptr) fail(LO_ERROR_INVALID_ARGUMENT, array.name, " is NULL");
 
     requireFinite("positions", mesh.positions, mesh.vertex_count, kXyz);
-    requireTraceable(mesh.positions, mesh.vertex_count);
+    requirePrecise(mesh.positions, mesh.vertex_count);
     if (mesh.normals) requireFinite("normals", mesh.normals, mesh.vertex_count, kXyz);
     requireInRange("albedo", mesh.albedo, mesh.vertex_count, 1.0f);
     requireInRange("target", mesh.target, mesh.vertex_count, INFINITY);

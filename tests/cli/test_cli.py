@@ -149,11 +149,11 @@ BAD_SCENES = {
     "NaN position": (set_nan_position, "meshes[0].primitives[0].attributes.POSITION[0][0] is not finite"),
     "lines": (lambda d: d["meshes"][0]["primitives"][0].update(mode=1),
               "meshes[0].primitives[0]: mode 1 (LINES) is not supported"),
-    "node cycle": (lambda d: d["nodes"][0].update(children=[0]), "nested more than 1024 deep"),
+    "node cycle": (lambda d: d["nodes"][0].update(children=[0]), "nodes[0] is reached twice"),
     "bad mesh index": (lambda d: d["nodes"][0].update(mesh=7), "mesh index 7 is out of range (1 meshes)"),
     # Found by fuzz_gltf: a float index of -8.4e21 reached a cast to uint32.
     "float indices": (lambda d: d["accessors"][d["meshes"][0]["primitives"][0]["indices"]].update(
-        componentType=5126), "meshes[0].primitives[0].indices: component type 5126 is not an index type"),
+        componentType=5126), "meshes[0].primitives[0].indices: component type FLOAT (5126) is not an index type"),
 }
 
 

@@ -10,13 +10,12 @@
 
 #include LIGHTOPT_FUZZ_HEADER
 #include "error.h"
-#include "scene.h"
+#include "io/scene_file.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     try {
         const lightopt::SceneFile file = lightopt::LIGHTOPT_FUZZ_READER(data, size, "fuzz input");
-        const lightopt::Scene scene(file.arrays());
-        (void)scene;
+        lightopt::sceneFromFile(file, "fuzz input");
     } catch (const lightopt::Error &) {
         // A clear error is the right answer to a bad file.
     }

@@ -12,6 +12,11 @@
 
 #include <gtest/gtest.h>
 
+#include <csignal>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include "lightopt.h"
 
 namespace {
@@ -88,6 +93,13 @@ TEST_F(CapiBadInput, EveryFunctionRefusesANullHandle) {
     EXPECT_EQ(lo_run_log(nullptr, 1, rows, &count), bad);
     EXPECT_EQ(lo_run_write_log(nullptr, "x.csv"), bad);
     EXPECT_EQ(lo_run_write_report(nullptr, "x.json"), bad);
+    // With no context to hold it, the message is the thread's (issue 15).
+    EXPECT_EQ(lo_scene_counts(nullptr, &count, &count, &count), bad);
+    EXPECT_STREQ(lo_last_error(nullptr), "lo_scene_counts: a handle or out pointer it needs is NULL");
+    EXPECT_EQ(lo_run_write_report(nullptr, "x.json"), bad);
+    EXPECT_STREQ(lo_last_error(nullptr), "lo_run_write_report: a handle or out pointer it needs is NULL");
+    EXPECT_EQ(lo_option_describe(lo_option_count(), nullptr, nullptr, nullptr), bad);
+    EXPECT_EQ(std::string(lo_last_error(nullptr)).rfind("lo_option_describe: index ", 0), 0u);
     // The destructors and cancel take NULL as free() does.
     lo_run_cancel(nullptr);
     lo_run_destroy(nullptr);
@@ -190,7 +202,8 @@ TEST_F(CapiBadInput, CountsThatDoNotMatchTheirArrays) {
 }
 
 // Found by fuzz_scene_create: finite coordinates of 1e30 made Embree assert
-// (it traces rays only within 1.8e18) and abort the process.
+// (it traces rays only within 1.8e18) and abort the process. Since issue 15
+// the bound is where float positions stop being precise (65536 m).
 TEST_F(CapiBadInput, CoordinatesBeyondWhatRaysCanBeTracedIn) {
     const float positions[] = {0, 0, 0, 1, 0, 0, 0, 1e30f, 0};
     const std::vector<float> albedo(9, 0.5f), target(9, 0.1f), weight(3, 1.0f);
@@ -199,9 +212,26 @@ TEST_F(CapiBadInput, CoordinatesBeyondWhatRaysCanBeTracedIn) {
     EXPECT_EQ(lo_scene_create(ctx, 3, positions, nullptr, albedo.data(), target.data(), weight.data(), 1,
                               triangle, &far),
               LO_ERROR_INVALID_SCENE);
-    EXPECT_EQ(error(), "positions[2].y = 1e+30 m is farther than 1e+15 m from the origin, beyond what rays can be "
-                       "traced in");
+    EXPECT_EQ(error(), "positions[2].y = 1e+30 m is farther than 65536 m from the origin, where float positions "
+                       "are 7.55579e+22 m apart; move the model near the origin");
     EXPECT_EQ(far, nullptr);
+}
+
+// 3 * triangle_count wrapped: 2^62 triangles read the caller's memory out of
+// bounds until they met a bad index (issue 15).
+TEST_F(CapiBadInput, ATriangleCountThatWouldOverflowIsRefused) {
+    const float positions[] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    const std::vector<float> albedo(9, 0.5f), target(9, 0.1f), weight(3, 1.0f);
+    const uint32_t triangle[] = {0, 1, 2};
+    for (const size_t count : {size_t(1) << 62, size_t(UINT32_MAX) + 1, SIZE_MAX / 3 + 1}) {
+        lo_scene *huge = nullptr;
+        EXPECT_EQ(lo_scene_create(ctx, 3, positions, nullptr, albedo.data(), target.data(), weight.data(), count,
+                                  triangle, &huge),
+                  LO_ERROR_INVALID_SCENE);
+        EXPECT_EQ(error(), "the scene has " + std::to_string(count) +
+                               " triangles; at most 4294967295 are supported");
+        EXPECT_EQ(huge, nullptr);
+    }
 }
 
 TEST_F(CapiBadInput, IndicesOutOfRange) {
@@ -328,6 +358,42 @@ TEST_F(CapiBadInput, FilesThatCannotBeReadOrWritten) {
     EXPECT_EQ(lo_run_write_log(run, unwritable.c_str()), LO_ERROR_IO);
     EXPECT_NE(error().find(unwritable), std::string::npos) << error();
     std::filesystem::remove_all(dir);
+}
+
+// Every writer, in a child process under a file-size limit (RLIMIT_FSIZE,
+// as a full disk would): it fails naming the cause and leaves the previous
+// file as it was, with no partial file beside it (issue 15).
+TEST_F(CapiBadInput, AWritePastTheFileSizeLimitKeepsThePreviousFile) {
+    executeRun();
+    const std::filesystem::path folder =
+        std::filesystem::temp_directory_path() / ("lightopt-fsize-" + std::to_string(getpid()));
+    std::filesystem::create_directories(folder);
+    const std::pair<const char *, std::function<lo_status(const char *)>> writers[] = {
+        {"report.json", [&](const char *path) { return lo_run_write_report(run, path); }},
+        {"log.csv", [&](const char *path) { return lo_run_write_log(run, path); }},
+        {"scene.gltf", [&](const char *path) { return lo_scene_write_gltf(scene, options, 1, &light, path); }},
+        {"scene.glb", [&](const char *path) { return lo_scene_write_gltf(scene, options, 1, &light, path); }},
+    };
+    for (const auto &[name, write] : writers) {
+        const std::string path = (folder / name).string();
+        std::ofstream(path) << "previous";
+        const pid_t child = fork();
+        if (child == 0) {
+            std::signal(SIGXFSZ, SIG_IGN);  // EFBIG, not death, past the limit
+            const rlimit limit{16, 16};
+            setrlimit(RLIMIT_FSIZE, &limit);
+            const bool refused = write(path.c_str()) == LO_ERROR_IO &&
+                                 std::string(error()).find("File too large") != std::string::npos;
+            _exit(refused ? 0 : 1);
+        }
+        int status = 0;
+        ASSERT_EQ(waitpid(child, &status, 0), child);
+        EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << name;
+        std::ifstream kept(path);
+        EXPECT_EQ(std::string(std::istreambuf_iterator<char>(kept), {}), "previous") << name;
+    }
+    EXPECT_EQ(std::distance(std::filesystem::directory_iterator(folder), {}), 4);
+    std::filesystem::remove_all(folder);
 }
 
 }  // namespace

@@ -184,6 +184,7 @@ def gather_scene(depsgraph, strength: float, target_units: str,
         if part is None:
             continue
         arrays, has_target, has_weight = part
+        packing.require_target_not_negative(original.name, arrays.target)
         parts.append(arrays)
         sources.append(MeshSource(original.name, vertex_start, arrays.vertex_count, has_target,
                                   has_weight, bool(instance.is_instance)))

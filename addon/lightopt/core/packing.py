@@ -4,7 +4,9 @@ Blender hands over flat buffers (foreach_get); this module shapes them,
 checks the shapes (naming the array and what was expected) and does the
 per-vertex arithmetic with numpy, never a Python loop over vertices. The
 values themselves (NaN, negative, out of range) are validated once, by the
-library, whose messages name the index and the value.
+library, whose messages name the index and the value; a negative target is
+also refused per object (require_target_not_negative), so that the message
+names the object and its vertex, as the CLI's names the file's primitive.
 """
 from __future__ import annotations
 
@@ -77,6 +79,16 @@ def scene_arrays(positions, triangles, albedo, target, weight, normals=None) -> 
         target=_float_rows("target", target, n, 3),
         weight=_float_rows("weight", weight, n, 1),
         triangles=_triangle_rows(triangles))
+
+
+def require_target_not_negative(owner: str, target: np.ndarray) -> None:
+    """Raises PackingError naming the object, its vertex and the channel of
+    the first negative target value: a negative radiance is no target."""
+    negative = np.argwhere(np.asarray(target) < 0)
+    if len(negative):
+        vertex, channel = negative[0]
+        raise PackingError(f"object '{owner}', vertex {vertex}: target {'rgb'[channel]} = "
+                           f"{float(target[vertex, channel]):.6g} is negative")
 
 
 def concatenate(parts: list[SceneArrays]) -> SceneArrays:

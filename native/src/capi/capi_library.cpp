@@ -6,6 +6,7 @@
 
 using namespace lightopt;
 using lightopt::capi::guarded;
+using lightopt::capi::refuseNull;
 using lightopt::capi::requirePointer;
 
 namespace lightopt::capi {
@@ -37,6 +38,19 @@ void fromLights(const LightSet &lights, size_t capacity, lo_light *out, size_t *
     }
 }
 
+std::string &threadLastError() noexcept {
+    thread_local std::string message;
+    return message;
+}
+
+lo_status refuseNull(const char *function) noexcept {
+    try {
+        threadLastError() = std::string(function) + ": a handle or out pointer it needs is NULL";
+    } catch (...) {
+    }
+    return LO_ERROR_INVALID_ARGUMENT;
+}
+
 const Settings &settingsOf(const lo_options *options) {
     static const Settings defaults;
     return options ? options->settings : defaults;
@@ -62,20 +76,25 @@ const char *lo_phase_name(int32_t phase) {
 }
 
 lo_status lo_context_create(lo_context **out) {
-    if (!out) return LO_ERROR_INVALID_ARGUMENT;
+    if (!out) return refuseNull(__func__);
     *out = nullptr;
     return guarded(nullptr, [&] { *out = new lo_context(); });
 }
 
 void lo_context_destroy(lo_context *ctx) { delete ctx; }
 
-const char *lo_last_error(const lo_context *ctx) { return ctx ? ctx->last_error.c_str() : ""; }
+const char *lo_last_error(const lo_context *ctx) {
+    return ctx ? ctx->last_error.c_str() : lightopt::capi::threadLastError().c_str();
+}
 
 size_t lo_option_count(void) { return optionInfos().size(); }
 
 lo_status lo_option_describe(size_t index, const char **name, const char **default_value,
                              const char **help) {
-    if (index >= optionInfos().size()) return LO_ERROR_INVALID_ARGUMENT;
+    if (index >= optionInfos().size()) return guarded(nullptr, [&] {
+        fail(LO_ERROR_INVALID_ARGUMENT, "lo_option_describe: index ", index, " is out of range (",
+             optionInfos().size(), " options)");
+    });
     const OptionInfo &info = optionInfos()[index];
     if (name) *name = info.name.c_str();
     if (default_value) *default_value = info.default_value.c_str();
@@ -84,7 +103,7 @@ lo_status lo_option_describe(size_t index, const char **name, const char **defau
 }
 
 lo_status lo_options_create(lo_context *ctx, lo_options **out) {
-    if (!ctx || !out) return LO_ERROR_INVALID_ARGUMENT;
+    if (!ctx || !out) return refuseNull(__func__);
     *out = nullptr;
     return guarded(ctx, [&] { *out = new lo_options{ctx, Settings{}}; });
 }
@@ -92,7 +111,7 @@ lo_status lo_options_create(lo_context *ctx, lo_options **out) {
 void lo_options_destroy(lo_options *options) { delete options; }
 
 lo_status lo_options_set(lo_options *options, const char *name, const char *value) {
-    if (!options) return LO_ERROR_INVALID_ARGUMENT;
+    if (!options) return refuseNull(__func__);
     return guarded(options->context, [&] {
         requirePointer(name, "name");
         requirePointer(value, "value");
@@ -102,7 +121,7 @@ lo_status lo_options_set(lo_options *options, const char *name, const char *valu
 
 lo_status lo_options_get(const lo_options *options, const char *name, char *buffer,
                          size_t buffer_size) {
-    if (!options) return LO_ERROR_INVALID_ARGUMENT;
+    if (!options) return refuseNull(__func__);
     return guarded(options->context, [&] {
         requirePointer(name, "name");
         requirePointer(buffer, "buffer");

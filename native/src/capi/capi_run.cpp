@@ -10,6 +10,7 @@
 
 using namespace lightopt;
 using lightopt::capi::guarded;
+using lightopt::capi::refuseNull;
 using lightopt::capi::requirePointer;
 
 struct lo_candidates {
@@ -56,7 +57,7 @@ extern "C" {
 
 lo_status lo_scene_grid_lights(const lo_scene *scene, const lo_options *options, int nx, int ny,
                                double power, size_t capacity, lo_light *lights, size_t *count) {
-    if (!scene) return LO_ERROR_INVALID_ARGUMENT;
+    if (!scene) return refuseNull(__func__);
     return guarded(scene->context, [&] {
         const LightSet grid = gridLights(*scene->scene, capi::settingsOf(options).up, nx, ny, power);
         capi::fromLights(grid, capacity, lights, count);
@@ -65,7 +66,7 @@ lo_status lo_scene_grid_lights(const lo_scene *scene, const lo_options *options,
 
 lo_status lo_scene_find_candidates(lo_scene *scene, const lo_options *options, size_t light_count,
                                    const lo_light *lights, lo_candidates **out) {
-    if (!scene || !out) return LO_ERROR_INVALID_ARGUMENT;
+    if (!scene || !out) return refuseNull(__func__);
     *out = nullptr;
     return guarded(scene->context, [&] {
         const Settings &settings = capi::settingsOf(options);
@@ -78,7 +79,7 @@ lo_status lo_scene_find_candidates(lo_scene *scene, const lo_options *options, s
 }
 
 lo_status lo_candidates_counts(const lo_candidates *candidates, size_t *total, size_t *shown) {
-    if (!candidates) return LO_ERROR_INVALID_ARGUMENT;
+    if (!candidates) return refuseNull(__func__);
     if (total) *total = candidates->search.candidates.size();
     if (shown) *shown = candidates->search.shown.size();
     return LO_OK;
@@ -86,7 +87,7 @@ lo_status lo_candidates_counts(const lo_candidates *candidates, size_t *total, s
 
 lo_status lo_candidates_shown(const lo_candidates *candidates, size_t capacity, lo_candidate *out,
                               size_t *count) {
-    if (!candidates) return LO_ERROR_INVALID_ARGUMENT;
+    if (!candidates) return refuseNull(__func__);
     return guarded(candidates->context, [&] { copyCandidates(candidates->search, capacity, out, count); });
 }
 
@@ -94,7 +95,7 @@ void lo_candidates_destroy(lo_candidates *candidates) { delete candidates; }
 
 lo_status lo_run_create(lo_scene *scene, const lo_options *options, size_t light_count,
                         const lo_light *initial_lights, lo_run **out) {
-    if (!scene || !out) return LO_ERROR_INVALID_ARGUMENT;
+    if (!scene || !out) return refuseNull(__func__);
     *out = nullptr;
     return guarded(scene->context, [&] {
         const Settings &settings = capi::settingsOf(options);
@@ -106,7 +107,7 @@ lo_status lo_run_create(lo_scene *scene, const lo_options *options, size_t light
 }
 
 lo_status lo_run_execute(lo_run *run, lo_progress_fn progress, void *user_data) {
-    if (!run) return LO_ERROR_INVALID_ARGUMENT;
+    if (!run) return refuseNull(__func__);
     return guarded(run->context, [&] {
         if (run->result) fail(LO_ERROR_INVALID_ARGUMENT, "the run has been executed already");
         ProgressFunction report;
@@ -120,7 +121,7 @@ void lo_run_cancel(lo_run *run) {
 }
 
 lo_status lo_run_current_lights(lo_run *run, size_t capacity, lo_light *lights, size_t *count) {
-    if (!run || !count) return LO_ERROR_INVALID_ARGUMENT;
+    if (!run || !count) return refuseNull(__func__);
     // No guarded() here: it may run on another thread than lo_run_execute and
     // must not write the context's message. fromLights cannot fail once count is set.
     try {
@@ -132,13 +133,13 @@ lo_status lo_run_current_lights(lo_run *run, size_t capacity, lo_light *lights, 
 }
 
 lo_status lo_run_progress(const lo_run *run, lo_progress *progress) {
-    if (!run || !progress) return LO_ERROR_INVALID_ARGUMENT;
+    if (!run || !progress) return refuseNull(__func__);
     *progress = run->optimization->latestProgress();  // cannot throw: a copy under a mutex
     return LO_OK;
 }
 
 lo_status lo_run_summary_get(const lo_run *run, lo_run_summary *summary) {
-    if (!run) return LO_ERROR_INVALID_ARGUMENT;
+    if (!run) return refuseNull(__func__);
     return guarded(run->context, [&] {
         requirePointer(summary, "summary");
         const RunResult &r = finished(run);
@@ -149,13 +150,13 @@ lo_status lo_run_summary_get(const lo_run *run, lo_run_summary *summary) {
 }
 
 lo_status lo_run_lights(const lo_run *run, size_t capacity, lo_light *lights, size_t *count) {
-    if (!run) return LO_ERROR_INVALID_ARGUMENT;
+    if (!run) return refuseNull(__func__);
     return guarded(run->context, [&] { capi::fromLights(finished(run).best.lights, capacity, lights, count); });
 }
 
 lo_status lo_run_checkpoint(const lo_run *run, size_t index, size_t capacity, lo_light *lights,
                             size_t *count, double *normalized_objective) {
-    if (!run) return LO_ERROR_INVALID_ARGUMENT;
+    if (!run) return refuseNull(__func__);
     return guarded(run->context, [&] {
         const auto &checkpoints = finished(run).checkpoints;
         if (index >= checkpoints.size())
@@ -167,12 +168,12 @@ lo_status lo_run_checkpoint(const lo_run *run, size_t index, size_t capacity, lo
 }
 
 lo_status lo_run_candidates(const lo_run *run, size_t capacity, lo_candidate *out, size_t *count) {
-    if (!run) return LO_ERROR_INVALID_ARGUMENT;
+    if (!run) return refuseNull(__func__);
     return guarded(run->context, [&] { copyCandidates(finished(run).candidates, capacity, out, count); });
 }
 
 lo_status lo_run_log(const lo_run *run, size_t capacity, lo_log_row *rows, size_t *count) {
-    if (!run) return LO_ERROR_INVALID_ARGUMENT;
+    if (!run) return refuseNull(__func__);
     return guarded(run->context, [&] {
         requirePointer(count, "count");
         const auto &log = run->optimization->log();
@@ -186,7 +187,7 @@ lo_status lo_run_log(const lo_run *run, size_t capacity, lo_log_row *rows, size_
 }
 
 lo_status lo_run_write_log(const lo_run *run, const char *path) {
-    if (!run) return LO_ERROR_INVALID_ARGUMENT;
+    if (!run) return refuseNull(__func__);
     return guarded(run->context, [&] {
         requirePointer(path, "path");
         writeTextAtomically(path, logCsv(run->optimization->log()));
@@ -194,7 +195,7 @@ lo_status lo_run_write_log(const lo_run *run, const char *path) {
 }
 
 lo_status lo_run_write_report(const lo_run *run, const char *path) {
-    if (!run) return LO_ERROR_INVALID_ARGUMENT;
+    if (!run) return refuseNull(__func__);
     return guarded(run->context, [&] {
         requirePointer(path, "path");
         writeTextAtomically(path, reportJson(finished(run), run->optimization->log(), *run->scene->scene,

@@ -9,6 +9,7 @@
 
 using namespace lightopt;
 using lightopt::capi::guarded;
+using lightopt::capi::refuseNull;
 using lightopt::capi::requirePointer;
 
 extern "C" {
@@ -17,7 +18,7 @@ lo_status lo_scene_create(lo_context *ctx, size_t vertex_count, const float *pos
                           const float *normals, const float *albedo, const float *target,
                           const float *weight, size_t triangle_count, const uint32_t *triangles,
                           lo_scene **out) {
-    if (!ctx || !out) return LO_ERROR_INVALID_ARGUMENT;
+    if (!ctx || !out) return refuseNull(__func__);
     *out = nullptr;
     return guarded(ctx, [&] {
         const MeshArrays mesh{vertex_count, positions, normals, albedo, target,
@@ -28,12 +29,12 @@ lo_status lo_scene_create(lo_context *ctx, size_t vertex_count, const float *pos
 }
 
 lo_status lo_scene_load(lo_context *ctx, const char *path, lo_scene **out) {
-    if (!ctx || !out) return LO_ERROR_INVALID_ARGUMENT;
+    if (!ctx || !out) return refuseNull(__func__);
     *out = nullptr;
     return guarded(ctx, [&] {
         requirePointer(path, "path");
         const SceneFile file = readSceneFile(path);
-        auto scene = std::make_unique<Scene>(file.arrays());
+        auto scene = sceneFromFile(file, path);
         *out = new lo_scene{ctx, std::move(scene), file.lights, file.document, {}};
     });
 }
@@ -42,7 +43,7 @@ void lo_scene_destroy(lo_scene *scene) { delete scene; }
 
 lo_status lo_scene_counts(const lo_scene *scene, size_t *vertex_count, size_t *triangle_count,
                           size_t *file_light_count) {
-    if (!scene) return LO_ERROR_INVALID_ARGUMENT;
+    if (!scene) return refuseNull(__func__);
     if (vertex_count) *vertex_count = scene->scene->vertexCount();
     if (triangle_count) *triangle_count = scene->scene->triangleCount();
     if (file_light_count) *file_light_count = scene->file_lights.size();
@@ -51,7 +52,7 @@ lo_status lo_scene_counts(const lo_scene *scene, size_t *vertex_count, size_t *t
 
 lo_status lo_scene_arrays(const lo_scene *scene, float *positions, float *normals, float *albedo,
                           float *target, float *weight, uint32_t *triangles) {
-    if (!scene) return LO_ERROR_INVALID_ARGUMENT;
+    if (!scene) return refuseNull(__func__);
     const Scene &s = *scene->scene;
     auto copy = [](float *out, const std::vector<glm::vec3> &values) {
         if (out) std::memcpy(out, values.data(), values.size() * sizeof(glm::vec3));
@@ -66,7 +67,7 @@ lo_status lo_scene_arrays(const lo_scene *scene, float *positions, float *normal
 }
 
 lo_status lo_scene_bounds(const lo_scene *scene, double min_corner[3], double max_corner[3]) {
-    if (!scene || !min_corner || !max_corner) return LO_ERROR_INVALID_ARGUMENT;
+    if (!scene || !min_corner || !max_corner) return refuseNull(__func__);
     for (int k = 0; k < 3; ++k) {
         min_corner[k] = scene->scene->bounds().min[k];
         max_corner[k] = scene->scene->bounds().max[k];
@@ -76,14 +77,14 @@ lo_status lo_scene_bounds(const lo_scene *scene, double min_corner[3], double ma
 
 lo_status lo_scene_file_lights(const lo_scene *scene, size_t capacity, lo_light *lights,
                                size_t *count) {
-    if (!scene) return LO_ERROR_INVALID_ARGUMENT;
+    if (!scene) return refuseNull(__func__);
     return guarded(scene->context,
                    [&] { capi::fromLights(scene->file_lights, capacity, lights, count); });
 }
 
 lo_status lo_scene_write_gltf(const lo_scene *scene, const lo_options *options,
                               size_t light_count, const lo_light *lights, const char *path) {
-    if (!scene) return LO_ERROR_INVALID_ARGUMENT;
+    if (!scene) return refuseNull(__func__);
     return guarded(scene->context, [&] {
         requirePointer(path, "path");
         writeGltf(path, *scene->scene, scene->document.get(), capi::settingsOf(options),
@@ -94,7 +95,7 @@ lo_status lo_scene_write_gltf(const lo_scene *scene, const lo_options *options,
 lo_status lo_scene_evaluate(lo_scene *scene, const lo_options *options, size_t light_count,
                             const lo_light *lights, float *radiance, lo_evaluation *evaluation,
                             double *gradient) {
-    if (!scene) return LO_ERROR_INVALID_ARGUMENT;
+    if (!scene) return refuseNull(__func__);
     return guarded(scene->context, [&] {
         const LightSet set = capi::toLights(light_count, lights);
         const Settings &settings = capi::settingsOf(options);
@@ -116,7 +117,7 @@ lo_status lo_scene_evaluate(lo_scene *scene, const lo_options *options, size_t l
 
 lo_status lo_scene_plan(lo_scene *scene, const lo_options *options, char *buffer, size_t size,
                         size_t *needed) {
-    if (!scene) return LO_ERROR_INVALID_ARGUMENT;
+    if (!scene) return refuseNull(__func__);
     return guarded(scene->context, [&] {
         requirePointer(needed, "needed");
         const Settings &settings = capi::settingsOf(options);

@@ -35,12 +35,17 @@ namespace lightopt::capi {
 
 // Runs body; returns LO_OK, or the status of what it threw with the message
 // recorded in the context. Nothing escapes.
+// Where a call without a context records its message: lo_last_error(NULL).
+std::string &threadLastError() noexcept;
+
+// Records that function got a NULL handle or out pointer; returns the status.
+lo_status refuseNull(const char *function) noexcept;
+
 template <typename Body>
 lo_status guarded(lo_context *context, Body &&body) noexcept {
     auto record = [context](const char *message) {
-        if (!context) return;
         try {
-            context->last_error = message;
+            (context ? context->last_error : threadLastError()) = message;
         } catch (...) {
         }
     };

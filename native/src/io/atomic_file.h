@@ -1,16 +1,17 @@
 // Output files are written whole or not at all: to a temporary file beside
-// the destination, then renamed over it. A crash, a full disk or a failed
-// writer leaves the old file (or none) in place, never half a file.
+// the destination, flushed to disk, then renamed over it. A crash, a full
+// disk, a file-size limit or a failed writer leaves the old file (or none) in
+// place, never half a file.
+//
+// A symlink as the destination is written through: the file it names is
+// replaced and the link stays. A destination that exists but is not a
+// regular file (a device such as /dev/null, a FIFO, a directory) is refused:
+// replacing it would destroy it, and writing into it could not be undone.
 #pragma once
 
-#include <functional>
 #include <string>
 
 namespace lightopt {
-
-// Calls write(temporary_path); on success renames the temporary file to path.
-void writeFileAtomically(const std::string &path,
-                         const std::function<void(const std::string &)> &write);
 
 void writeTextAtomically(const std::string &path, const std::string &text);
 

@@ -50,10 +50,8 @@
 #include <algorithm>
 #include <array>
 #include <bit>
-#include <cerrno>
 #include <cmath>
 #include <cstring>
-#include <fstream>
 #include <utility>
 #include <vector>
 
@@ -62,6 +60,7 @@
 #include <glm/vec4.hpp>
 
 #include "error.h"
+#include "io/input_file.h"
 #include "scene.h"
 
 namespace lightopt {
@@ -525,20 +524,6 @@ private:
     SceneFile out_;
 };
 
-std::vector<uint8_t> readFileBytes(const std::string &path) {
-    std::ifstream file(path, std::ios::binary | std::ios::ate);
-    if (!file) fail(LO_ERROR_IO, path, ": cannot open: ", std::strerror(errno));
-    const std::streamoff size = file.tellg();
-    if (size < 0) fail(LO_ERROR_IO, path, ": cannot tell its size");
-    if (uint64_t(size) > kMaxFileSize)
-        fail(LO_ERROR_IO, path, ": ", size, " bytes is larger than any BSP map can be (", kMaxFileSize, ")");
-    std::vector<uint8_t> bytes(static_cast<size_t>(size));
-    file.seekg(0);
-    if (!file.read(reinterpret_cast<char *>(bytes.data()), size))
-        fail(LO_ERROR_IO, path, ": cannot read ", size, " bytes");
-    return bytes;
-}
-
 }  // namespace
 
 SceneFile readBspBytes(const uint8_t *data, size_t size, const std::string &name) {
@@ -546,7 +531,9 @@ SceneFile readBspBytes(const uint8_t *data, size_t size, const std::string &name
 }
 
 SceneFile readBsp(const std::string &path) {
-    const std::vector<uint8_t> bytes = readFileBytes(path);
+    std::vector<uint8_t> bytes;
+    const std::string refusal = readInputFile(path, kMaxFileSize, bytes);
+    if (!refusal.empty()) fail(LO_ERROR_IO, path, ": ", refusal);
     return readBspBytes(bytes.data(), bytes.size(), path);
 }
 

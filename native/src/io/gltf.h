@@ -26,8 +26,16 @@ struct GltfDocument;  // the parsed file, kept to write results into it
 // 683 lm/W: the luminous efficacy that ties watts to candela and lux.
 inline constexpr double kLumensPerWatt = 683.0;
 
+// The first vertex of one primitive of the file, and what the file calls it
+// ("meshes[2].primitives[0]"), so that a problem found after reading names it.
+struct VertexSource {
+    size_t first_vertex;
+    std::string element;
+};
+
 struct SceneFile : MeshVectors {
     LightSet lights;
+    std::vector<VertexSource> sources;  // by first_vertex; empty where unknown
     std::vector<std::string> warnings;
     std::shared_ptr<const GltfDocument> document;  // null for BSP or arrays
 };

@@ -17,8 +17,12 @@
 #include <glm/mat4x4.hpp>
 
 #include "error.h"
+#include "io/confined_files.h"
 #include "io/gltf.h"
 #include "io/gltf_document.h"
+#include "io/input_file.h"
+#include "io/input_limits.h"
+#include "io/json_nesting.h"
 
 namespace lightopt {
 
@@ -29,19 +33,53 @@ constexpr int kMaxNodeDepth = 1024;
 template <int N>
 using Element = std::array<double, N>;
 
+// The extensions a file may require: the one lightopt reads. Any other
+// (Draco or meshopt compression, mesh quantization, KTX2 textures, ...)
+// changes what the data means, so reading as if it were absent is wrong.
+const std::set<std::string> kReadExtensions = {"KHR_lights_punctual"};
+
+// What an accessor may hold, by its use (glTF 2.0, 3.7.2.1 and 3.7.2.2).
+enum class Use {
+    kFloats,   // POSITION, NORMAL, _ALBEDO: FLOAT (quantized needs KHR_mesh_quantization)
+    kColours,  // COLOR_0: FLOAT, or normalized UNSIGNED_BYTE or UNSIGNED_SHORT
+    kIndices,  // UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT
+};
+
+std::string componentTypeName(int type) {
+    switch (type) {
+    case TINYGLTF_COMPONENT_TYPE_BYTE: return "BYTE (5120)";
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return "UNSIGNED_BYTE (5121)";
+    case TINYGLTF_COMPONENT_TYPE_SHORT: return "SHORT (5122)";
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return "UNSIGNED_SHORT (5123)";
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: return "UNSIGNED_INT (5125)";
+    case TINYGLTF_COMPONENT_TYPE_FLOAT: return "FLOAT (5126)";
+    default: return "unknown (" + std::to_string(type) + ")";
+    }
+}
+
 class GltfReader {
 public:
     GltfReader(const std::string &path, const tinygltf::Model &model, SceneFile &out)
         : path_(path), model_(model), out_(out) {}
 
     void read() {
+        for (const std::string &extension : model_.extensionsRequired)
+            if (!kReadExtensions.count(extension))
+                failAt("extensionsRequired names ", extension,
+                       ", which lightopt does not read (it reads KHR_lights_punctual only)");
         if (model_.scenes.empty()) failAt("the file has no scene");
         const int scene = model_.defaultScene >= 0 ? model_.defaultScene : 0;
         if (scene >= int(model_.scenes.size()))
             failAt("scene = ", scene, " is out of range (", model_.scenes.size(), " scenes)");
+        if (model_.nodes.size() > kMaxNodes)
+            failAt(model_.nodes.size(), " nodes is more than the ", kMaxNodes, " lightopt reads");
+        visited_.assign(model_.nodes.size(), false);
         for (const int node : model_.scenes[size_t(scene)].nodes)
             visitNode(node, glm::dmat4(1.0), 0);
-        if (out_.triangles.empty()) failAt("the scene holds no triangles");
+        if (out_.triangles.empty())
+            failAt("scenes[", scene, "] ('", model_.scenes[size_t(scene)].name, "', the ",
+                   model_.defaultScene >= 0 ? "default" : "first", " of ", model_.scenes.size(),
+                   ") holds no triangles");
     }
 
 private:
@@ -54,11 +92,16 @@ private:
         if (index < 0 || index >= int(model_.nodes.size()))
             failAt("node index ", index, " is out of range (", model_.nodes.size(), " nodes)");
         if (depth > kMaxNodeDepth)
-            failAt("nodes[", index, "] is nested more than ", kMaxNodeDepth,
-                   " deep (a cycle in the node hierarchy?)");
+            failAt("nodes[", index, "] is nested more than ", kMaxNodeDepth, " deep");
+        // Each node once: a node with two parents (or a cycle) would be
+        // walked once per path to it, 2^40 times in a 40-level diamond.
+        if (visited_[size_t(index)])
+            failAt("nodes[", index, "] is reached twice (it has two parents, is in a cycle or is listed twice); "
+                   "glTF nodes form trees");
+        visited_[size_t(index)] = true;
         const tinygltf::Node &node = model_.nodes[size_t(index)];
         const glm::dmat4 world = parent * localTransform(node, index);
-        if (node.mesh >= 0) readMesh(node.mesh, world);
+        if (node.mesh >= 0) readMesh(node.mesh, world, node.weights);
         readLight(node, index, world);
         for (const int child : node.children) visitNode(child, world, depth + 1);
     }
@@ -91,17 +134,20 @@ private:
 
     // Reads an accessor into elements of N doubles, with int types
     // normalised as glTF defines them for colours.
+    // min_components < N: fewer are allowed, the rest default to 1 (RGB
+    // colours are opaque).
     template <int N>
-    std::vector<Element<N>> readAccessor(int index, const std::string &what, bool vec4_ok = false) {
+    std::vector<Element<N>> readAccessor(int index, const std::string &what, Use use, int min_components = N) {
         if (index < 0 || index >= int(model_.accessors.size()))
             failAt(what, ": accessor ", index, " is out of range");
         const tinygltf::Accessor &accessor = model_.accessors[size_t(index)];
         if (accessor.sparse.isSparse) failAt(what, ": sparse accessors are not supported");
         const int components = tinygltf::GetNumComponentsInType(uint32_t(accessor.type));
-        if (!(components == N || (vec4_ok && components == 4)))
-            failAt(what, ": has ", components, " components per element, expected ", N);
+        if (components < min_components || components > N)
+            failAt(what, ": has ", components, " components per element, expected ",
+                   min_components == N ? std::to_string(N) : std::to_string(min_components) + " or " + std::to_string(N));
+        checkComponentType(accessor, what, use);
         const int component_size = tinygltf::GetComponentSizeInBytes(uint32_t(accessor.componentType));
-        if (component_size <= 0) failAt(what, ": unknown component type ", accessor.componentType);
         const unsigned char *base = accessorBytes(accessor, what, size_t(components * component_size));
         const size_t stride = byteStride(accessor, size_t(components * component_size));
         std::vector<Element<N>> out(accessor.count);
@@ -109,13 +155,41 @@ private:
             Element<N> element{};
             for (int k = 0; k < std::min(N, components); ++k)
                 element[size_t(k)] = component(base + i * stride, k, accessor, what);
-            if (N == 4 && components == 3) element[3] = 1.0;
+            for (int k = components; k < N; ++k) element[size_t(k)] = 1.0;
             for (int k = 0; k < N; ++k)
                 if (!std::isfinite(element[size_t(k)]))
                     failAt(what, "[", i, "][", k, "] is not finite");
             out[i] = element;
         }
         return out;
+    }
+
+    void checkComponentType(const tinygltf::Accessor &accessor, const std::string &what, Use use) const {
+        const int type = accessor.componentType;
+        const bool small_unsigned =
+            type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE || type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
+        switch (use) {
+        case Use::kFloats:
+            if (type != TINYGLTF_COMPONENT_TYPE_FLOAT)
+                failAt(what, ": component type ", componentTypeName(type),
+                       " is not FLOAT (quantized attributes need KHR_mesh_quantization, which lightopt does not read)");
+            return;
+        case Use::kColours:
+            if (small_unsigned && !accessor.normalized)
+                failAt(what, ": ", componentTypeName(type),
+                       " colours must be normalized (glTF 2.0 requires it); 0-255 is no radiance");
+            if (type != TINYGLTF_COMPONENT_TYPE_FLOAT && !small_unsigned)
+                failAt(what, ": component type ", componentTypeName(type),
+                       " is not a colour type (FLOAT, or normalized UNSIGNED_BYTE or UNSIGNED_SHORT)");
+            return;
+        case Use::kIndices:
+            // A float or signed value would not cast to a vertex index (the
+            // fuzzer sent -8.4e21 as a float index).
+            if (!small_unsigned && type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
+                failAt(what, ": component type ", componentTypeName(type),
+                       " is not an index type (UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT)");
+            return;
+        }
     }
 
     size_t byteStride(const tinygltf::Accessor &accessor, size_t element_size) const {
@@ -172,15 +246,27 @@ private:
             std::memcpy(&value, element + 4 * k, 4);
             return value;
         }
-        default:
-            failAt(what, ": component type ", accessor.componentType, " is not supported here");
+        default:  // checkComponentType let no other through
+            failAt(what, ": component type ", componentTypeName(accessor.componentType), " is not supported here");
         }
     }
 
-    void readMesh(int mesh_index, const glm::dmat4 &world) {
+    // Morph targets at weight zero leave the base shape, which is what
+    // lightopt reads; any other weight shows a shape lightopt would not see.
+    void checkMorphWeights(int mesh_index, const std::vector<double> &mesh_weights,
+                           const std::vector<double> &node_weights) const {
+        const std::vector<double> &weights = node_weights.empty() ? mesh_weights : node_weights;
+        for (size_t i = 0; i < weights.size(); ++i)
+            if (weights[i] != 0.0)
+                failAt("meshes[", mesh_index, "]: morph target ", i, " has weight ", weights[i],
+                       "; lightopt reads the base shape only (morph weights 0)");
+    }
+
+    void readMesh(int mesh_index, const glm::dmat4 &world, const std::vector<double> &node_weights) {
         if (mesh_index >= int(model_.meshes.size()))
             failAt("mesh index ", mesh_index, " is out of range (", model_.meshes.size(), " meshes)");
         const tinygltf::Mesh &mesh = model_.meshes[size_t(mesh_index)];
+        checkMorphWeights(mesh_index, mesh.weights, node_weights);
         for (size_t p = 0; p < mesh.primitives.size(); ++p) {
             std::ostringstream name;
             name << "meshes[" << mesh_index << "].primitives[" << p << "]";
@@ -207,15 +293,16 @@ private:
                    ") is not supported; lightopt needs triangles");
         const int position_index = attribute(primitive, "POSITION");
         if (position_index < 0) failAt(name, " has no POSITION attribute");
-        const auto positions = readAccessor<3>(position_index, name + ".attributes.POSITION");
+        checkAccessorCount(position_index, name + ".attributes.POSITION");
+        const auto positions = readAccessor<3>(position_index, name + ".attributes.POSITION", Use::kFloats);
         const size_t count = positions.size();
-        const auto normals = optionalAttribute<3>(primitive, "NORMAL", name, count);
-        const auto colors = optionalAttribute<4>(primitive, "COLOR_0", name, count, true);
-        const auto albedos = optionalAttribute<3>(primitive, "_ALBEDO", name, count);
+        const auto normals = optionalAttribute<3>(primitive, "NORMAL", name, count, Use::kFloats);
+        const auto colors = optionalAttribute<4>(primitive, "COLOR_0", name, count, Use::kColours, 3);
+        const auto albedos = optionalAttribute<3>(primitive, "_ALBEDO", name, count, Use::kFloats);
         const glm::dvec3 material_albedo = albedos.empty() ? materialAlbedo(primitive.material) : glm::dvec3(0.0);
 
         const size_t first = out_.vertexCount();
-        if (first + count > UINT32_MAX) failAt(name, ": more than 4294967295 vertices in all");
+        out_.sources.push_back({first, name});
         const glm::dmat3 normal_matrix = glm::inverseTranspose(glm::dmat3(world));
         for (size_t i = 0; i < count; ++i) {
             const glm::dvec3 x = world * glm::dvec4(positions[i][0], positions[i][1], positions[i][2], 1.0);
@@ -240,12 +327,23 @@ private:
         readTriangles(primitive, name, mode, count, first, glm::determinant(glm::dmat3(world)) < 0.0);
     }
 
+    // Before anything is allocated: primitives may share one accessor, so
+    // the file's vertex count is the sum over primitives, not over accessors.
+    void checkAccessorCount(int index, const std::string &what) const {
+        if (index < 0 || index >= int(model_.accessors.size())) return;  // readAccessor says so
+        const size_t count = model_.accessors[size_t(index)].count;
+        if (count > kMaxFileVertices - out_.vertexCount())
+            failAt(what, ": ", count, " more vertices would make ", out_.vertexCount() + count,
+                   ", more than the ", kMaxFileVertices, " one file may have");
+    }
+
     template <int N>
     std::vector<Element<N>> optionalAttribute(const tinygltf::Primitive &primitive, const char *attr,
-                                              const std::string &name, size_t count, bool vec4_ok = false) {
+                                              const std::string &name, size_t count, Use use,
+                                              int min_components = N) {
         const int index = attribute(primitive, attr);
         if (index < 0) return {};
-        auto values = readAccessor<N>(index, name + ".attributes." + attr, vec4_ok);
+        auto values = readAccessor<N>(index, name + ".attributes." + attr, use, min_components);
         if (values.size() != count)
             failAt(name, ".attributes.", attr, " has ", values.size(), " elements, but POSITION has ", count);
         return values;
@@ -255,14 +353,7 @@ private:
                        size_t count, size_t first, bool mirrored) {
         std::vector<uint32_t> indices;
         if (primitive.indices >= 0) {
-            const auto raw = readAccessor<1>(primitive.indices, name + ".indices");
-            // The spec's index types; a float or signed value would not cast
-            // to a vertex index (the fuzzer sent -8.4e21 as a float index).
-            const int type = model_.accessors[size_t(primitive.indices)].componentType;
-            if (type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
-                type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
-                failAt(name, ".indices: component type ", type,
-                       " is not an index type (5121, 5123 or 5125: unsigned byte, short or int)");
+            const auto raw = readAccessor<1>(primitive.indices, name + ".indices", Use::kIndices);
             indices.reserve(raw.size());
             for (size_t i = 0; i < raw.size(); ++i) {
                 if (raw[i][0] >= double(count))
@@ -272,6 +363,10 @@ private:
         } else {
             for (size_t i = 0; i < count; ++i) indices.push_back(uint32_t(i));
         }
+        // Every mode makes at most one triangle per index.
+        if (indices.size() / 3 + (mode == TINYGLTF_MODE_TRIANGLES ? 0 : indices.size()) >
+            kMaxFileTriangles - out_.triangles.size() / 3)
+            failAt(name, ": its triangles would make more than the ", kMaxFileTriangles, " one file may have");
         auto emit = [&](uint32_t a, uint32_t b, uint32_t c) {
             if (mirrored) std::swap(b, c);  // a mirroring transform flips the winding
             out_.triangles.insert(out_.triangles.end(),
@@ -322,6 +417,15 @@ private:
                    " light; lightopt models point lights only");
         if (!std::isfinite(source.intensity) || source.intensity < 0.0)
             failAt("lights[", index, "].intensity = ", source.intensity, " is not a finite, non-negative number");
+        const double max_candela = kMaxLightPower * kLumensPerWatt / (4.0 * M_PI);
+        if (source.intensity > max_candela)
+            failAt("lights[", index, "].intensity = ", source.intensity, " cd is above the ", max_candela,
+                   " cd (", kMaxLightPower, " W) lightopt evaluates");
+        // A range cuts the light off in viewers that honour it; lightopt's
+        // light reaches everywhere, so it would optimise another scene.
+        if (source.range > 0.0)
+            failAt("lights[", index, "].range = ", source.range,
+                   " m: lightopt's point lights have no range (inverse square everywhere); remove it");
         Light light;
         light.position = glm::dvec3(world[3]);
         checkFinite(&light.position.x, 3, "nodes[", node_index, "]: the light's position (its world transform)");
@@ -341,6 +445,7 @@ private:
     const tinygltf::Model &model_;
     SceneFile &out_;
     std::set<int> warned_textures_;
+    std::vector<bool> visited_;  // per node
 };
 
 // Images are never needed: albedo comes from baseColorFactor.
@@ -356,15 +461,28 @@ bool refuseRead(std::vector<unsigned char> *, std::string *error, const std::str
     return false;
 }
 
-// Parses with `load` (one of tinygltf's loaders) and reads the model; name is
-// what error messages call the input.
-template <typename Load>
-SceneFile readGltfWith(const std::string &name, Load &&load) {
+// Parses data (.glb by its magic "glTF", else JSON text) and reads the model;
+// name is what error messages call the input. External buffers come from
+// files, or from nowhere when it is null.
+SceneFile readGltfFrom(const uint8_t *data, size_t size, const std::string &name, ConfinedFolder *files) {
+    if (size > kMaxInputFileBytes) fail(LO_ERROR_IO, name, ": ", size, " bytes is more than glTF allows");
+    const bool binary = size >= 4 && std::memcmp(data, "glTF", 4) == 0;
+    const std::string_view json =
+        binary ? glbJsonChunk(data, size) : std::string_view(reinterpret_cast<const char *>(data), size);
+    checkJsonNesting(json.data(), json.size(), name);
     auto document = std::make_shared<GltfDocument>();
     tinygltf::TinyGLTF loader;
     loader.SetImageLoader(skipImage, nullptr);
+    loader.SetFsCallbacks(files ? files->callbacks()
+                                : tinygltf::FsCallbacks{&noFile, &tinygltf::ExpandFilePath, &refuseRead,
+                                                        &tinygltf::WriteWholeFile, nullptr});
+    const std::string folder = files ? files->folder() : "";
     std::string error, warning;
-    if (!load(loader, document->model, error, warning)) {
+    const bool loaded =
+        binary ? loader.LoadBinaryFromMemory(&document->model, &error, &warning, data, unsigned(size), folder)
+               : loader.LoadASCIIFromString(&document->model, &error, &warning,
+                                            reinterpret_cast<const char *>(data), unsigned(size), folder);
+    if (!loaded) {
         std::string first_line = error.substr(0, error.find('\n'));
         if (first_line.empty()) first_line = "not a readable glTF file";
         fail(LO_ERROR_IO, name, ": ", first_line);
@@ -378,34 +496,19 @@ SceneFile readGltfWith(const std::string &name, Load &&load) {
 }  // namespace
 
 SceneFile readGltf(const std::string &path) {
-    // tinygltf would take a directory's size for a file's and fail to allocate it.
-    std::error_code error;
-    if (!std::filesystem::is_regular_file(path, error))
-        fail(LO_ERROR_IO, path, ": ", std::filesystem::exists(path, error) ? "not a regular file" : "no such file");
-    const bool binary = path.size() >= 4 && path.compare(path.size() - 4, 4, ".glb") == 0;
-    return readGltfWith(path, [&](tinygltf::TinyGLTF &loader, tinygltf::Model &model, std::string &error,
-                                  std::string &warning) {
-        return binary ? loader.LoadBinaryFromFile(&model, &error, &warning, path)
-                      : loader.LoadASCIIFromFile(&model, &error, &warning, path);
-    });
+    std::vector<uint8_t> bytes;
+    const std::string refusal = readInputFile(path, kMaxInputFileBytes, bytes);
+    if (!refusal.empty()) fail(LO_ERROR_IO, path, ": ", refusal);
+    ConfinedFolder folder(std::filesystem::path(path).parent_path().string());
+    return readGltfFrom(bytes.data(), bytes.size(), path, &folder);
 }
 
 SceneFile readGltfBytes(const uint8_t *data, size_t size, const std::string &name) {
     if (!data && size > 0) fail(LO_ERROR_INVALID_ARGUMENT, name, ": the bytes are NULL");
     static const uint8_t kEmpty = 0;
-    if (!data) data = &kEmpty;
-    // A .glb starts with the magic "glTF"; anything else is JSON text.
-    const bool binary = size >= 4 && std::memcmp(data, "glTF", 4) == 0;
-    if (size > UINT32_MAX) fail(LO_ERROR_IO, name, ": ", size, " bytes is more than glTF allows");
-    return readGltfWith(name, [&](tinygltf::TinyGLTF &loader, tinygltf::Model &model, std::string &error,
-                                  std::string &warning) {
-        // Bytes stand alone: a buffer that names an external file is an
-        // error, not a read of whatever file the name finds.
-        loader.SetFsCallbacks({&noFile, &tinygltf::ExpandFilePath, &refuseRead, &tinygltf::WriteWholeFile, nullptr});
-        return binary ? loader.LoadBinaryFromMemory(&model, &error, &warning, data, unsigned(size), "")
-                      : loader.LoadASCIIFromString(&model, &error, &warning,
-                                                   reinterpret_cast<const char *>(data), unsigned(size), "");
-    });
+    // Bytes stand alone: a buffer that names an external file is an error,
+    // not a read of whatever file the name finds.
+    return readGltfFrom(data ? data : &kEmpty, size, name, nullptr);
 }
 
 }  // namespace lightopt

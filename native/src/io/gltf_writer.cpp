@@ -188,11 +188,14 @@ void writeGltf(const std::string &path, const Scene &scene, const GltfDocument *
     tinygltf::Model model = source ? source->model : ArrayModelBuilder(scene, up).build();
     replacePointLights(model, lights, up);
     const bool binary = endsWith(path, ".glb");
-    writeFileAtomically(path, [&](const std::string &temporary) {
-        tinygltf::TinyGLTF writer;
-        if (!writer.WriteGltfSceneToFile(&model, temporary, true, true, !binary, binary))
-            fail(LO_ERROR_IO, "cannot write '", path, "'");
-    });
+    // Into memory first (buffers and images embedded), so that the one
+    // checked writer puts it on disk: tinygltf's own file writer ignores
+    // write errors, and a full disk left half a file with status OK.
+    std::ostringstream text;
+    tinygltf::TinyGLTF writer;
+    if (!writer.WriteGltfSceneToStream(&model, text, !binary, binary))
+        fail(LO_ERROR_IO, "cannot write '", path, "': tinygltf could not serialise the scene");
+    writeTextAtomically(path, text.str());
 }
 
 }  // namespace lightopt

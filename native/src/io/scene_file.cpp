@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <iterator>
 
 #include "error.h"
 #include "io/bsp.h"
@@ -19,7 +20,24 @@ std::string lowerExtension(const std::string &path) {
     return extension;
 }
 
+std::string vertexSource(const SceneFile &file, size_t vertex) {
+    const auto after = std::upper_bound(file.sources.begin(), file.sources.end(), vertex,
+                                        [](size_t v, const VertexSource &source) { return v < source.first_vertex; });
+    if (after == file.sources.begin()) return "";
+    const VertexSource &source = *std::prev(after);
+    return source.element + ", its vertex " + std::to_string(vertex - source.first_vertex) + ": ";
+}
+
 }  // namespace
+
+std::unique_ptr<Scene> sceneFromFile(const SceneFile &file, const std::string &name) {
+    try {
+        return std::make_unique<Scene>(file.arrays());
+    } catch (const Error &error) {
+        const std::string where = error.vertex() == kNoVertex ? "" : vertexSource(file, error.vertex());
+        throw Error(error.status(), name + ": " + where + error.what(), error.vertex());
+    }
+}
 
 SceneFile readSceneFile(const std::string &path) {
     const std::string extension = lowerExtension(path);

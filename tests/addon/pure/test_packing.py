@@ -30,6 +30,14 @@ def test_wrong_shapes_are_named(name, change, message):
         packing.scene_arrays(**arrays)
 
 
+def test_a_negative_target_is_refused_naming_the_object_and_vertex():
+    target = np.full((4, 3), 0.2, np.float32)
+    packing.require_target_not_negative("Table", target)
+    target[2, 1] = -0.163
+    with pytest.raises(packing.PackingError, match=r"object 'Table', vertex 2: target g = -0.163 is negative"):
+        packing.require_target_not_negative("Table", target)
+
+
 def test_concatenate_shifts_the_indices_of_later_meshes():
     a, b = plane(cells=1), plane(cells=2, height=1.0)
     both = packing.concatenate([a, b])
