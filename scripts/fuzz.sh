@@ -20,8 +20,13 @@ for fuzzer in "$build"/tests/fuzz/fuzz_*; do
   mkdir -p "$corpus" "$(dirname "$artifacts")"
   log="$build/fuzz-$target.log"
   # -timeout: an input that takes 10 s is a hang; -rss_limit_mb: one that
-  # needs 2 GB is a memory bomb. Both count as failures.
+  # needs 2 GB is a memory bomb. Both count as failures. -max_len: inputs up
+  # to 256 KB (deep nesting, many primitives need room); a dictionary of the
+  # format's keys and magic numbers where tests/fuzz has one.
+  dictionary=()
+  [ -f "$root/tests/fuzz/$target.dict" ] && dictionary=(-dict="$root/tests/fuzz/$target.dict")
   if ! "$fuzzer" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+      -max_len=262144 "${dictionary[@]}" \
       -artifact_prefix="$artifacts" "$corpus" "$build/tests/fuzz/seeds/$target" >"$log" 2>&1; then
     echo "fuzz $target: FAILED, see $log and ${artifacts}*" >&2
     tail -n 40 "$log" >&2

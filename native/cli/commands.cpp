@@ -63,6 +63,9 @@ SceneCommand::OpenedScene SceneCommand::openScene(const Library &library) {
     flags_.setSceneDefaults(scene_path_);
     opened.options = flags_.build(library);
     library.check(lo_scene_counts(opened.scene.get(), &opened.vertex_count, &opened.triangle_count, nullptr));
+    std::vector<float> weight(opened.vertex_count);
+    library.check(lo_scene_arrays(opened.scene.get(), nullptr, nullptr, nullptr, nullptr, weight.data(), nullptr));
+    opened.has_target = std::any_of(weight.begin(), weight.end(), [](float w) { return w > 0.0f; });
     return opened;
 }
 

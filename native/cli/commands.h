@@ -55,6 +55,9 @@ protected:
         SceneHandle scene;
         Options options;  // the flags given, over the scene file's defaults
         size_t vertex_count = 0, triangle_count = 0;
+        // Some vertex weighs more than 0: the scene has a target. Without
+        // one, the normalized objective (phi / phi of the dark scene) is 0/0.
+        bool has_target = false;
     };
     OpenedScene openScene(const Library &library);
     // "scene: PATH (N vertices, M triangles)".

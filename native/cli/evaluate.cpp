@@ -33,8 +33,11 @@ public:
         printPlan(plan);
         std::printf("objective: %.9g\n", result.objective);
         std::printf("dark objective: %.9g\n", result.dark_objective);
-        std::printf("normalized objective: %.9g (%.4f%%)\n", result.normalized_objective,
-                    100.0 * result.normalized_objective);
+        if (opened.has_target)
+            std::printf("normalized objective: %.9g (%.4f%%)\n", result.normalized_objective,
+                        100.0 * result.normalized_objective);
+        else
+            std::printf("normalized objective: none (every vertex weighs 0: the scene has no target)\n");
         if (!csv_path_.empty()) writeCsv(radiance);
         return 0;
     }

@@ -51,6 +51,9 @@ public:
 
     int run(const Library &library) override {
         const OpenedScene opened = openScene(library);
+        if (!opened.has_target)
+            throw CliError(scene_path_ + ": every vertex weighs 0 (COLOR_0 alpha, or no COLOR_0): the scene has "
+                           "no target to optimise the lights for");
         const SceneHandle &scene = opened.scene;
         const Options &options = opened.options;
         const std::vector<lo_light> start = initialLights(library, scene.get(), options.get());

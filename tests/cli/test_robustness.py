@@ -349,3 +349,14 @@ def test_a_scene_of_several_without_triangles_is_named(tmp_path):
         doc["scene"] = 1
     message = error_of(cli("evaluate", room_doc(tmp_path, second_scene)))
     assert "scenes[1] ('empty', the default of 2) holds no triangles" in message
+
+
+def test_a_scene_where_every_weight_is_zero_has_no_normalized_objective(tmp_path):
+    path = room_doc(tmp_path, lambda d: table(d)["attributes"].pop("COLOR_0"))
+    evaluated = cli("evaluate", path)
+    assert evaluated.returncode == 0, evaluated.stderr
+    assert "normalized objective: none (every vertex weighs 0: the scene has no target)" in evaluated.stdout.decode()
+    assert "0.0000%" not in evaluated.stdout.decode()
+    message = error_of(cli("optimize", path, "--out", tmp_path / "out.gltf"))
+    assert "every vertex weighs 0 (COLOR_0 alpha, or no COLOR_0): the scene has no target" in message
+    assert not (tmp_path / "out.gltf").exists()

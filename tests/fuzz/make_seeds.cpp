@@ -1,6 +1,6 @@
 // Writes the fuzzers' seed corpora from small valid scenes, at build time, so
-// that no binary seed is committed: a lit quad and a box with a target as
-// .gltf and .glb (for fuzz_gltf), the same encoded as fuzz_scene_create reads
+// that no binary seed is committed: a lit quad, a box and a 40 x 40 grid with
+// a target as .gltf and .glb (for fuzz_gltf), the same encoded as fuzz_scene_create reads
 // its input, and small Quake 3 maps with a polygon, a mesh and a patch (for
 // fuzz_bsp).
 //
@@ -56,6 +56,26 @@ Arrays box() {
     }
     a.triangles = {0, 1, 3, 0, 3, 2, 4, 6, 7, 4, 7, 5, 0, 4, 5, 0, 5, 1,
                    2, 3, 7, 2, 7, 6, 0, 2, 6, 0, 6, 4, 1, 5, 7, 1, 7, 3};
+    return a;
+}
+
+// An n x n grid of quads with a target: at n = 40 a glTF of about 150 KB,
+// so that the fuzzers start from inputs of the size real files have.
+Arrays grid(int n) {
+    Arrays a;
+    for (int j = 0; j <= n; ++j)
+        for (int i = 0; i <= n; ++i) {
+            a.positions.insert(a.positions.end(), {float(i) / float(n), float(j) / float(n), 0.0f});
+            a.normals.insert(a.normals.end(), {0.0f, 0.0f, 1.0f});
+            a.albedo.insert(a.albedo.end(), {0.5f, 0.6f, 0.7f});
+            a.target.insert(a.target.end(), {0.1f, 0.1f, 0.1f});
+            a.weight.push_back(1.0f);
+        }
+    for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+            const uint32_t v = uint32_t(j * (n + 1) + i), up = v + uint32_t(n + 1);
+            a.triangles.insert(a.triangles.end(), {v, v + 1, up + 1, v, up + 1, up});
+        }
     return a;
 }
 
@@ -121,13 +141,15 @@ int main(int argc, char **argv) {
         const struct {
             const char *name;
             Arrays arrays;
-        } scenes[] = {{"quad", quad()}, {"box", box()}};
+        } scenes[] = {{"quad", quad()}, {"box", box()}, {"grid", grid(40)}};
         for (const auto &s : scenes) {
             const Scene scene(s.arrays.mesh());
             for (const char *extension : {".gltf", ".glb"})
                 writeGltf((root / "gltf" / (std::string(s.name) + extension)).string(), scene, nullptr,
                           settings, lights);
-            writeBytes(root / "scene_create" / s.name, encode(s.arrays));
+            // fuzz_scene_create's counts are one byte each.
+            if (s.arrays.positions.size() / 3 <= 255 && s.arrays.triangles.size() / 3 <= 255)
+                writeBytes(root / "scene_create" / s.name, encode(s.arrays));
         }
     } catch (const std::exception &error) {
         std::fprintf(stderr, "make_fuzz_seeds: %s\n", error.what());
