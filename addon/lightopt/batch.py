@@ -96,6 +96,7 @@ def render(scene, path: Path, samples: int, resolution) -> None:
 
 def run(args: argparse.Namespace) -> None:
     from lightopt.blender import lamps, session, solve
+    from lightopt.core import files
 
     context = bpy.context
     props = context.scene.lightopt
@@ -126,13 +127,16 @@ def run(args: argparse.Namespace) -> None:
             path.parent.mkdir(parents=True, exist_ok=True)
             write(path.resolve())
             print(f"{PROGRAM}: wrote the {what} {path}")
+    # Whole or not at all, as the library's report and log (core/files.py).
     if args.out:
-        args.out.parent.mkdir(parents=True, exist_ok=True)
-        bpy.ops.wm.save_as_mainfile(filepath=str(args.out.resolve()), copy=True)
+        # Blender raises RuntimeError when its own save fails.
+        files.replace_whole(args.out, lambda temporary: bpy.ops.wm.save_as_mainfile(
+            filepath=str(temporary), copy=True))
         print(f"{PROGRAM}: saved {args.out}")
     if args.render:
-        args.render.parent.mkdir(parents=True, exist_ok=True)
-        render(context.scene, args.render, args.samples, args.resolution)
+        # Blender only prints a failed image write: the PNG's end says.
+        files.replace_whole(args.render, lambda temporary: render(
+            context.scene, temporary, args.samples, args.resolution), files.ends_with(files.PNG_END))
         print(f"{PROGRAM}: rendered {args.render}")
 
 
