@@ -108,3 +108,24 @@ def room(path, lights=((3.0, 2.8, 2.0, 40.0),), binary=False):
     for x, y, z, watts in lights:
         builder.add_point_light((x, y, z), watts)
     return builder.write_glb(path) if binary else builder.write(path)
+
+
+def edited_room(path, change):
+    """Writes the room to path, lets `change` edit its JSON, returns path."""
+    room(path)
+    doc = json.loads(path.read_text())
+    change(doc)
+    path.write_text(json.dumps(doc))
+    return path
+
+
+def add_accessor(doc, array, component, kind):
+    """Appends array to the embedded buffer of a document written by
+    GltfBuilder.write, as a new accessor; returns its index."""
+    builder = GltfBuilder()
+    builder.doc = doc
+    builder.blob = bytearray(base64.b64decode(doc["buffers"][0]["uri"].split(",", 1)[1]))
+    accessor = builder.accessor(array, component, kind)
+    doc["buffers"][0] = {"byteLength": len(builder.blob), "uri": "data:application/octet-stream;base64,"
+                         + base64.b64encode(bytes(builder.blob)).decode()}
+    return accessor

@@ -113,11 +113,7 @@ def test_baselines_start_from_a_grid(lightopt, tmp_path):
 
 def mutate(tmp_path, change, name="bad.gltf"):
     """Writes the room, lets `change` edit its JSON, and returns the path."""
-    path = gltf_fixture.room(tmp_path / name)
-    doc = json.loads(path.read_text())
-    change(doc)
-    path.write_text(json.dumps(doc))
-    return path
+    return gltf_fixture.edited_room(tmp_path / name, change)
 
 
 def set_nan_position(doc):

@@ -2,7 +2,6 @@
 one clear line and a non-zero exit (never a crash, a hang or a silent wrong
 number), no output the user had is lost, and nothing outside the scene's
 folder is read."""
-import base64
 import json
 import os
 import random
@@ -37,11 +36,7 @@ def error_of(result):
 
 
 def room_doc(tmp_path, change, name="scene.gltf"):
-    path = gltf_fixture.room(tmp_path / name)
-    doc = json.loads(path.read_text())
-    change(doc)
-    path.write_text(json.dumps(doc))
-    return path
+    return gltf_fixture.edited_room(tmp_path / name, change)
 
 
 def table(doc):
@@ -230,14 +225,9 @@ def test_an_rgb_colour_reads_as_opaque_rgba(tmp_path):
 @pytest.mark.parametrize("normalized", [False, True])
 def test_a_byte_colour_must_be_normalized(tmp_path, normalized):
     def byte_colour(doc):
-        builder = gltf_fixture.GltfBuilder()
-        builder.blob = bytearray(base64.b64decode(doc["buffers"][0]["uri"].split(",", 1)[1]))
-        builder.doc = doc
-        accessor = builder.accessor(np.full((49, 4), 255, np.uint8), 5121, "VEC4")
+        accessor = gltf_fixture.add_accessor(doc, np.full((49, 4), 255, np.uint8), 5121, "VEC4")
         doc["accessors"][accessor]["normalized"] = normalized
         table(doc)["attributes"]["COLOR_0"] = accessor
-        doc["buffers"][0] = {"byteLength": len(builder.blob), "uri": "data:application/octet-stream;base64,"
-                             + base64.b64encode(bytes(builder.blob)).decode()}
     result = cli("evaluate", room_doc(tmp_path, byte_colour))
     if normalized:
         objective_line(result)
@@ -314,14 +304,10 @@ def test_a_scene_far_from_the_origin_is_refused_where_floats_are_coarse(tmp_path
 
 def test_an_error_found_after_reading_names_the_file_and_primitive(tmp_path):
     def negative_target(doc):
-        builder = gltf_fixture.GltfBuilder()
-        builder.blob = bytearray(base64.b64decode(doc["buffers"][0]["uri"].split(",", 1)[1]))
-        builder.doc = doc
         colours = np.tile([0.163, 0.163, 0.163, 1.0], (49, 1))
         colours[12, 0] = -0.163
-        table(doc)["attributes"]["COLOR_0"] = builder.accessor(colours.astype(np.float32), 5126, "VEC4")
-        doc["buffers"][0] = {"byteLength": len(builder.blob), "uri": "data:application/octet-stream;base64,"
-                             + base64.b64encode(bytes(builder.blob)).decode()}
+        table(doc)["attributes"]["COLOR_0"] = gltf_fixture.add_accessor(doc, colours.astype(np.float32), 5126,
+                                                                        "VEC4")
     message = error_of(cli("evaluate", room_doc(tmp_path, negative_target, "room.gltf")))
     assert f"room.gltf: meshes[0].primitives[6], its vertex 12: target[{6 * 81 + 12}].r = -0.163 is negative" \
         in message
