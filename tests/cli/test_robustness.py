@@ -177,6 +177,12 @@ def test_a_buffer_that_is_no_regular_file_is_refused_without_blocking(tmp_path, 
 
 # ---- hangs and memory --------------------------------------------------------
 
+@pytest.mark.parametrize("name", ["scene.gltf", "scene.glb", "map.bsp"])
+def test_a_scene_file_that_is_a_fifo_is_refused_without_blocking(tmp_path, name):
+    os.mkfifo(tmp_path / name)
+    assert f"{name}: not a regular file" in error_of(cli("evaluate", tmp_path / name, timeout=20))
+
+
 def test_a_node_with_two_parents_is_refused_at_once(tmp_path):
     def diamond(doc):
         # 40 levels, each node the child of both nodes of the level above:
