@@ -352,3 +352,14 @@ def test_a_scene_where_every_weight_is_zero_has_no_normalized_objective(tmp_path
     message = error_of(cli("optimize", path, "--out", tmp_path / "out.gltf"))
     assert "every vertex weighs 0 (COLOR_0 alpha, or no COLOR_0): the scene has no target" in message
     assert not (tmp_path / "out.gltf").exists()
+
+
+def test_primitives_reusing_one_index_accessor_are_bounded(tmp_path):
+    def reuse(doc):
+        # The floor with an index accessor of 300,000 indices (all 0), 400
+        # times: 100,000 triangles each, past 2^25 in the file at the 336th.
+        floor = doc["meshes"][0]["primitives"][0]
+        indices = gltf_fixture.add_accessor(doc, np.zeros(300000, np.uint8), 5121, "SCALAR")
+        doc["meshes"][0]["primitives"] = [dict(floor, indices=indices)] * 400
+    message = error_of(cli("evaluate", room_doc(tmp_path, reuse), timeout=60))
+    assert "meshes[0].primitives[335]: its triangles would make more than the 33554432 one file may have" in message

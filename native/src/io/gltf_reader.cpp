@@ -349,8 +349,17 @@ private:
         return values;
     }
 
+    // Before the indices are read: primitives may share one index accessor.
+    void checkTriangleBudget(size_t index_count, int mode, const std::string &name) const {
+        const size_t triangles = mode == TINYGLTF_MODE_TRIANGLES ? index_count / 3 : index_count;  // an upper bound
+        if (triangles > kMaxFileTriangles - out_.triangles.size() / 3)
+            failAt(name, ": its triangles would make more than the ", kMaxFileTriangles, " one file may have");
+    }
+
     void readTriangles(const tinygltf::Primitive &primitive, const std::string &name, int mode,
                        size_t count, size_t first, bool mirrored) {
+        const bool indexed = primitive.indices >= 0 && primitive.indices < int(model_.accessors.size());
+        checkTriangleBudget(indexed ? model_.accessors[size_t(primitive.indices)].count : count, mode, name);
         std::vector<uint32_t> indices;
         if (primitive.indices >= 0) {
             const auto raw = readAccessor<1>(primitive.indices, name + ".indices", Use::kIndices);
@@ -363,10 +372,6 @@ private:
         } else {
             for (size_t i = 0; i < count; ++i) indices.push_back(uint32_t(i));
         }
-        // Every mode makes at most one triangle per index.
-        if (indices.size() / 3 + (mode == TINYGLTF_MODE_TRIANGLES ? 0 : indices.size()) >
-            kMaxFileTriangles - out_.triangles.size() / 3)
-            failAt(name, ": its triangles would make more than the ", kMaxFileTriangles, " one file may have");
         auto emit = [&](uint32_t a, uint32_t b, uint32_t c) {
             if (mirrored) std::swap(b, c);  // a mirroring transform flips the winding
             out_.triangles.insert(out_.triangles.end(),
