@@ -180,7 +180,8 @@ TEST_F(CapiValidation, NullHandlesAreRefusedNotDereferenced) {
     EXPECT_EQ(lo_scene_counts(nullptr, nullptr, nullptr, nullptr), LO_ERROR_INVALID_ARGUMENT);
     EXPECT_EQ(lo_options_set(nullptr, "seed", "1"), LO_ERROR_INVALID_ARGUMENT);
     EXPECT_EQ(lo_context_create(nullptr), LO_ERROR_INVALID_ARGUMENT);
-    EXPECT_STREQ(lo_last_error(nullptr), "");
+    // With no context to hold it, the message is the thread's (issue 15).
+    EXPECT_STREQ(lo_last_error(nullptr), "lo_context_create: a handle or out pointer it needs is NULL");
 }
 
 }  // namespace

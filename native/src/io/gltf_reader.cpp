@@ -76,6 +76,10 @@ public:
         visited_.assign(model_.nodes.size(), false);
         for (const int node : model_.scenes[size_t(scene)].nodes)
             visitNode(node, glm::dmat4(1.0), 0);
+        // Counted before anything is read: meshes, primitives and nodes may
+        // share accessors, so a small file can name millions of vertices.
+        checkVertexBudget();
+        for (const MeshInstance &instance : instances_) readMesh(instance.mesh, instance.world, *instance.weights);
         if (out_.triangles.empty())
             failAt("scenes[", scene, "] ('", model_.scenes[size_t(scene)].name, "', the ",
                    model_.defaultScene >= 0 ? "default" : "first", " of ", model_.scenes.size(),
@@ -101,7 +105,7 @@ private:
         visited_[size_t(index)] = true;
         const tinygltf::Node &node = model_.nodes[size_t(index)];
         const glm::dmat4 world = parent * localTransform(node, index);
-        if (node.mesh >= 0) readMesh(node.mesh, world, node.weights);
+        if (node.mesh >= 0) instances_.push_back({node.mesh, world, &node.weights});
         readLight(node, index, world);
         for (const int child : node.children) visitNode(child, world, depth + 1);
     }
@@ -262,6 +266,24 @@ private:
                        "; lightopt reads the base shape only (morph weights 0)");
     }
 
+    void checkVertexBudget() const {
+        size_t total = 0;
+        for (const MeshInstance &instance : instances_) {
+            if (instance.mesh < 0 || instance.mesh >= int(model_.meshes.size())) continue;  // readMesh says so
+            const auto &primitives = model_.meshes[size_t(instance.mesh)].primitives;
+            for (size_t p = 0; p < primitives.size(); ++p) {
+                const int index = attribute(primitives[p], "POSITION");
+                if (index < 0 || index >= int(model_.accessors.size())) continue;  // readPrimitive says so
+                const size_t count = model_.accessors[size_t(index)].count;
+                if (count > kMaxFileVertices - total)
+                    failAt("meshes[", instance.mesh, "].primitives[", p, "].attributes.POSITION: ", count,
+                           " more vertices would make ", total + count, ", more than the ", kMaxFileVertices,
+                           " one file may have");
+                total += count;
+            }
+        }
+    }
+
     void readMesh(int mesh_index, const glm::dmat4 &world, const std::vector<double> &node_weights) {
         if (mesh_index >= int(model_.meshes.size()))
             failAt("mesh index ", mesh_index, " is out of range (", model_.meshes.size(), " meshes)");
@@ -293,7 +315,6 @@ private:
                    ") is not supported; lightopt needs triangles");
         const int position_index = attribute(primitive, "POSITION");
         if (position_index < 0) failAt(name, " has no POSITION attribute");
-        checkAccessorCount(position_index, name + ".attributes.POSITION");
         const auto positions = readAccessor<3>(position_index, name + ".attributes.POSITION", Use::kFloats);
         const size_t count = positions.size();
         const auto normals = optionalAttribute<3>(primitive, "NORMAL", name, count, Use::kFloats);
@@ -325,16 +346,6 @@ private:
                                                 : glm::dvec3(albedos[i][0], albedos[i][1], albedos[i][2]));
         }
         readTriangles(primitive, name, mode, count, first, glm::determinant(glm::dmat3(world)) < 0.0);
-    }
-
-    // Before anything is allocated: primitives may share one accessor, so
-    // the file's vertex count is the sum over primitives, not over accessors.
-    void checkAccessorCount(int index, const std::string &what) const {
-        if (index < 0 || index >= int(model_.accessors.size())) return;  // readAccessor says so
-        const size_t count = model_.accessors[size_t(index)].count;
-        if (count > kMaxFileVertices - out_.vertexCount())
-            failAt(what, ": ", count, " more vertices would make ", out_.vertexCount() + count,
-                   ", more than the ", kMaxFileVertices, " one file may have");
     }
 
     template <int N>
@@ -451,6 +462,14 @@ private:
     SceneFile &out_;
     std::set<int> warned_textures_;
     std::vector<bool> visited_;  // per node
+    // The meshes of the scene's nodes with their world transforms, in node
+    // order, read after the walk.
+    struct MeshInstance {
+        int mesh;
+        glm::dmat4 world;
+        const std::vector<double> *weights;  // the node's morph weights
+    };
+    std::vector<MeshInstance> instances_;
 };
 
 // Images are never needed: albedo comes from baseColorFactor.
