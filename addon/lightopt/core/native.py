@@ -9,12 +9,16 @@ not LO_OK becomes a LightoptError (a subclass per status) carrying the
 context's lo_last_error text. Handles are owned by small Python objects that
 free them when closed or collected.
 
-Where the library comes from (the first that exists wins):
-  1. the file named by the environment variable LIGHTOPT_LIBRARY;
-  2. lib/liblightopt.so inside the add-on (scripts/install-addon.sh puts it
-     there);
-  3. build/native/liblightopt.so of the repository the add-on lives in
-     (an add-on used straight from a checkout).
+Where the library comes from:
+  1. the file named by the environment variable LIGHTOPT_LIBRARY, else
+  2. the file named by the add-on preferences' Library Path
+     (`configured_path`); a named file that is missing or does not load is
+     an error saying so, and no other copy is tried;
+  3. with neither, the first that exists of lib/LIBRARY_NAME inside the
+     add-on (scripts/install-addon.sh and the extension zip put it there) and
+     build/native/LIBRARY_NAME of the repository the add-on lives in (an
+     add-on used straight from a checkout).
+LIBRARY_NAME is the platform's file name (core/platforms.py).
 """
 from __future__ import annotations
 
@@ -29,9 +33,12 @@ from pathlib import Path
 
 import numpy as np
 
+from .platforms import library_file_name
+
 ABI_VERSION = 1  # LO_ABI_VERSION of the header this file follows
-LIBRARY_NAME = "liblightopt.so"
+LIBRARY_NAME = library_file_name()
 ENV_LIBRARY = "LIGHTOPT_LIBRARY"
+configured_path = ""  # the add-on preferences' Library Path; "" when not set
 
 LO_OK = 0
 LIGHT_FREE_POSITION = 1
@@ -147,6 +154,7 @@ _FUNCTIONS = {
     "lo_option_count": (c_size_t, []),
     "lo_option_describe": (_status, [c_size_t, POINTER(c_char_p), POINTER(c_char_p),
                                      POINTER(c_char_p)]),
+    "lo_options_json": (_status, [c_char_p, c_size_t, POINTER(c_size_t)]),
     "lo_options_create": (_status, [_ctx, POINTER(c_void_p)]),
     "lo_options_destroy": (None, [_opt]),
     "lo_options_set": (_status, [_opt, c_char_p, c_char_p]),
@@ -166,6 +174,7 @@ _FUNCTIONS = {
     "lo_scene_evaluate": (_status, [_scene, _opt, c_size_t, POINTER(LoLight), _f32,
                                     POINTER(LoEvaluation), _f64]),
     "lo_scene_plan": (_status, [_scene, _opt, c_char_p, c_size_t, POINTER(c_size_t)]),
+    "lo_scene_unlit_targets": (_status, [_scene, _opt, POINTER(ctypes.c_uint8), _f32]),
     "lo_scene_find_candidates": (_status, [_scene, _opt, c_size_t, POINTER(LoLight),
                                            POINTER(c_void_p)]),
     "lo_candidates_counts": (_status, [_cand, POINTER(c_size_t), POINTER(c_size_t)]),
@@ -195,22 +204,32 @@ def addon_directory() -> Path:
     return Path(__file__).resolve().parent.parent
 
 
-def candidate_paths() -> list[Path]:
-    """Where the library is looked for, in order (see the module docstring)."""
-    paths = []
+def named_library() -> tuple[str, Path] | None:
+    """(who named it, the file) when the environment or the preferences name
+    the library; None when neither does."""
     explicit = os.environ.get(ENV_LIBRARY)
     if explicit:
-        paths.append(Path(explicit))
+        return f"the environment variable {ENV_LIBRARY}", Path(explicit)
+    if configured_path:
+        return "the add-on preferences' Library Path", Path(configured_path)
+    return None
+
+
+def candidate_paths() -> list[Path]:
+    """Where the library is looked for, in order (see the module docstring)."""
+    named = named_library()
+    if named is not None:
+        return [named[1]]
     addon = addon_directory()
-    paths.append(addon / "lib" / LIBRARY_NAME)
     # realpath: an add-on linked into Blender's scripts folder still finds
     # the checkout it was linked from.
-    paths.append(addon.parent.parent / "build" / "native" / LIBRARY_NAME)
-    return paths
+    return [addon / "lib" / LIBRARY_NAME, addon.parent.parent / "build" / "native" / LIBRARY_NAME]
 
 
 FIX_HINT = ("Build and install it with scripts/install-addon.sh, or point the environment "
-            "variable LIGHTOPT_LIBRARY at a liblightopt.so, then restart Blender.")
+            f"variable {ENV_LIBRARY} or the add-on preferences' Library Path at a "
+            f"{LIBRARY_NAME}, then press Retry in the lightopt panel (restart Blender after "
+            "setting the variable).")
 
 
 class Library:
@@ -245,15 +264,19 @@ class Library:
 
     def options_registry(self) -> list[tuple[str, str, str]]:
         """(name, default text, help) of every solver setting, in the library's order."""
-        out = []
-        name, default, help_text = c_char_p(), c_char_p(), c_char_p()
-        for index in range(self.lo_option_count()):
-            status = self.lo_option_describe(index, ctypes.byref(name), ctypes.byref(default),
-                                             ctypes.byref(help_text))
-            if status != LO_OK:
-                raise InternalError(f"lo_option_describe({index}) failed", status)
-            out.append((name.value.decode(), default.value.decode(), help_text.value.decode()))
-        return out
+        return [(o["name"], o["default"], o["help"]) for o in self.options_json()["options"]]
+
+    def options_json(self) -> dict:
+        """The typed option registry (lo_options_json): {"options": [{"name",
+        "type", "default", "min", "max", "unit", "quantity", "choices",
+        "group", "label", "help"}, ...]}."""
+        needed = c_size_t()
+        if self.lo_options_json(None, 0, ctypes.byref(needed)) != LO_OK:
+            raise InternalError("lo_options_json failed to give its size")
+        buffer = ctypes.create_string_buffer(needed.value)
+        if self.lo_options_json(buffer, len(buffer), ctypes.byref(needed)) != LO_OK:
+            raise InternalError("lo_options_json failed")
+        return json.loads(buffer.value.decode())
 
 
 _loaded: Library | None = None
@@ -282,8 +305,13 @@ def load(reload: bool = False) -> Library:
                     _load_error = error
                     raise
             tried.append(str(path))
-        _load_error = LibraryNotFound(f"{LIBRARY_NAME} not found (looked at: "
-                                      f"{'; '.join(tried)}). {FIX_HINT}")
+        named = named_library()
+        if named is not None:
+            _load_error = LibraryNotFound(f"{named[0]} names {named[1]}, which does not exist "
+                                          f"(no other copy is tried). {FIX_HINT}")
+        else:
+            _load_error = LibraryNotFound(f"{LIBRARY_NAME} not found (looked at: "
+                                          f"{'; '.join(tried)}). {FIX_HINT}")
         raise _load_error
 
 
@@ -501,6 +529,17 @@ class Scene(_Handle):
         self.context.check(self.library.lo_scene_plan(self.handle, _handle_of(options), buffer,
                                                       len(buffer), ctypes.byref(needed)))
         return json.loads(buffer.value.decode())
+
+    def unlit_targets(self, options: Options | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """Per vertex, why no light in free space reaches it (0 lightable or
+        weight 0, 1 it faces a surface, 2 inside a closed mesh) and, for 1,
+        the gap in metres (lo_scene_unlit_targets)."""
+        vertices = self.counts()[0]
+        reason, gap = np.zeros(vertices, np.uint8), np.zeros(vertices, np.float32)
+        self.context.check(self.library.lo_scene_unlit_targets(
+            self.handle, _handle_of(options), _pointer(reason, ctypes.c_uint8),
+            _pointer(gap, c_float)))
+        return reason, gap
 
     def find_candidates(self, lights=None, options: Options | None = None) -> "Candidates":
         lights = as_lights(lights)
