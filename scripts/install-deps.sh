@@ -12,6 +12,7 @@ packages=(
   clang libclang-rt-14-dev
   blender python3 python3-numpy python3-pytest python3-matplotlib python3-venv
   xvfb xauth libgl1-mesa-dri imagemagick
+  openarena-081-maps  # a real level for the free-space test (tests/native/test_openarena.cpp)
   # pip for the bpy wheels' virtual environments (scripts/setup-bpy.sh) and the X, GL
   # and EGL client libraries bpy loads
   python3-pip libegl1 libgl1 libx11-6 libxext6 libxfixes3 libxi6 libxrender1
