@@ -37,10 +37,12 @@ struct MeshVectors {
     MeshArrays arrays() const;
 };
 
-// Float positions farther out than this are more than 7.8 mm apart (2^-7 m
-// at 2^16 m and beyond): a geo-referenced model 5e6 m out lost 17% of its
-// objective to rounding, one at 1e14 m all of it. Such scenes are refused.
-inline constexpr double kMaxPreciseCoordinate = 65536.0;
+// A scene farther from the origin than this many times its size (its
+// bounding box's diagonal) is refused: float positions there are more than
+// 2^-10 of the size apart. A geo-referenced model 5e6 m out lost 17% of its
+// objective to rounding, one at 1e14 m all of it; the same room scaled up
+// keeps its precision and is fine.
+inline constexpr double kMaxOffsetToSize = 8192.0;
 
 // Throws Error naming the array, the element and the value of the first
 // problem found (Error::vertex() says which vertex, where it is one).

@@ -1,6 +1,10 @@
 // Validation of the mesh arrays with messages that name the array, the
 // element and the value, so a user can find the bad vertex in their model.
+#include <algorithm>
 #include <cmath>
+
+#include <glm/geometric.hpp>
+#include <glm/vec3.hpp>
 
 #include "error.h"
 #include "scene.h"
@@ -25,18 +29,39 @@ void requireFinite(const char *array, const float *values, size_t count,
         }
 }
 
-// Refused rather than recentred: a caller's float positions are rounded
-// already, and recentring would move every light and output the caller sees.
-void requirePrecise(const float *positions, size_t count) {
+void requireTraceable(const float *positions, size_t count) {
     for (size_t i = 0; i < count; ++i)
         for (int k = 0; k < 3; ++k) {
             const float v = positions[3 * i + k];
-            if (std::abs(double(v)) > kMaxPreciseCoordinate)
+            if (std::abs(double(v)) > kMaxTraceableCoordinate)
                 failAtVertex(LO_ERROR_INVALID_SCENE, i, "positions[", i, "].", kXyz[k], " = ", v,
-                             " m is farther than ", kMaxPreciseCoordinate, " m from the origin, where float ",
-                             "positions are ", std::nextafter(std::abs(v), INFINITY) - std::abs(v),
-                             " m apart; move the model near the origin");
+                             " m is farther than ", kMaxTraceableCoordinate,
+                             " m from the origin, beyond what rays can be traced in");
         }
+}
+
+// Float positions are as precise relative to the scene's size at any scale,
+// but not far from the origin: refused rather than recentred, since a
+// caller's floats are rounded already and recentring would move every light
+// and output the caller sees.
+void requirePrecise(const float *positions, size_t count) {
+    glm::dvec3 lo(INFINITY), hi(-INFINITY);
+    size_t farthest = 0;
+    int axis = 0;
+    for (size_t i = 0; i < count; ++i)
+        for (int k = 0; k < 3; ++k) {
+            const double v = positions[3 * i + k];
+            lo[k] = std::min(lo[k], v);
+            hi[k] = std::max(hi[k], v);
+            if (std::abs(v) > std::abs(double(positions[3 * farthest + axis]))) farthest = i, axis = k;
+        }
+    const double size = glm::length(hi - lo);
+    const float v = positions[3 * farthest + axis];
+    if (size > 0.0 && std::abs(double(v)) > kMaxOffsetToSize * size)
+        failAtVertex(LO_ERROR_INVALID_SCENE, farthest, "positions[", farthest, "].", kXyz[axis], " = ", v,
+                     " m is ", std::abs(double(v)) / size, " times the scene's size (", size,
+                     " m) from the origin, where float positions are ",
+                     std::nextafter(std::abs(v), INFINITY) - std::abs(v), " m apart; move the model near the origin");
 }
 
 void requireInRange(const char *array, const float *values, size_t count, float upper) {
@@ -97,6 +122,7 @@ void validateMeshArrays(const MeshArrays &mesh) {
         if (array.data == nullptr) fail(LO_ERROR_INVALID_ARGUMENT, array.name, " is NULL");
 
     requireFinite("positions", mesh.positions, mesh.vertex_count, kXyz);
+    requireTraceable(mesh.positions, mesh.vertex_count);
     requirePrecise(mesh.positions, mesh.vertex_count);
     if (mesh.normals) requireFinite("normals", mesh.normals, mesh.vertex_count, kXyz);
     requireInRange("albedo", mesh.albedo, mesh.vertex_count, 1.0f);

@@ -202,8 +202,7 @@ TEST_F(CapiBadInput, CountsThatDoNotMatchTheirArrays) {
 }
 
 // Found by fuzz_scene_create: finite coordinates of 1e30 made Embree assert
-// (it traces rays only within 1.8e18) and abort the process. Since issue 15
-// the bound is where float positions stop being precise (65536 m).
+// (it traces rays only within 1.8e18) and abort the process.
 TEST_F(CapiBadInput, CoordinatesBeyondWhatRaysCanBeTracedIn) {
     const float positions[] = {0, 0, 0, 1, 0, 0, 0, 1e30f, 0};
     const std::vector<float> albedo(9, 0.5f), target(9, 0.1f), weight(3, 1.0f);
@@ -212,8 +211,8 @@ TEST_F(CapiBadInput, CoordinatesBeyondWhatRaysCanBeTracedIn) {
     EXPECT_EQ(lo_scene_create(ctx, 3, positions, nullptr, albedo.data(), target.data(), weight.data(), 1,
                               triangle, &far),
               LO_ERROR_INVALID_SCENE);
-    EXPECT_EQ(error(), "positions[2].y = 1e+30 m is farther than 65536 m from the origin, where float positions "
-                       "are 7.55579e+22 m apart; move the model near the origin");
+    EXPECT_EQ(error(), "positions[2].y = 1e+30 m is farther than 1e+15 m from the origin, beyond what rays can be "
+                       "traced in");
     EXPECT_EQ(far, nullptr);
 }
 
