@@ -5,6 +5,7 @@ folder is read."""
 import json
 import os
 import random
+import re
 import resource
 import stat
 import subprocess
@@ -297,8 +298,9 @@ def test_a_scene_far_from_the_origin_is_refused_where_floats_are_coarse(tmp_path
     moved = cli("evaluate", room_doc(tmp_path, move, "moved.gltf"), "--indirect", "off")
     if refused:
         message = error_of(moved)
-        assert "moved.gltf: meshes[0].primitives[0], its vertex 0: positions[0].x" in message
-        assert "from the origin, where float positions are" in message
+        assert re.search(r"moved\.gltf: meshes\[0\]\.primitives\[\d+\], its vertex \d+: positions\[\d+\]\.x = ",
+                         message), message
+        assert "times the scene's size (" in message and "m apart; move the model near the origin" in message
     else:
         # Near the limit the objective matches the centred room's to 1%.
         centred = cli("evaluate", gltf_fixture.room(tmp_path / "room.gltf"), "--indirect", "off")
