@@ -155,7 +155,6 @@ def write_report(run, path: Path) -> None:
     per-object table ("objects"), the unreachable targets ("unlit"), the
     effects plan in one line and the story of the iterations."""
     import json
-    import os
     results, session = (importlib.import_module(f"{ADDON}.blender.{name}")
                         for name in ("results", "session"))
     core_results = importlib.import_module(f"{ADDON}.core.results")
@@ -166,15 +165,14 @@ def write_report(run, path: Path) -> None:
     report["effects_line"] = session.last_run.effects_line
     report["story"] = session.last_run.story
     report["messages"] = session.last_run.messages
-    partial = path.with_name(path.name + ".partial")
-    partial.write_text(json.dumps(report, indent=2))
-    os.replace(partial, path)
+    files = importlib.import_module(f"{ADDON}.core.files")
+    files.replace_whole(path, lambda temporary: temporary.write_text(json.dumps(report, indent=2)))
 
 
 def run(args: argparse.Namespace) -> None:
     lamps, results, session, solve = (importlib.import_module(f"{ADDON}.blender.{name}")
                                       for name in ("lamps", "results", "session", "solve"))
-    core_results = importlib.import_module(f"{ADDON}.core.results")
+    core_results, files = (importlib.import_module(f"{ADDON}.core.{name}") for name in ("results", "files"))
     if args.scene is not None:
         bpy.ops.wm.open_mainfile(filepath=str(args.scene))
     context = bpy.context
@@ -211,16 +209,19 @@ def run(args: argparse.Namespace) -> None:
             path.parent.mkdir(parents=True, exist_ok=True)
             write(path.resolve())
             print(f"{PROGRAM}: wrote the {what} {path}")
+    # Whole or not at all, as the library's report and log (core/files.py).
     if args.out:
-        args.out.parent.mkdir(parents=True, exist_ok=True)
-        bpy.ops.wm.save_as_mainfile(filepath=str(args.out.resolve()), copy=True)
+        # Blender raises RuntimeError when its own save fails.
+        files.replace_whole(args.out, lambda temporary: bpy.ops.wm.save_as_mainfile(
+            filepath=str(temporary), copy=True))
         print(f"{PROGRAM}: saved {args.out}")
     if args.render:
-        args.render.parent.mkdir(parents=True, exist_ok=True)
         advice = core_results.exposure_advice(results.shown.mean_radiance)
         if advice:
             print(f"{PROGRAM}: render: {advice}", flush=True)
-        render(context.scene, args.render, args.samples, args.resolution)
+        # Blender only prints a failed image write: the PNG's end says.
+        files.replace_whole(args.render, lambda temporary: render(
+            context.scene, temporary, args.samples, args.resolution), files.ends_with(files.PNG_END))
         print(f"{PROGRAM}: rendered {args.render}")
 
 

@@ -41,8 +41,17 @@ struct MeshVectors {
     MeshArrays arrays() const;
 };
 
+// A scene farther from the origin than this many times its size (its
+// bounding box's diagonal) is refused: float positions there are more than
+// 2^-10 of the size apart. A geo-referenced model 5e6 m out lost 17% of its
+// objective to rounding, one at 1e14 m all of it; the same room scaled up
+// keeps its precision and is fine.
+inline constexpr double kMaxOffsetToSize = 8192.0;
+
 // Throws Error naming the array, the element and the value of the first
-// problem found: the geometry's arrays first, then the goal's.
+// problem found: the geometry's arrays first, then the goal's
+// (Error::vertex() says which vertex, where it is one). Zero-area triangles
+// and zero-length normals are allowed.
 void validateMeshArrays(const MeshArrays &mesh);
 // target: 3 floats per vertex, weight 1; both must be given.
 void validateGoalArrays(size_t vertex_count, const float *target, const float *weight);

@@ -1,7 +1,11 @@
 // Validation of the mesh arrays with messages that name the array, the
 // element and the value, so a user can find the bad vertex in their model.
+#include <algorithm>
 #include <cmath>
 #include <initializer_list>
+
+#include <glm/geometric.hpp>
+#include <glm/vec3.hpp>
 
 #include "error.h"
 #include "scene.h"
@@ -21,8 +25,8 @@ void requireFinite(const char *array, const float *values, size_t count,
         for (int k = 0; k < 3; ++k) {
             const float v = values[3 * i + k];
             if (!std::isfinite(v))
-                fail(LO_ERROR_INVALID_SCENE, array, "[", i, "].", component_names[k], " is ",
-                     describeNonFinite(v));
+                failAtVertex(LO_ERROR_INVALID_SCENE, i, array, "[", i, "].", component_names[k], " is ",
+                             describeNonFinite(v));
         }
 }
 
@@ -31,9 +35,34 @@ void requireTraceable(const float *positions, size_t count) {
         for (int k = 0; k < 3; ++k) {
             const float v = positions[3 * i + k];
             if (std::abs(double(v)) > kMaxTraceableCoordinate)
-                fail(LO_ERROR_INVALID_SCENE, "positions[", i, "].", kXyz[k], " = ", v, " m is farther than ",
-                     kMaxTraceableCoordinate, " m from the origin, beyond what rays can be traced in");
+                failAtVertex(LO_ERROR_INVALID_SCENE, i, "positions[", i, "].", kXyz[k], " = ", v,
+                             " m is farther than ", kMaxTraceableCoordinate,
+                             " m from the origin, beyond what rays can be traced in");
         }
+}
+
+// Float positions are as precise relative to the scene's size at any scale,
+// but not far from the origin: refused rather than recentred, since a
+// caller's floats are rounded already and recentring would move every light
+// and output the caller sees.
+void requirePrecise(const float *positions, size_t count) {
+    glm::dvec3 lo(INFINITY), hi(-INFINITY);
+    size_t farthest = 0;
+    int axis = 0;
+    for (size_t i = 0; i < count; ++i)
+        for (int k = 0; k < 3; ++k) {
+            const double v = positions[3 * i + k];
+            lo[k] = std::min(lo[k], v);
+            hi[k] = std::max(hi[k], v);
+            if (std::abs(v) > std::abs(double(positions[3 * farthest + axis]))) farthest = i, axis = k;
+        }
+    const double size = glm::length(hi - lo);
+    const float v = positions[3 * farthest + axis];
+    if (size > 0.0 && std::abs(double(v)) > kMaxOffsetToSize * size)
+        failAtVertex(LO_ERROR_INVALID_SCENE, farthest, "positions[", farthest, "].", kXyz[axis], " = ", v,
+                     " m is ", std::abs(double(v)) / size, " times the scene's size (", size,
+                     " m) from the origin, where float positions are ",
+                     std::nextafter(std::abs(v), INFINITY) - std::abs(v), " m apart; move the model near the origin");
 }
 
 void requireInRange(const char *array, const float *values, size_t count, float upper) {
@@ -41,14 +70,14 @@ void requireInRange(const char *array, const float *values, size_t count, float 
         for (int k = 0; k < 3; ++k) {
             const float v = values[3 * i + k];
             if (!std::isfinite(v))
-                fail(LO_ERROR_INVALID_SCENE, array, "[", i, "].", kRgb[k], " is ",
-                     describeNonFinite(v));
+                failAtVertex(LO_ERROR_INVALID_SCENE, i, array, "[", i, "].", kRgb[k], " is ",
+                             describeNonFinite(v));
             if (v < 0.0f)
-                fail(LO_ERROR_INVALID_SCENE, array, "[", i, "].", kRgb[k], " = ", v,
-                     " is negative");
+                failAtVertex(LO_ERROR_INVALID_SCENE, i, array, "[", i, "].", kRgb[k], " = ", v,
+                             " is negative");
             if (v > upper)
-                fail(LO_ERROR_INVALID_SCENE, array, "[", i, "].", kRgb[k], " = ", v,
-                     " is above ", upper, " (albedo is a reflectance in [0, 1])");
+                failAtVertex(LO_ERROR_INVALID_SCENE, i, array, "[", i, "].", kRgb[k], " = ", v,
+                             " is above ", upper, " (albedo is a reflectance in [0, 1])");
         }
 }
 
@@ -56,8 +85,8 @@ void requireWeights(const float *weight, size_t count) {
     for (size_t i = 0; i < count; ++i) {
         const float w = weight[i];
         if (!std::isfinite(w))
-            fail(LO_ERROR_INVALID_SCENE, "weight[", i, "] is ", describeNonFinite(w));
-        if (w < 0.0f) fail(LO_ERROR_INVALID_SCENE, "weight[", i, "] = ", w, " is negative");
+            failAtVertex(LO_ERROR_INVALID_SCENE, i, "weight[", i, "] is ", describeNonFinite(w));
+        if (w < 0.0f) failAtVertex(LO_ERROR_INVALID_SCENE, i, "weight[", i, "] = ", w, " is negative");
     }
 }
 
@@ -89,10 +118,16 @@ void validateGeometryArrays(const GeometryArrays &arrays) {
     if (arrays.vertex_count > UINT32_MAX)
         fail(LO_ERROR_INVALID_SCENE, "the scene has ", arrays.vertex_count,
              " vertices; at most 4294967295 are supported");
+    // Embree numbers triangles with 32 bits; and 3 * triangle_count must
+    // not wrap (2^62 triangles read the caller's memory out of bounds).
+    if (arrays.triangle_count > UINT32_MAX)
+        fail(LO_ERROR_INVALID_SCENE, "the scene has ", arrays.triangle_count,
+             " triangles; at most 4294967295 are supported");
     requirePointers({{"positions", arrays.positions}, {"albedo", arrays.albedo},
                      {"triangles", arrays.triangles}});
     requireFinite("positions", arrays.positions, arrays.vertex_count, kXyz);
     requireTraceable(arrays.positions, arrays.vertex_count);
+    requirePrecise(arrays.positions, arrays.vertex_count);
     if (arrays.normals) requireFinite("normals", arrays.normals, arrays.vertex_count, kXyz);
     requireInRange("albedo", arrays.albedo, arrays.vertex_count, 1.0f);
     requireIndices(arrays.triangles, arrays.triangle_count, arrays.vertex_count);

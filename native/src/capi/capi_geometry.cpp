@@ -3,6 +3,7 @@
 #include "capi/handles.h"
 
 using namespace lightopt;
+using lightopt::capi::refuseNull;
 using lightopt::capi::guarded;
 
 namespace lightopt::capi {
@@ -25,7 +26,7 @@ extern "C" {
 lo_status lo_geometry_create(lo_context *ctx, size_t vertex_count, const float *positions,
                              const float *normals, const float *albedo, size_t triangle_count,
                              const uint32_t *triangles, lo_geometry **out) {
-    if (!ctx || !out) return LO_ERROR_INVALID_ARGUMENT;
+    if (!ctx || !out) return refuseNull(__func__);
     *out = nullptr;
     return guarded(ctx, [&] {
         const GeometryArrays arrays{vertex_count, positions, normals, albedo, triangle_count, triangles};
@@ -43,7 +44,7 @@ void lo_geometry_release(lo_geometry *geometry) {
 }
 
 lo_status lo_geometry_counts(const lo_geometry *geometry, size_t *vertex_count, size_t *triangle_count) {
-    if (!geometry) return LO_ERROR_INVALID_ARGUMENT;
+    if (!geometry) return refuseNull(__func__);
     if (vertex_count) *vertex_count = geometry->geometry->vertexCount();
     if (triangle_count) *triangle_count = geometry->geometry->triangleCount();
     return LO_OK;

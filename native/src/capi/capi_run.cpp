@@ -11,6 +11,7 @@
 
 using namespace lightopt;
 using lightopt::capi::guarded;
+using lightopt::capi::refuseNull;
 using lightopt::capi::requirePointer;
 
 struct lo_candidates {
@@ -59,7 +60,7 @@ extern "C" {
 
 lo_status lo_scene_grid_lights(const lo_scene *scene, const lo_options *options, int nx, int ny,
                                double power, size_t capacity, lo_light *lights, size_t *count) {
-    if (!scene) return LO_ERROR_INVALID_ARGUMENT;
+    if (!scene) return refuseNull(__func__);
     return guarded(scene->context, [&] {
         const LightSet grid = gridLights(*scene->scene, capi::settingsOf(options).up, nx, ny, power);
         capi::fromLights(grid, capacity, lights, count);
@@ -68,7 +69,7 @@ lo_status lo_scene_grid_lights(const lo_scene *scene, const lo_options *options,
 
 lo_status lo_scene_find_candidates(lo_scene *scene, const lo_options *options, size_t light_count,
                                    const lo_light *lights, lo_candidates **out) {
-    if (!scene || !out) return LO_ERROR_INVALID_ARGUMENT;
+    if (!scene || !out) return refuseNull(__func__);
     *out = nullptr;
     return guarded(scene->context, [&] {
         const Settings &settings = capi::settingsOf(options);
@@ -81,7 +82,7 @@ lo_status lo_scene_find_candidates(lo_scene *scene, const lo_options *options, s
 }
 
 lo_status lo_candidates_counts(const lo_candidates *candidates, size_t *total, size_t *shown) {
-    if (!candidates) return LO_ERROR_INVALID_ARGUMENT;
+    if (!candidates) return refuseNull(__func__);
     if (total) *total = candidates->search.candidates.size();
     if (shown) *shown = candidates->search.shown.size();
     return LO_OK;
@@ -89,7 +90,7 @@ lo_status lo_candidates_counts(const lo_candidates *candidates, size_t *total, s
 
 lo_status lo_candidates_shown(const lo_candidates *candidates, size_t capacity, lo_candidate *out,
                               size_t *count) {
-    if (!candidates) return LO_ERROR_INVALID_ARGUMENT;
+    if (!candidates) return refuseNull(__func__);
     return guarded(candidates->context, [&] { copyCandidates(candidates->search, capacity, out, count); });
 }
 
@@ -97,7 +98,7 @@ void lo_candidates_destroy(lo_candidates *candidates) { delete candidates; }
 
 lo_status lo_run_create(lo_scene *scene, const lo_options *options, size_t light_count,
                         const lo_light *initial_lights, lo_run **out) {
-    if (!scene || !out) return LO_ERROR_INVALID_ARGUMENT;
+    if (!scene || !out) return refuseNull(__func__);
     *out = nullptr;
     return guarded(scene->context, [&] {
         auto copy = std::make_unique<const Scene>(*scene->scene);
@@ -108,7 +109,7 @@ lo_status lo_run_create(lo_scene *scene, const lo_options *options, size_t light
 }
 
 lo_status lo_run_execute(lo_run *run, lo_progress_fn progress, void *user_data) {
-    if (!run) return LO_ERROR_INVALID_ARGUMENT;
+    if (!run) return refuseNull(__func__);
     return guarded(run->context, [&] {
         if (run->result) fail(LO_ERROR_INVALID_ARGUMENT, "the run has been executed already");
         ProgressFunction report;
@@ -122,7 +123,7 @@ void lo_run_cancel(lo_run *run) {
 }
 
 lo_status lo_run_current_lights(lo_run *run, size_t capacity, lo_light *lights, size_t *count) {
-    if (!run || !count) return LO_ERROR_INVALID_ARGUMENT;
+    if (!run || !count) return refuseNull(__func__);
     // No guarded() here: it may run on another thread than lo_run_execute and
     // must not write the context's message. fromLights cannot fail once count is set.
     try {
@@ -134,13 +135,13 @@ lo_status lo_run_current_lights(lo_run *run, size_t capacity, lo_light *lights, 
 }
 
 lo_status lo_run_progress(const lo_run *run, lo_progress *progress) {
-    if (!run || !progress) return LO_ERROR_INVALID_ARGUMENT;
+    if (!run || !progress) return refuseNull(__func__);
     *progress = run->optimization->latestProgress();  // cannot throw: a copy under a mutex
     return LO_OK;
 }
 
 lo_status lo_run_summary_get(const lo_run *run, lo_run_summary *summary) {
-    if (!run) return LO_ERROR_INVALID_ARGUMENT;
+    if (!run) return refuseNull(__func__);
     return guarded(run->context, [&] {
         requirePointer(summary, "summary");
         const RunResult &r = finished(run);
@@ -151,13 +152,13 @@ lo_status lo_run_summary_get(const lo_run *run, lo_run_summary *summary) {
 }
 
 lo_status lo_run_lights(const lo_run *run, size_t capacity, lo_light *lights, size_t *count) {
-    if (!run) return LO_ERROR_INVALID_ARGUMENT;
+    if (!run) return refuseNull(__func__);
     return guarded(run->context, [&] { capi::fromLights(finished(run).best.lights, capacity, lights, count); });
 }
 
 lo_status lo_run_checkpoint(const lo_run *run, size_t index, size_t capacity, lo_light *lights,
                             size_t *count, double *normalized_objective) {
-    if (!run) return LO_ERROR_INVALID_ARGUMENT;
+    if (!run) return refuseNull(__func__);
     return guarded(run->context, [&] {
         const auto &checkpoints = finished(run).checkpoints;
         if (index >= checkpoints.size())
@@ -169,12 +170,12 @@ lo_status lo_run_checkpoint(const lo_run *run, size_t index, size_t capacity, lo
 }
 
 lo_status lo_run_candidates(const lo_run *run, size_t capacity, lo_candidate *out, size_t *count) {
-    if (!run) return LO_ERROR_INVALID_ARGUMENT;
+    if (!run) return refuseNull(__func__);
     return guarded(run->context, [&] { copyCandidates(finished(run).candidates, capacity, out, count); });
 }
 
 lo_status lo_run_log(const lo_run *run, size_t capacity, lo_log_row *rows, size_t *count) {
-    if (!run) return LO_ERROR_INVALID_ARGUMENT;
+    if (!run) return refuseNull(__func__);
     return guarded(run->context, [&] {
         requirePointer(count, "count");
         const auto &log = run->optimization->log();
@@ -188,7 +189,7 @@ lo_status lo_run_log(const lo_run *run, size_t capacity, lo_log_row *rows, size_
 }
 
 lo_status lo_run_write_log(const lo_run *run, const char *path) {
-    if (!run) return LO_ERROR_INVALID_ARGUMENT;
+    if (!run) return refuseNull(__func__);
     return guarded(run->context, [&] {
         requirePointer(path, "path");
         writeTextAtomically(path, logCsv(run->optimization->log()));
@@ -196,7 +197,7 @@ lo_status lo_run_write_log(const lo_run *run, const char *path) {
 }
 
 lo_status lo_run_write_report(const lo_run *run, const char *path) {
-    if (!run) return LO_ERROR_INVALID_ARGUMENT;
+    if (!run) return refuseNull(__func__);
     return guarded(run->context, [&] {
         requirePointer(path, "path");
         writeTextAtomically(path, reportJson(finished(run), run->optimization->log(), *run->scene,
@@ -205,7 +206,7 @@ lo_status lo_run_write_report(const lo_run *run, const char *path) {
 }
 
 lo_status lo_run_explanation(const lo_run *run, char *buffer, size_t size, size_t *needed) {
-    if (!run) return LO_ERROR_INVALID_ARGUMENT;
+    if (!run) return refuseNull(__func__);
     return guarded(run->context, [&] {
         capi::copyText(explanation(finished(run), run->optimization->settings()), buffer, size, needed,
                        "the explanation");
