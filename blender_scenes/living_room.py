@@ -3,8 +3,8 @@
 5 x 4 m, 2.6 m high: a room box with its normals flipped inwards, a sofa,
 a coffee table and a bookshelf, each made of a few scaled cubes joined into
 one low-poly object (parts stand on the floor, against the wall and inside
-one another, as they do when an artist blocks out furniture), Principled
-BSDF base colours, no lamp, a dark world, a camera.
+one another, as they do when an artist blocks out furniture), matte
+Principled BSDF base colours, no lamp, a dark world, a camera.
 
 Targets are painted on whole objects, hidden faces included (the sofa's
 bottom lies on the floor, its back against the wall, its armrests sink into
@@ -49,10 +49,19 @@ SHELF = (((0.0, 0.6, 0.0), (0.35, 1.6, 1.9)),)    # a closed block against the w
 FURNITURE = {"Sofa": SOFA, "Coffee Table": TABLE, "Bookshelf": SHELF}
 
 
+# The Principled input that scales its specular layer: 4.0's BSDF (v2) takes
+# the layer's energy from the diffuse lobe beneath it, about a tenth at the
+# default level, which the solver, reading the base colour as a Lambertian
+# albedo, does not model. Matte paint and fabric have none.
+SPECULAR = "Specular IOR Level" if bpy.app.version >= (4, 0, 0) else "Specular"
+
+
 def principled(name: str, colour):
     material = bpy.data.materials.new(name)
     material.use_nodes = True
-    material.node_tree.nodes["Principled BSDF"].inputs["Base Color"].default_value = (*colour, 1)
+    bsdf = material.node_tree.nodes["Principled BSDF"]
+    bsdf.inputs["Base Color"].default_value = (*colour, 1)
+    bsdf.inputs[SPECULAR].default_value = 0.0
     material.diffuse_color = (*colour, 1)
     return material
 
