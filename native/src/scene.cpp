@@ -8,7 +8,7 @@ namespace {
 // fast on a large scene.
 std::shared_ptr<const Geometry> validatedGeometry(const MeshArrays &mesh) {
     validateMeshArrays(mesh);
-    return std::make_shared<const Geometry>(mesh.geometry());
+    return std::make_shared<const Geometry>(mesh);
 }
 
 }  // namespace
@@ -27,7 +27,7 @@ MeshArrays MeshVectors::arrays() const {
 }
 
 void validateMeshArrays(const MeshArrays &mesh) {
-    validateGeometryArrays(mesh.geometry());
+    validateGeometryArrays(mesh);
     validateGoalArrays(mesh.vertex_count, mesh.target, mesh.weight);
 }
 

@@ -17,19 +17,9 @@ namespace lightopt {
 
 // Caller-owned input arrays, as they arrive through the C ABI or a reader:
 // a geometry's arrays and the goal's, target and weight.
-struct MeshArrays {
-    size_t vertex_count = 0;
-    const float *positions = nullptr;  // xyz
-    const float *normals = nullptr;    // xyz, optional
-    const float *albedo = nullptr;     // rgb in [0, 1]
-    const float *target = nullptr;     // rgb radiance >= 0
-    const float *weight = nullptr;     // >= 0
-    size_t triangle_count = 0;
-    const uint32_t *triangles = nullptr;  // vertex index triples
-
-    GeometryArrays geometry() const {
-        return {vertex_count, positions, normals, albedo, triangle_count, triangles};
-    }
+struct MeshArrays : GeometryArrays {
+    const float *target = nullptr;  // rgb radiance >= 0
+    const float *weight = nullptr;  // >= 0
 };
 
 // Arrays of that layout owned in vectors, as a reader or a test builds them.

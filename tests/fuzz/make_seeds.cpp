@@ -26,8 +26,10 @@ struct Arrays {
     std::vector<uint32_t> triangles;
 
     MeshArrays mesh() const {
-        return {positions.size() / 3, positions.data(), normals.empty() ? nullptr : normals.data(), albedo.data(),
-                target.data(),        weight.data(),    triangles.size() / 3, triangles.data()};
+        return {{positions.size() / 3, positions.data(), normals.empty() ? nullptr : normals.data(),
+                 albedo.data(), triangles.size() / 3, triangles.data()},
+                target.data(),
+                weight.data()};
     }
 };
 

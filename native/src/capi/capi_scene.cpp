@@ -33,8 +33,9 @@ lo_status lo_scene_create(lo_context *ctx, size_t vertex_count, const float *pos
     if (!ctx || !out) return refuseNull(__func__);
     *out = nullptr;
     return guarded(ctx, [&] {
-        const MeshArrays mesh{vertex_count, positions, normals, albedo, target,
-                              weight,       triangle_count, triangles};
+        const MeshArrays mesh{{vertex_count, positions, normals, albedo, triangle_count, triangles},
+                              target,
+                              weight};
         auto scene = std::make_unique<Scene>(mesh);
         auto geometry = capi::referenceTo(scene->sharedGeometry());
         *out = new lo_scene{ctx, std::move(geometry), std::move(scene), {}, {}};
