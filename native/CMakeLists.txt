@@ -27,6 +27,7 @@ add_library(lightopt_core STATIC
   src/objective.cpp
   src/uniformity.cpp
   src/radiance/direct.cpp
+  src/radiance/direct_lanes.cpp
   src/radiance/lights/area.cpp
   src/radiance/lights/emitter.cpp
   src/radiance/lights/ies.cpp
@@ -34,6 +35,7 @@ add_library(lightopt_core STATIC
   src/radiance/convex_interior.cpp
   src/radiance/transport.cpp
   src/radiance/transport_cache.cpp
+  src/radiance/vertex_lanes.cpp
   src/radiance/indirect.cpp
   src/optim/parameter_space.cpp
   src/optim/adam.cpp
@@ -65,6 +67,9 @@ target_compile_definitions(lightopt_core PUBLIC
   GLM_FORCE_XYZW_ONLY
   TINYGLTF_NO_STB_IMAGE TINYGLTF_NO_STB_IMAGE_WRITE TINYGLTF_NO_EXTERNAL_IMAGE)
 target_compile_options(lightopt_core PRIVATE -Wall -Wextra -fvisibility=hidden)
+# The lane loops' square roots become SIMD instructions only when they need
+# not set errno (which nothing reads).
+set_source_files_properties(src/radiance/direct_lanes.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 target_link_libraries(lightopt_core PUBLIC embree TBB::tbb glm::glm Eigen3::Eigen nlohmann_json::nlohmann_json)
 
 # The shared library: only the lo_* functions of lightopt.h are exported.

@@ -42,6 +42,7 @@ Uniformity uniformity(const Scene &scene, const std::vector<glm::dvec3> &radianc
         return out;
     }
     out.measured = least / mean;
+    if (!(goal > 0.0)) return out;  // no goal: only the measure is reported, no penalty to smooth
     // Summed relative to the least r, so that no power overflows: with
     // rho_v = r_v / r_min >= 1, every rho^p is in (0, 1].
     const double p = kUniformityPower, r_min = out.measured + kKappa;
@@ -54,7 +55,7 @@ Uniformity uniformity(const Scene &scene, const std::vector<glm::dvec3> &radianc
     }
     out.smooth = r_min * std::pow(sum, 1.0 / p);
     const double shortfall = goal - out.smooth;
-    if (!(goal > 0.0) || shortfall <= 0.0) return out;
+    if (shortfall <= 0.0) return out;
     out.penalty = scale * shortfall * shortfall;
     if (!dphi_dL) return out;
     // dU/de_j = U / (r_min s) * m_j / (M e_mean) * (rho_j^(p-1) - q), s the sum.

@@ -38,7 +38,7 @@ namespace lightopt {
 
 struct Uniformity {
     double measured = 0.0;  // U0 = Emin/Emean over the weighted receivers; 0 in the dark
-    double smooth = 0.0;    // U, the power mean's ratio
+    double smooth = 0.0;    // U, the power mean's ratio (only with a goal: it is its penalty's)
     double penalty = 0.0;   // psi
 };
 

@@ -1,6 +1,7 @@
 #include "radiance/direct.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -13,7 +14,6 @@ namespace lightopt {
 
 namespace {
 
-constexpr size_t kPacket = 16;
 // Words per TBB task: large enough to amortise scheduling, small enough to
 // balance two cores on a 10k-vertex scene.
 constexpr size_t kGrainWords = 8;
@@ -42,18 +42,77 @@ inline glm::dvec3 kernelGradient(const Pair &pair, const glm::vec3 &n) {
     return glm::dvec3(n) * inv_s32 - pair.d * (3.0 * pair.cosine_term * inv_s32 * pair.inv_s);
 }
 
-// The emitting point's kernel a(w) K (emitter.h); w = -d / |d| is defined
-// wherever K is not 0.
-inline double emittedKernel(const Pair &pair, const Emitter &emitter) {
-    if (pair.kernel == 0.0 || emitter.isotropic()) return pair.kernel;
-    return pair.kernel * emitter.factor(-pair.d / glm::length(pair.d));
-}
-
 template <typename Real>
 struct LightSums {
     glm::vec<3, Real> channel{0};   // sum_v a K h_v, h_v = dphi/dL_v * rho_v / (4 pi^2)
     glm::vec<3, Real> position{0};  // sum_v (h_v . c) d(a K)/dp
     glm::vec<3, Real> rotation{0};  // sum_v (h_v . c) K da/d(omega)
+
+    // A word's sums (always in double) into the long sum over words.
+    template <typename Other>
+    LightSums &operator+=(const LightSums<Other> &other) {
+        channel += glm::vec<3, Real>(other.channel);
+        position += glm::vec<3, Real>(other.position);
+        rotation += glm::vec<3, Real>(other.rotation);
+        return *this;
+    }
+};
+
+using WordSums = LightSums<double>;
+
+// h_v = dphi/dL_v * rho_v / (4 pi^2) of every vertex, the same for every
+// light, as lanes (padded_count of them).
+ReceiverWeights receiverWeights(const Scene &scene, const std::vector<glm::dvec3> &dphi_dL, size_t padded_count) {
+    const auto &rho = scene.albedo();
+    ReceiverWeights h;
+    for (int k = 0; k < 3; ++k) {
+        std::vector<double> &channel = h[size_t(k)];
+        channel.assign(padded_count, 0.0);
+        for (size_t v = 0; v < dphi_dL.size(); ++v) channel[v] = dphi_dL[v][k] * double(rho[v][k]) * kDirectFactor;
+    }
+    return h;
+}
+
+// What the gradient pass reads for every emitting point: one word's sums
+// (over its visible vertices) for a point at `from` of colour c.
+struct GradientPass {
+    const VertexLanes &lanes;
+    const std::vector<glm::vec3> &x, &n;
+    double eps2;
+    ReceiverWeights h;
+
+    WordSums wordSums(size_t word, uint64_t bits, const Emitter &emitter, const glm::dvec3 &from,
+                      const glm::dvec3 &color) const {
+        if (!emitter.isotropic()) return angularSums(word, bits, emitter, from, color);
+        const IsotropicWordSums sums = isotropicWordSums(lanes, h, word * kWordLanes, bits, from, color, eps2);
+        WordSums out;
+        out.channel = sums.channel;
+        out.position = sums.position;
+        return out;
+    }
+
+    // A light with an angular factor, vertex by vertex:
+    // d(a K)/dp = a dK/dp + K da/dw dw/dp, dw/dp = -(I - w w^T) / |d|.
+    WordSums angularSums(size_t word, uint64_t bits, const Emitter &emitter, const glm::dvec3 &from,
+                         const glm::dvec3 &color) const {
+        WordSums sums;
+        while (bits) {
+            const size_t v = word * kWordLanes + size_t(__builtin_ctzll(bits));
+            bits &= bits - 1;
+            const glm::dvec3 h_v(h[0][v], h[1][v], h[2][v]);
+            if (h_v == glm::dvec3(0.0)) continue;
+            const Pair pair = makePair(x[v], n[v], from, eps2);
+            const double hc = glm::dot(h_v, color);
+            const double r = glm::length(pair.d);
+            const glm::dvec3 w = -pair.d / r;
+            const AngularFactor a = emitter.factorWithDerivatives(w);
+            const glm::dvec3 da_dp = -(a.d_w - w * glm::dot(w, a.d_w)) / r;
+            sums.channel += h_v * (a.value * pair.kernel);
+            sums.position += hc * (a.value * kernelGradient(pair, n[v]) + pair.kernel * da_dp);
+            sums.rotation += hc * pair.kernel * a.d_omega;
+        }
+        return sums;
+    }
 };
 
 // The distance from p to the nearest weighted vertex (the receivers an area
@@ -81,7 +140,8 @@ DirectLighting::DirectLighting(const Scene &scene, Precision accumulate)
     : scene_(scene),
       accumulate_(accumulate),
       epsilon2_(std::pow(1e-5 * scene.lengthScale(), 2)),
-      words_((scene.vertexCount() + kWord - 1) / kWord) {}
+      words_((scene.vertexCount() + kWord - 1) / kWord),
+      lanes_(scene.geometry(), words_ * kWord) {}
 
 // Traces the shadow rays of 64 vertices to one emitting point `from` of a
 // light, 16 at a time, and returns the bits of the vertices that it lights
@@ -90,58 +150,21 @@ DirectLighting::DirectLighting(const Scene &scene, Precision accumulate)
 // negligible in every channel, count as visible without a ray.
 uint64_t DirectLighting::traceWord(size_t word, const Light &light, const Emitter &emitter, const glm::dvec3 &from,
                                    const Pass &pass, double kernel[kWord]) const {
-    const auto &x = scene_.positions();
-    const auto &n = scene_.normals();
-    const auto &rho = scene_.albedo();
-    const glm::dvec3 emitted = light.color * (light.power * kDirectFactor);
-    const size_t count = scene_.vertexCount();
-    const double offset = scene_.rayOffset();
     // Only an optimiser's trial point (a line search's long step) can be this
     // far away; what such a light would add is far below anything a target
     // resolves, so it lights nothing rather than handing Embree invalid rays.
     for (int k = 0; k < 3; ++k)
         if (std::abs(from[k]) > kMaxTraceableCoordinate) return 0;
+    const glm::dvec3 emitted = light.color * (light.power * kDirectFactor);
     uint64_t bits = 0;
     uint64_t traced = 0;
     for (size_t packet = 0; packet < kWord / kPacket; ++packet) {
+        const size_t first = word * kWord + packet * kPacket;
         RTCRay16 rays;  // Embree wants the packet and its mask 64-byte aligned
         alignas(64) int valid[kPacket];
-        bool any = false;
-        const size_t first = word * kWord + packet * kPacket;
-        for (size_t lane = 0; lane < kPacket; ++lane) {
-            valid[lane] = 0;
-            const size_t v = first + lane;
-            if (v >= count || (pass.receivers && !pass.receivers[v])) continue;
-            const size_t bit = packet * kPacket + lane;
-            kernel[bit] = emittedKernel(makePair(x[v], n[v], from, epsilon2_), emitter);
-            if (kernel[bit] == 0.0) continue;  // facing away, or outside its beam
-            const glm::dvec3 origin = glm::dvec3(x[v]) + offset * glm::dvec3(n[v]);
-            const glm::dvec3 to_light = from - origin;
-            const double length = glm::length(to_light);
-            // Touching (nothing fits in between), in the clear, or too faint
-            // for its shadow to matter: no ray.
-            const glm::dvec3 unshadowed = glm::dvec3(rho[v]) * emitted * kernel[bit];
-            if (length <= 2.0 * offset || !pass.can_be_shadowed ||
-                std::max({unshadowed.x, unshadowed.y, unshadowed.z}) < pass.negligible) {
-                bits |= uint64_t(1) << bit;
-                continue;
-            }
-            rays.org_x[lane] = float(origin.x);
-            rays.org_y[lane] = float(origin.y);
-            rays.org_z[lane] = float(origin.z);
-            rays.dir_x[lane] = float(to_light.x);
-            rays.dir_y[lane] = float(to_light.y);
-            rays.dir_z[lane] = float(to_light.z);
-            rays.tnear[lane] = 0.0f;
-            rays.tfar[lane] = float(1.0 - offset / length);
-            rays.time[lane] = 0.0f;
-            rays.mask[lane] = 0xFFFFFFFFu;
-            rays.id[lane] = unsigned(lane);
-            rays.flags[lane] = 0;
-            valid[lane] = -1;
-            any = true;
-        }
-        if (!any) continue;
+        const uint32_t unshadowed = shadowRays(first, emitter, from, emitted, pass, rays, valid, kernel + packet * kPacket);
+        bits |= uint64_t(unshadowed) << (packet * kPacket);
+        if (std::none_of(valid, valid + kPacket, [](int lane) { return lane != 0; })) continue;
         scene_.rays().occluded16(valid, rays);
         for (size_t lane = 0; lane < kPacket; ++lane) {
             if (!valid[lane]) continue;
@@ -152,6 +175,41 @@ uint64_t DirectLighting::traceWord(size_t word, const Light &light, const Emitte
     }
     rays_traced_.fetch_add(traced, std::memory_order_relaxed);
     return bits;
+}
+
+// The packet's shadow rays and kernels a(w) K (0 for a vertex facing away,
+// outside the light's beam, or not a receiver); marks in `valid` the rays to
+// trace and returns the bits of the lit pairs that need none: touching
+// (nothing fits in between), in the clear, or too faint for their shadow to
+// matter.
+uint32_t DirectLighting::shadowRays(size_t first, const Emitter &emitter, const glm::dvec3 &from,
+                                    const glm::dvec3 &emitted, const Pass &pass, RTCRay16 &rays, int valid[kPacket],
+                                    double kernel[kPacket]) const {
+    double brightest[kPacket], reach[kPacket];
+    const double offset = scene_.rayOffset();
+    packetShadowRays(lanes_, first, from, epsilon2_, offset, emitted, rays, kernel, brightest, reach);
+    const size_t count = scene_.vertexCount();
+    uint32_t unshadowed = 0;
+    for (size_t lane = 0; lane < kPacket; ++lane) {
+        valid[lane] = 0;
+        if (kernel[lane] == 0.0) continue;
+        const size_t v = first + lane;
+        if (pass.receivers && (v >= count || !pass.receivers[v])) {
+            kernel[lane] = 0.0;
+            continue;
+        }
+        if (!emitter.isotropic()) {
+            const double a = emitter.factor(glm::normalize(glm::dvec3(scene_.positions()[v]) - from));
+            kernel[lane] *= a;
+            brightest[lane] *= a;
+            if (kernel[lane] == 0.0) continue;
+        }
+        if (pass.can_be_shadowed && reach[lane] > 2.0 * offset && brightest[lane] >= pass.negligible)
+            valid[lane] = -1;
+        else
+            unshadowed |= uint32_t(1) << lane;
+    }
+    return unshadowed;
 }
 
 void DirectLighting::placeEmitters(const LightSet &lights) {
@@ -210,11 +268,9 @@ void DirectLighting::gradient(const LightSet &lights, const std::vector<glm::dve
 template <typename Real>
 void DirectLighting::accumulateGradient(const LightSet &lights, const std::vector<glm::dvec3> &dphi_dL,
                                         std::vector<LightGradient> &out) const {
-    using Vec = glm::vec<3, Real>;
     using Sums = LightSums<Real>;
-    const auto &x = scene_.positions();
-    const auto &n = scene_.normals();
-    const auto &rho = scene_.albedo();
+    const GradientPass pass{lanes_, scene_.positions(), scene_.normals(), epsilon2_,
+                            receiverWeights(scene_, dphi_dL, words_ * kWord)};
     out.assign(lights.size(), LightGradient{});
     for (size_t l = 0; l < points_.size(); ++l) {
         const Emitter &emitter = emitters_[points_[l].first];
@@ -227,37 +283,13 @@ void DirectLighting::accumulateGradient(const LightSet &lights, const std::vecto
             tbb::blocked_range<size_t>(0, words_, kGrainWords), Sums{},
             [&](const tbb::blocked_range<size_t> &range, Sums partial) {
                 for (size_t word = range.begin(); word != range.end(); ++word) {
-                    uint64_t bits = visible_[l * words_ + word];
-                    while (bits) {
-                        const size_t v = word * kWord + size_t(__builtin_ctzll(bits));
-                        bits &= bits - 1;
-                        const glm::dvec3 h = dphi_dL[v] * glm::dvec3(rho[v]) * kDirectFactor;
-                        if (h == glm::dvec3(0.0)) continue;
-                        const Pair pair = makePair(x[v], n[v], from, epsilon2_);
-                        const double hc = glm::dot(h, light.color);
-                        if (emitter.isotropic()) {
-                            partial.channel += Vec(h * pair.kernel);
-                            partial.position += Vec(hc * kernelGradient(pair, n[v]));
-                            continue;
-                        }
-                        // d(a K)/dp = a dK/dp + K da/dw dw/dp, dw/dp = -(I - w w^T) / |d|.
-                        const double r = glm::length(pair.d);
-                        const glm::dvec3 w = -pair.d / r;
-                        const AngularFactor a = emitter.factorWithDerivatives(w);
-                        const glm::dvec3 da_dp = -(a.d_w - w * glm::dot(w, a.d_w)) / r;
-                        partial.channel += Vec(h * (a.value * pair.kernel));
-                        partial.position += Vec(hc * (a.value * kernelGradient(pair, n[v]) + pair.kernel * da_dp));
-                        partial.rotation += Vec(hc * pair.kernel * a.d_omega);
-                    }
+                    const uint64_t bits = visible_[l * words_ + word];
+                    if (!bits) continue;
+                    partial += pass.wordSums(word, bits, emitter, from, light.color);
                 }
                 return partial;
             },
-            [](Sums a, const Sums &b) {
-                a.channel += b.channel;
-                a.position += b.position;
-                a.rotation += b.rotation;
-                return a;
-            });
+            [](Sums a, const Sums &b) { return a += b; });
         const glm::dvec3 channel(sums.channel), d_point(light.power * glm::dvec3(sums.position));
         LightGradient &g = out[emitter.light()];
         g.power += glm::dot(light.color, channel);

@@ -27,6 +27,8 @@
 #include "light.h"
 #include "radiance/convex_interior.h"
 #include "radiance/lights/emitter.h"
+#include "radiance/direct_lanes.h"
+#include "radiance/vertex_lanes.h"
 #include "scene.h"
 #include "settings.h"
 
@@ -85,7 +87,8 @@ public:
     uint64_t shadowRaysTraced() const { return rays_traced_.load(); }
 
 private:
-    static constexpr size_t kWord = 64;  // vertices per visibility word
+    static constexpr size_t kWord = kWordLanes;      // vertices per visibility word
+    static constexpr size_t kPacket = kPacketLanes;  // shadow rays per Embree packet
     // What one light's pass needs to know besides the light.
     struct Pass {
         const uint8_t *receivers;  // null: every vertex
@@ -94,6 +97,8 @@ private:
     };
     uint64_t traceWord(size_t word, const Light &light, const Emitter &emitter, const glm::dvec3 &from,
                        const Pass &pass, double kernel[kWord]) const;
+    uint32_t shadowRays(size_t first, const Emitter &emitter, const glm::dvec3 &from, const glm::dvec3 &emitted,
+                        const Pass &pass, RTCRay16 &rays, int valid[kPacket], double kernel[kPacket]) const;
     // One emitter per light, with as many points as the plan gives it.
     void placeEmitters(const LightSet &lights);
     template <typename Real>
@@ -105,6 +110,7 @@ private:
     ShadowRays shadow_rays_;
     double epsilon2_;  // regularises 1/r^2 for a light touching a surface
     size_t words_;
+    VertexLanes lanes_;
     std::vector<Emitter> emitters_;                       // of the last radiance()
     std::vector<std::pair<size_t, size_t>> points_;      // (emitter, point) in order
     std::vector<uint64_t> visible_;  // point-major bit matrix
