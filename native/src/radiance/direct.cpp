@@ -230,10 +230,9 @@ void DirectLighting::placeEmitters(const LightSet &lights) {
 // region of the BVH; each vertex sums its points in the same order every time.
 void DirectLighting::radiance(const LightSet &lights, const std::vector<uint8_t> *receivers,
                               std::vector<glm::dvec3> &out) {
-    out.assign(scene_.vertexCount(), glm::dvec3(0.0));
+    out.assign(words_ * kWord, glm::dvec3(0.0));  // whole words while the lanes add to it
     placeEmitters(lights);
     visible_.assign(points_.size() * words_, 0);
-    const auto &rho = scene_.albedo();
     const double negligible = points_.empty() ? 0.0 : shadow_rays_.negligible / double(points_.size());
     for (size_t l = 0; l < points_.size(); ++l) {
         const Emitter &emitter = emitters_[points_[l].first];
@@ -246,17 +245,13 @@ void DirectLighting::radiance(const LightSet &lights, const std::vector<uint8_t>
         tbb::parallel_for(tbb::blocked_range<size_t>(0, words_, kGrainWords), [&](const auto &range) {
             double kernel[kWord];
             for (size_t word = range.begin(); word != range.end(); ++word) {
-                uint64_t bits = traceWord(word, light, emitter, from, pass, kernel);
+                const uint64_t bits = traceWord(word, light, emitter, from, pass, kernel);
                 visible_[l * words_ + word] = bits;
-                while (bits) {
-                    const size_t bit = size_t(__builtin_ctzll(bits));
-                    bits &= bits - 1;
-                    const size_t v = word * kWord + bit;
-                    out[v] += glm::dvec3(rho[v]) * emitted * kernel[bit];
-                }
+                addWordRadiance(lanes_, word * kWord, bits, kernel, emitted, out.data() + word * kWord);
             }
         });
     }
+    out.resize(scene_.vertexCount());
 }
 
 void DirectLighting::gradient(const LightSet &lights, const std::vector<glm::dvec3> &dphi_dL,

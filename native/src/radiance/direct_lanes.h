@@ -32,6 +32,11 @@ void packetShadowRays(const VertexLanes &vertices, size_t first, const glm::dvec
                       const glm::dvec3 &emitted, RTCRay16 &rays, double kernel[kPacketLanes],
                       double brightest[kPacketLanes], double reach[kPacketLanes]);
 
+// Adds rho_v * emitted * kernel[i] to out[i] for each vertex i of the word
+// from `first` that sees the point (bits); out: the word's 64 vertices.
+void addWordRadiance(const VertexLanes &vertices, size_t first, uint64_t bits, const double kernel[kWordLanes],
+                     const glm::dvec3 &emitted, glm::dvec3 *out);
+
 // h_v = dphi/dL_v * rho_v / (4 pi^2) per channel, padded like the lanes.
 using ReceiverWeights = std::array<std::vector<double>, 3>;
 
