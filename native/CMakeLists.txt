@@ -30,6 +30,7 @@ add_library(lightopt_core STATIC
   src/radiance/lights/area.cpp
   src/radiance/lights/emitter.cpp
   src/radiance/lights/ies.cpp
+  src/radiance/lights/projected_solid_angle.cpp
   src/radiance/lights/spot.cpp
   src/radiance/convex_interior.cpp
   src/radiance/transport.cpp

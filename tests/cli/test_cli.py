@@ -3,6 +3,7 @@ one-line error with a non-zero exit code for every kind of bad input."""
 import csv
 import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -276,6 +277,10 @@ BAD_FILE_LIGHTS = {
     "indices accessor out of range": (lambda d: d["meshes"][0]["primitives"][6].update(indices=99),
                                       "indices accessor out of bounds"),
     "external buffer missing": (lambda d: d["buffers"][0].update(uri="missing.bin"), "missing.bin"),
+    "IES profile not text": (lambda d: d["nodes"][-1].update(extras={"lightopt_ies": 3}),
+                             "nodes[1].extras.lightopt_ies is not a string (the IES file's text)"),
+    "IES profile unreadable": (lambda d: d["nodes"][-1].update(extras={"lightopt_ies": "IESNA:LM-63-2002\nTILT=NONE\n1"}),
+                               "nodes[1].extras.lightopt_ies: "),
 }
 
 
@@ -335,3 +340,28 @@ def test_an_unknown_subcommand_or_a_missing_argument_is_refused(lightopt, tmp_pa
     assert lightopt("simulate").returncode != 0
     assert lightopt("optimize", gltf_fixture.room(tmp_path / "room.gltf")).returncode != 0  # no --out
     assert lightopt("evaluate").returncode != 0
+
+
+def normalized_objective(result):
+    assert result.returncode == 0, result.stderr
+    line = next(l for l in result.stdout.splitlines() if l.startswith("normalized objective"))
+    return float(line.split()[2])
+
+
+def test_an_ies_profile_in_a_lights_extras_reads_and_converts_back(lightopt, tmp_path):
+    profile = (Path(__file__).parents[2] / "scenes" / "ies" / "asymmetric_downlight.ies").read_text()
+
+    def aim_down_with_the_profile(doc):
+        # The room's lamp turned to shine down (-y: a quarter turn about x), with the profile.
+        doc["nodes"][-1].update(rotation=[-math.sqrt(0.5), 0, 0, math.sqrt(0.5)], extras={"lightopt_ies": profile})
+
+    scene = gltf_fixture.edited_room(tmp_path / "ies.gltf", aim_down_with_the_profile)
+    bare = normalized_objective(lightopt("evaluate", gltf_fixture.room(tmp_path / "bare.gltf"), "--indirect", "off"))
+    shaped = normalized_objective(lightopt("evaluate", scene, "--indirect", "off"))
+    assert abs(shaped - bare) > 1e-3 * bare  # the profile is applied
+    out = tmp_path / "out.gltf"
+    converted = lightopt("convert", scene, out)
+    assert converted.returncode == 0, converted.stderr
+    written = [n for n in json.loads(out.read_text())["nodes"] if "lightopt_ies" in n.get("extras", {})]
+    assert len(written) == 1 and written[0]["extras"]["lightopt_ies"] == profile
+    assert normalized_objective(lightopt("evaluate", out, "--indirect", "off")) == pytest.approx(shaped, rel=1e-9)

@@ -3,6 +3,7 @@
 // differences, and ADAM Dynamic inserting the types a run allows.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
@@ -12,6 +13,7 @@
 #include "mesh_builder.h"
 #include "objective.h"
 #include "radiance/lights/ies.h"
+#include "radiance/lights/projected_solid_angle.h"
 #include "scenes.h"
 
 namespace lightopt {
@@ -96,6 +98,75 @@ TEST(AreaLight, OnItsAxisADiskGivesTheClosedForm) {
     }
 }
 
+// Phi at a receiver facing a parallel x by y rectangle at height h, under
+// one of its corners (pi times the view factor of a differential area to it).
+double underACorner(double x, double y, double h) {
+    const double hx = std::hypot(x, h), hy = std::hypot(y, h);
+    return 0.5 * (x / hx * std::atan(y / hx) + y / hy * std::atan(x / hy));
+}
+
+TEST(AreaLight, ARectangleUnshadowedIsLambertsClosedForm) {
+    // L = rho / pi * P / (4 A) * Phi, Phi the sum of the four rectangles the
+    // receiver's foot cuts the lamp into; exact whatever the number of points.
+    const test::Mesh mesh = floorMesh();
+    const Scene scene = mesh.scene();
+    const double a = 1.2, b = 0.6;
+    for (const double h : {0.5, 2.0})
+        for (const glm::dvec3 foot : {glm::dvec3(0.0), glm::dvec3(0.5, 0.25, 0.0)}) {
+            Light panel = defaultLight(LightType::Area);
+            panel.area.size = {a, b};
+            panel.position = {0, 0, h};
+            panel.power = 50.0;
+            const size_t v = nearestVertex(mesh, foot);
+            ASSERT_EQ(glm::length(glm::dvec3(mesh.positions[3 * v], mesh.positions[3 * v + 1], 0.0) - foot), 0.0);
+            double phi = 0.0;
+            for (const double x : {a / 2 - foot.x, a / 2 + foot.x})
+                for (const double y : {b / 2 - foot.y, b / 2 + foot.y}) phi += underACorner(x, y, h);
+            const double expected = double(0.8f) / kPi * panel.power / (4.0 * a * b) * phi;  // the albedo is a float
+            const double relative = radianceOf(scene, {panel})[v].x / expected - 1.0;
+            EXPECT_LT(std::abs(relative), 1e-12) << "h = " << h << " x " << foot.x;
+            std::printf("rectangle h = %g, foot x = %g: relative error %.2e\n", h, foot.x, relative);
+        }
+}
+
+// Phi by brute force: the midpoint rule on an m x m grid over the quad.
+double projectedSolidAngleByQuadrature(const Quad &q, const glm::dvec3 &n, int m) {
+    const glm::dvec3 u = q[1] - q[0], v = q[3] - q[0];
+    const glm::dvec3 normal = glm::cross(u, v);
+    double sum = 0.0;
+    for (int j = 0; j < m; ++j)
+        for (int i = 0; i < m; ++i) {
+            const glm::dvec3 p = q[0] + (i + 0.5) / m * u + (j + 0.5) / m * v;
+            const double r2 = glm::dot(p, p);
+            sum += std::max(0.0, glm::dot(n, p)) * std::abs(glm::dot(normal, p)) / (r2 * r2);
+        }
+    return sum / (double(m) * m);
+}
+
+TEST(AreaLight, ProjectedSolidAngleClipsAtTheHorizonAndHasItsDerivative) {
+    // A square tilted across the receiver's horizon (n . p < 0 for two corners).
+    const glm::dvec3 n = glm::normalize(glm::dvec3(0.1, 0.2, 1.0));
+    const Quad quad = {glm::dvec3{-0.6, -0.5, -0.3}, {0.7, -0.4, -0.2}, {0.8, 0.5, 0.9}, {-0.5, 0.4, 0.8}};
+    int below = 0;
+    for (const glm::dvec3 &c : quad) below += glm::dot(n, c) < 0.0;
+    ASSERT_EQ(below, 2);
+    Quad d;
+    const double phi = projectedSolidAngle(quad, n, d);
+    EXPECT_NEAR(phi, projectedSolidAngle(quad, n), 1e-14 * phi);
+    const double brute = projectedSolidAngleByQuadrature(quad, n, 2000);
+    EXPECT_NEAR(phi, brute, 1e-5 * phi);
+    std::printf("clipped quad: Phi %.10f, midpoint rule %.10f\n", phi, brute);
+    const double step = 1e-6;
+    for (int i = 0; i < 4; ++i)
+        for (int k = 0; k < 3; ++k) {
+            Quad up = quad, down = quad;
+            up[i][k] += step;
+            down[i][k] -= step;
+            const double numeric = (projectedSolidAngle(up, n) - projectedSolidAngle(down, n)) / (2 * step);
+            EXPECT_NEAR(d[i][k], numeric, 1e-7 * std::max(1.0, std::abs(numeric))) << "corner " << i << " axis " << k;
+        }
+}
+
 TEST(AreaLight, IsOneSidedAndSoftensShadows) {
     const test::Mesh bare = floorMesh();
     test::Mesh mesh = bare;
@@ -146,6 +217,53 @@ TEST(LightTypeGradients, AreaMatchesFiniteDifferencesForBothShapes) {
         area.color = {0.6, 0.9, 1.0};
         area.area = {shape, {0.6, 0.3}};
         test::expectGradientMatchesFiniteDifferences(scene, Settings{}, {area}, 1e-5);
+    }
+}
+
+TEST(LightTypeGradients, PartlyShadowedRectangleMatchesFiniteDifferences) {
+    // The ratio estimator's gradient: the points' terms where some are hidden.
+    test::Mesh mesh = openScene();
+    mesh.addBox({-0.3f, -0.3f, 0.5f}, {0.3f, 0.3f, 0.6f}, 2, false);  // a tile over the floor's centre
+    const Scene scene = mesh.scene();
+    Light panel = defaultLight(LightType::Area);
+    panel.position = {0.05, -0.1, 1.4};
+    panel.orientation = glm::normalize(glm::dquat(0.99, 0.05, -0.04, 0.02));
+    panel.power = 30.0;
+    panel.color = {0.9, 0.7, 1.0};
+    panel.area = {AreaShape::Rectangle, {1.5, 1.0}};
+    const auto shadowed = radianceOf(scene, {panel}), open = radianceOf(openScene().scene(), {panel});
+    size_t penumbra = 0;
+    for (size_t v = 0; v < open.size(); ++v) penumbra += shadowed[v].x > 0.0 && shadowed[v].x < 0.99 * open[v].x;
+    ASSERT_GT(penumbra, 10u);
+    test::expectGradientMatchesFiniteDifferences(scene, Settings{}, {panel}, 1e-5);
+}
+
+TEST(AreaLight, ItsPointCountStaysAsTheRunMovesIt) {
+    // A 1 m disk at height z: n = ceil(sqrt((pi/4) / z^2 / 0.02)) drops from
+    // 4 to 3 at z = 2.089. Within a run (the light has an id) the count is the
+    // one chosen where it was first evaluated, and the objective is smooth
+    // across that height; outside one (id 0) it follows the distance and steps.
+    const Scene scene = floorMesh().scene();
+    Settings settings;
+    settings.indirect = Toggle::Off;
+    const auto phiAt = [&](Objective &objective, double z, uint64_t id) {
+        Light disk = defaultLight(LightType::Area);
+        disk.area = {AreaShape::Disk, glm::dvec2(1.0)};
+        disk.position = {0.0, 0.0, z};
+        disk.power = 50.0;
+        disk.id = id;
+        return objective.evaluate({disk}, false).phi;
+    };
+    for (const uint64_t id : {uint64_t(1), uint64_t(0)}) {
+        Objective objective(scene, settings);
+        const double below = phiAt(objective, 2.07, id), at = phiAt(objective, 2.08, id),
+                     across = phiAt(objective, 2.09, id);
+        // Smooth, the second difference is (k + 1) 0.01 / 2 of the first for
+        // phi ~ z^-k (k about 4): a few per cent.
+        const double first = at - below, second = across - 2.0 * at + below;
+        if (id != 0) EXPECT_LT(std::abs(second), 0.1 * std::abs(first));
+        else EXPECT_GT(std::abs(second), 0.3 * std::abs(first));
+        std::printf("points kept: %s: first difference %.4g, second %.4g\n", id ? "yes" : "no", first, second);
     }
 }
 

@@ -8,7 +8,8 @@
 // of KHR_lights_punctual become lights, candela to watts as W = cd 4 pi / 683.
 // A node's extras {"lightopt_mount": "ceiling" | "wall" | "region"} mark
 // where lights may hang (SceneFile::mounting, Blender's custom properties
-// export as extras).
+// export as extras). A point or spot light's node whose extras hold
+// {"lightopt_ies": "<the LM-63 file's text>"} has that IES profile.
 //
 // Writing: the scene with its point lights replaced by the given ones.
 #pragma once
@@ -19,6 +20,7 @@
 #include <vector>
 
 #include "light.h"
+#include "radiance/lights/ies.h"
 #include "scene.h"
 #include "settings.h"
 
@@ -45,6 +47,9 @@ struct NamedTriangles {
 
 struct SceneFile : MeshVectors {
     LightSet lights;
+    // The IES profiles its lights name (Light::ies, 1-based), one per
+    // distinct text; the scene made from the file gets them in this order.
+    std::vector<std::shared_ptr<const IesProfile>> ies_profiles;
     std::vector<VertexSource> sources;  // by first_vertex; empty where unknown
     std::vector<std::string> warnings;
     std::shared_ptr<const GltfDocument> document;  // null for BSP or arrays

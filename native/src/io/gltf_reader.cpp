@@ -583,7 +583,27 @@ private:
         for (int k = 0; k < 3; ++k)
             if (!(light.color[k] >= 0.0 && light.color[k] <= 1.0))
                 failAt("lights[", index, "].color[", k, "] = ", light.color[k], " is outside [0, 1]");
+        light.ies = iesProfileOf(node, node_index);
         out_.lights.push_back(light);
+    }
+
+    // A point or spot light's IES profile, lightopt's own (glTF has none):
+    // the node's extras {"lightopt_ies": "<LM-63 text>"}; README. The same
+    // text on several nodes is one profile.
+    uint32_t iesProfileOf(const tinygltf::Node &node, int node_index) {
+        if (!node.extras.IsObject() || !node.extras.Has("lightopt_ies")) return 0;
+        const tinygltf::Value &text = node.extras.Get("lightopt_ies");
+        const std::string where = "nodes[" + std::to_string(node_index) + "].extras.lightopt_ies";
+        if (!text.IsString()) failAt(where, " is not a string (the IES file's text)");
+        auto &profiles = out_.ies_profiles;
+        for (size_t i = 0; i < profiles.size(); ++i)
+            if (profiles[i]->text() == text.Get<std::string>()) return uint32_t(i + 1);
+        try {
+            profiles.push_back(std::make_shared<const IesProfile>(text.Get<std::string>()));
+        } catch (const Error &error) {
+            failAt(where, ": ", error.what());
+        }
+        return uint32_t(profiles.size());
     }
 
     static void append(std::vector<float> &array, const glm::dvec3 &v) {

@@ -66,6 +66,13 @@ tinygltf::Value areaExtras(const Light &in) {
     return tinygltf::Value(extras);
 }
 
+// A point or spot light's IES profile, in the node's extras (io/gltf_reader.cpp reads it back).
+tinygltf::Value iesExtras(const IesProfile &profile) {
+    tinygltf::Value::Object extras;
+    extras["lightopt_ies"] = tinygltf::Value(profile.text());
+    return tinygltf::Value(extras);
+}
+
 class ArrayModelBuilder {
 public:
     ArrayModelBuilder(const Scene &scene, Axis up) : scene_(scene), up_(up) {}
@@ -189,11 +196,12 @@ std::string lightName(size_t index) {
     return name.str();
 }
 
-void replaceLights(tinygltf::Model &model, const LightSet &lights, Axis up) {
+void replaceLights(tinygltf::Model &model, const Scene &scene, const LightSet &lights, Axis up) {
     model.lights.clear();
     for (tinygltf::Node &node : model.nodes) {
         node.extensions.erase("KHR_lights_punctual");
-        if (node.extras.IsObject() && node.extras.Has("lightopt_light")) node.extras = tinygltf::Value();
+        if (node.extras.IsObject() && (node.extras.Has("lightopt_light") || node.extras.Has("lightopt_ies")))
+            node.extras = tinygltf::Value();
     }
     if (model.scenes.empty()) model.scenes.emplace_back();
     if (model.defaultScene < 0 || model.defaultScene >= int(model.scenes.size())) model.defaultScene = 0;
@@ -209,6 +217,7 @@ void replaceLights(tinygltf::Model &model, const LightSet &lights, Axis up) {
         if (lights[i].type == LightType::Area) {
             node.extras = areaExtras(lights[i]);
         } else {
+            if (lights[i].ies) node.extras = iesExtras(scene.iesProfile(lights[i].ies, i));
             model.lights.push_back(punctual(lights[i], node.name));
             tinygltf::Value::Object reference;
             reference["light"] = tinygltf::Value(int(model.lights.size() - 1));
@@ -231,7 +240,7 @@ void writeGltf(const std::string &path, const Scene &scene, const GltfDocument *
     // A document read from glTF is in glTF's axes already.
     const Axis up = source ? Axis::Y : settings.up;
     tinygltf::Model model = source ? source->model : ArrayModelBuilder(scene, up).build();
-    replaceLights(model, lights, up);
+    replaceLights(model, scene, lights, up);
     const bool binary = endsWith(path, ".glb");
     // Into memory first (buffers and images embedded), so that the one
     // checked writer puts it on disk: tinygltf's own file writer ignores

@@ -33,6 +33,7 @@ std::string vertexSource(const SceneFile &file, size_t vertex) {
 std::unique_ptr<Scene> sceneFromFile(const SceneFile &file, const std::string &name) {
     try {
         auto scene = std::make_unique<Scene>(file.arrays());
+        for (const auto &profile : file.ies_profiles) scene->addIesProfile(profile);
         if (!file.mounting.empty() || !file.regions.empty())
             scene->setMounting(makeMountingGoal(scene->geometry(), file.mounting.empty() ? nullptr : file.mounting.data(),
                                                 file.regions.size() / 6, file.regions.data()));

@@ -85,11 +85,11 @@ DirectLighting::DirectLighting(const Scene &scene, Precision accumulate)
 
 // Traces the shadow rays of 64 vertices to one emitting point `from` of a
 // light, 16 at a time, and returns the bits of the vertices that it lights
-// and that see it, with the kernel of each such pair in kernel[bit]. Pairs
+// and of those that also see it, with the kernel of each lit pair in kernel[bit]. Pairs
 // that cannot be shadowed, or whose unshadowed radiance stays below
 // negligible in every channel, count as visible without a ray.
-uint64_t DirectLighting::traceWord(size_t word, const Light &light, const Emitter &emitter, const glm::dvec3 &from,
-                                   const Pass &pass, double kernel[kWord]) const {
+DirectLighting::Bits DirectLighting::traceWord(size_t word, const Light &light, const Emitter &emitter, const glm::dvec3 &from,
+                                                             const Pass &pass, double kernel[kWord]) const {
     const auto &x = scene_.positions();
     const auto &n = scene_.normals();
     const auto &rho = scene_.albedo();
@@ -100,8 +100,8 @@ uint64_t DirectLighting::traceWord(size_t word, const Light &light, const Emitte
     // far away; what such a light would add is far below anything a target
     // resolves, so it lights nothing rather than handing Embree invalid rays.
     for (int k = 0; k < 3; ++k)
-        if (std::abs(from[k]) > kMaxTraceableCoordinate) return 0;
-    uint64_t bits = 0;
+        if (std::abs(from[k]) > kMaxTraceableCoordinate) return {};
+    Bits bits;
     uint64_t traced = 0;
     for (size_t packet = 0; packet < kWord / kPacket; ++packet) {
         RTCRay16 rays;  // Embree wants the packet and its mask 64-byte aligned
@@ -115,6 +115,7 @@ uint64_t DirectLighting::traceWord(size_t word, const Light &light, const Emitte
             const size_t bit = packet * kPacket + lane;
             kernel[bit] = emittedKernel(makePair(x[v], n[v], from, epsilon2_), emitter);
             if (kernel[bit] == 0.0) continue;  // facing away, or outside its beam
+            bits.lit |= uint64_t(1) << bit;
             const glm::dvec3 origin = glm::dvec3(x[v]) + offset * glm::dvec3(n[v]);
             const glm::dvec3 to_light = from - origin;
             const double length = glm::length(to_light);
@@ -123,7 +124,7 @@ uint64_t DirectLighting::traceWord(size_t word, const Light &light, const Emitte
             const glm::dvec3 unshadowed = glm::dvec3(rho[v]) * emitted * kernel[bit];
             if (length <= 2.0 * offset || !pass.can_be_shadowed ||
                 std::max({unshadowed.x, unshadowed.y, unshadowed.z}) < pass.negligible) {
-                bits |= uint64_t(1) << bit;
+                bits.visible |= uint64_t(1) << bit;
                 continue;
             }
             rays.org_x[lane] = float(origin.x);
@@ -147,58 +148,99 @@ uint64_t DirectLighting::traceWord(size_t word, const Light &light, const Emitte
             if (!valid[lane]) continue;
             ++traced;
             if (rays.tfar[lane] != -std::numeric_limits<float>::infinity())
-                bits |= uint64_t(1) << (packet * kPacket + lane);
+                bits.visible |= uint64_t(1) << (packet * kPacket + lane);
         }
     }
     rays_traced_.fetch_add(traced, std::memory_order_relaxed);
     return bits;
 }
 
+int DirectLighting::pointsPerAxis(const Light &light) {
+    if (light.type != LightType::Area) return 1;
+    if (const auto kept = per_axis_.find(light.id); light.id != 0 && kept != per_axis_.end()) return kept->second;
+    const int n = areaSamplesPerAxis(shadow_rays_, areaOf(light.area), nearestTarget(scene_, light.position));
+    if (light.id != 0) per_axis_.emplace(light.id, n);
+    return n;
+}
+
 void DirectLighting::placeEmitters(const LightSet &lights) {
     emitters_.clear();
     points_.clear();
+    first_point_.clear();
     for (size_t l = 0; l < lights.size(); ++l) {
         const Light &light = lights[l];
-        const int per_axis = light.type != LightType::Area
-                                 ? 1
-                                 : areaSamplesPerAxis(shadow_rays_, areaOf(light.area),
-                                                      nearestTarget(scene_, light.position));
-        emitters_.emplace_back(light, l, per_axis, light.ies ? &scene_.iesProfile(light.ies, l) : nullptr);
+        first_point_.push_back(points_.size());
+        emitters_.emplace_back(light, l, pointsPerAxis(light), light.ies ? &scene_.iesProfile(light.ies, l) : nullptr);
         for (size_t s = 0; s < emitters_.back().pointCount(); ++s) points_.emplace_back(l, s);
     }
 }
 
-// Point by point, so that consecutive packets share their end point and their
-// region of the BVH; each vertex sums its points in the same order every time.
+template <typename Add>
+void DirectLighting::tracePoint(size_t row, const LightSet &lights, Pass pass, Add add) {
+    const Emitter &emitter = emitters_[points_[row].first];
+    const Light &light = lights[emitter.light()];
+    const glm::dvec3 &from = emitter.point(points_[row].second);
+    pass.can_be_shadowed = shadow_rays_.trace && !(shadow_rays_.clear && shadow_rays_.clear->holds(from));
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, words_, kGrainWords), [&](const auto &range) {
+        double kernel[kWord];
+        for (size_t word = range.begin(); word != range.end(); ++word) {
+            const Bits bits = traceWord(word, light, emitter, from, pass, kernel);
+            visible_[row * words_ + word] = bits.visible;
+            lit_[row * words_ + word] = bits.lit;
+            for (uint64_t left = bits.lit; left; left &= left - 1) {
+                const size_t bit = size_t(__builtin_ctzll(left));
+                add(word * kWord + bit, kernel[bit], ((bits.visible >> bit) & 1) != 0);
+            }
+        }
+    });
+}
+
+void DirectLighting::radianceOf(size_t e, const LightSet &lights, const Pass &pass, std::vector<glm::dvec3> &out) {
+    const Emitter &emitter = emitters_[e];
+    const Light &light = lights[emitter.light()];
+    const glm::dvec3 emitted = light.color * (light.power * kDirectFactor);
+    const auto &rho = scene_.albedo();
+    const size_t first = first_point_[e], end = first + emitter.pointCount();
+    if (!emitter.exactUnshadowed()) {
+        for (size_t row = first; row < end; ++row)
+            tracePoint(row, lights, pass, [&](size_t v, double kernel, bool visible) {
+                if (visible) out[v] += glm::dvec3(rho[v]) * emitted * kernel;
+            });
+        return;
+    }
+    std::vector<glm::dvec2> sums(scene_.vertexCount(), glm::dvec2(0.0));  // (T_v, its visible part)
+    for (size_t row = first; row < end; ++row)
+        tracePoint(row, lights, pass, [&](size_t v, double kernel, bool visible) {
+            sums[v] += glm::dvec2(kernel, visible ? kernel : 0.0);
+        });
+    std::vector<ShadowRatio> &ratios = ratios_[e];
+    ratios.assign(scene_.vertexCount(), ShadowRatio{});
+    const auto &x = scene_.positions();
+    const auto &n = scene_.normals();
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, scene_.vertexCount(), kGrainWords * kWord), [&](const auto &range) {
+        for (size_t v = range.begin(); v != range.end(); ++v) {
+            if (pass.receivers && !pass.receivers[v]) continue;
+            const double exact = emitter.unshadowed(glm::dvec3(x[v]), glm::dvec3(n[v]));
+            if (exact == 0.0) continue;
+            ratios[v] = sums[v].x > 0.0 ? ShadowRatio{exact / sums[v].x, sums[v].y / sums[v].x} : ShadowRatio{0.0, 1.0};
+            out[v] += glm::dvec3(rho[v]) * emitted * (exact * ratios[v].ratio);
+        }
+    });
+}
+
+// Light by light, point by point, so that consecutive packets share their
+// end point and their region of the BVH; each vertex sums its points in the
+// same order every time.
 void DirectLighting::radiance(const LightSet &lights, const std::vector<uint8_t> *receivers,
                               std::vector<glm::dvec3> &out) {
     out.assign(scene_.vertexCount(), glm::dvec3(0.0));
     placeEmitters(lights);
     visible_.assign(points_.size() * words_, 0);
-    const auto &rho = scene_.albedo();
+    lit_.assign(points_.size() * words_, 0);
+    ratios_.assign(emitters_.size(), {});
     const double negligible = points_.empty() ? 0.0 : shadow_rays_.negligible / double(points_.size());
-    for (size_t l = 0; l < points_.size(); ++l) {
-        const Emitter &emitter = emitters_[points_[l].first];
-        const Light &light = lights[emitter.light()];
-        const glm::dvec3 &from = emitter.point(points_[l].second);
-        const glm::dvec3 emitted = light.color * (light.power * kDirectFactor);
-        const bool in_the_clear = shadow_rays_.clear && shadow_rays_.clear->holds(from);
-        const Pass pass{receivers ? receivers->data() : nullptr, shadow_rays_.trace && !in_the_clear,
-                        negligible};
-        tbb::parallel_for(tbb::blocked_range<size_t>(0, words_, kGrainWords), [&](const auto &range) {
-            double kernel[kWord];
-            for (size_t word = range.begin(); word != range.end(); ++word) {
-                uint64_t bits = traceWord(word, light, emitter, from, pass, kernel);
-                visible_[l * words_ + word] = bits;
-                while (bits) {
-                    const size_t bit = size_t(__builtin_ctzll(bits));
-                    bits &= bits - 1;
-                    const size_t v = word * kWord + bit;
-                    out[v] += glm::dvec3(rho[v]) * emitted * kernel[bit];
-                }
-            }
-        });
-    }
+    const Pass pass{receivers ? receivers->data() : nullptr, true, negligible};
+    for (size_t e = 0; e < emitters_.size(); ++e) radianceOf(e, lights, pass, out);
 }
 
 void DirectLighting::gradient(const LightSet &lights, const std::vector<glm::dvec3> &dphi_dL,
@@ -221,18 +263,28 @@ void DirectLighting::accumulateGradient(const LightSet &lights, const std::vecto
         const size_t point = points_[l].second;
         const Light &light = lights[emitter.light()];
         const glm::dvec3 &from = emitter.point(point);
+        // A rectangle's points weigh (U / T)(V - R) in L_v, whether or not
+        // they are visible (direct.h); their channel is in U R.
+        const std::vector<ShadowRatio> &ratios = ratios_[points_[l].first];
+        const std::vector<uint64_t> &pairs = ratios.empty() ? visible_ : lit_;
         // A deterministic reduction: the same split and join order for any
         // number of threads, so the same inputs give the same bits.
         const Sums sums = tbb::parallel_deterministic_reduce(
             tbb::blocked_range<size_t>(0, words_, kGrainWords), Sums{},
             [&](const tbb::blocked_range<size_t> &range, Sums partial) {
                 for (size_t word = range.begin(); word != range.end(); ++word) {
-                    uint64_t bits = visible_[l * words_ + word];
-                    while (bits) {
-                        const size_t v = word * kWord + size_t(__builtin_ctzll(bits));
-                        bits &= bits - 1;
+                    const uint64_t visible = visible_[l * words_ + word];
+                    for (uint64_t bits = pairs[l * words_ + word]; bits; bits &= bits - 1) {
+                        const size_t bit = size_t(__builtin_ctzll(bits));
+                        const size_t v = word * kWord + bit;
                         const glm::dvec3 h = dphi_dL[v] * glm::dvec3(rho[v]) * kDirectFactor;
                         if (h == glm::dvec3(0.0)) continue;
+                        double slope = 1.0, value = 1.0;  // this pair's a K's weights in dL_v and L_v
+                        if (!ratios.empty()) {
+                            slope = ratios[v].scale * (double((visible >> bit) & 1) - ratios[v].ratio);
+                            value = 0.0;
+                            if (slope == 0.0) continue;
+                        }
                         const Pair pair = makePair(x[v], n[v], from, epsilon2_);
                         const double hc = glm::dot(h, light.color);
                         if (emitter.isotropic()) {
@@ -245,9 +297,10 @@ void DirectLighting::accumulateGradient(const LightSet &lights, const std::vecto
                         const glm::dvec3 w = -pair.d / r;
                         const AngularFactor a = emitter.factorWithDerivatives(w);
                         const glm::dvec3 da_dp = -(a.d_w - w * glm::dot(w, a.d_w)) / r;
-                        partial.channel += Vec(h * (a.value * pair.kernel));
-                        partial.position += Vec(hc * (a.value * kernelGradient(pair, n[v]) + pair.kernel * da_dp));
-                        partial.rotation += Vec(hc * pair.kernel * a.d_omega);
+                        partial.channel += Vec(h * (value * a.value * pair.kernel));
+                        partial.position +=
+                            Vec(hc * slope * (a.value * kernelGradient(pair, n[v]) + pair.kernel * da_dp));
+                        partial.rotation += Vec(hc * slope * pair.kernel * a.d_omega);
                     }
                 }
                 return partial;
@@ -266,6 +319,48 @@ void DirectLighting::accumulateGradient(const LightSet &lights, const std::vecto
         g.rotation += light.power * glm::dvec3(sums.rotation);
         emitter.chainPoint(point, d_point, g);
     }
+    for (size_t e = 0; e < emitters_.size(); ++e)
+        if (!ratios_[e].empty()) addUnshadowedGradient(e, lights[emitters_[e].light()], dphi_dL, out[emitters_[e].light()]);
+}
+
+// In double whatever accumulate_ says: one pass over the vertices per
+// rectangle, not one per point.
+void DirectLighting::addUnshadowedGradient(size_t e, const Light &light, const std::vector<glm::dvec3> &dphi_dL,
+                                           LightGradient &out) const {
+    struct Sums {
+        LightGradient d;  // sum_v (h_v . c) R_v dU_v
+        glm::dvec3 channel{0.0};  // sum_v h_v U_v R_v
+    };
+    const Emitter &emitter = emitters_[e];
+    const std::vector<ShadowRatio> &ratios = ratios_[e];
+    const auto &x = scene_.positions();
+    const auto &n = scene_.normals();
+    const auto &rho = scene_.albedo();
+    const Sums sums = tbb::parallel_deterministic_reduce(
+        tbb::blocked_range<size_t>(0, scene_.vertexCount(), kGrainWords * kWord), Sums{},
+        [&](const tbb::blocked_range<size_t> &range, Sums partial) {
+            for (size_t v = range.begin(); v != range.end(); ++v) {
+                const glm::dvec3 h = dphi_dL[v] * glm::dvec3(rho[v]) * kDirectFactor;
+                const double ratio = ratios[v].ratio;
+                if (ratio == 0.0 || h == glm::dvec3(0.0)) continue;  // unlit, in its umbra, or not a receiver
+                const double exact = emitter.unshadowed(glm::dvec3(x[v]), glm::dvec3(n[v]),
+                                                        glm::dot(h, light.color) * ratio, partial.d);
+                partial.channel += h * (exact * ratio);
+            }
+            return partial;
+        },
+        [](Sums a, const Sums &b) {
+            a.d.position += b.d.position;
+            a.d.rotation += b.d.rotation;
+            a.d.size += b.d.size;
+            a.channel += b.channel;
+            return a;
+        });
+    out.power += glm::dot(light.color, sums.channel);
+    out.color += light.power * sums.channel;
+    out.position += light.power * sums.d.position;
+    out.rotation += light.power * sums.d.rotation;
+    out.size += light.power * sums.d.size;
 }
 
 }  // namespace lightopt

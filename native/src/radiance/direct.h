@@ -6,6 +6,18 @@
 //
 // which is what Cycles renders for a point lamp of `energy` P_l (one point,
 // a = 1), a spot (a its cone) and an area lamp (its stratified points).
+//
+// A rectangular area light's unoccluded part is exact (Lambert's formula,
+// emitter.h): its sum over points, T_v = sum_s a K, is replaced by the closed
+// form U_v, and its points give the shadow only, as a ratio estimator:
+//
+//   sum_s a K V  ->  U_v * (sum_s a K V) / T_v,
+//
+// exact unshadowed, 0 in the umbra, never negative; its gradient is
+// dU R + (U / T) sum_s (V_s - R) d(a K)_s, R the visible fraction. (A vertex
+// that none of the points lights, T_v = 0, but that sees a sliver of the
+// light counts as unshadowed, as an untraced pair does.) A disk has no such
+// closed form for a tilted receiver and stays its quadrature.
 // Exact and deterministic: one shadow ray per (vertex, emitting point) pair
 // that can receive light, traced in 16-wide packets per point.
 //
@@ -18,6 +30,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <utility>
 #include <vector>
@@ -49,7 +62,9 @@ struct ShadowRays {
     // How finely area lights are sampled (the effects plan's soft shadows):
     // n^2 points, n = ceil(sqrt(omega / sample_solid_angle)) clamped to
     // [1, max_per_axis], omega the light's solid angle A / d^2 at the nearest
-    // receiver (at most 2 pi).
+    // receiver (at most 2 pi), chosen where a run first evaluates the light
+    // (by Light::id) and kept as it moves: a count that followed the
+    // distance would make the objective step.
     double sample_solid_angle = 0.02;
     int max_per_axis = 8;
 };
@@ -89,16 +104,34 @@ private:
     // What one light's pass needs to know besides the light.
     struct Pass {
         const uint8_t *receivers;  // null: every vertex
-        bool can_be_shadowed;
+        bool can_be_shadowed;  // of the point being traced
         double negligible;
     };
-    uint64_t traceWord(size_t word, const Light &light, const Emitter &emitter, const glm::dvec3 &from,
-                       const Pass &pass, double kernel[kWord]) const;
+    // A rectangular light's vertex, from its points' pass to gradient().
+    struct ShadowRatio {
+        double scale = 0.0;  // U_v / T_v
+        double ratio = 0.0;  // R_v, the visible fraction of T_v (1 where T_v = 0 < U_v; 0 unlit)
+    };
+    struct Bits {
+        uint64_t visible = 0, lit = 0;  // lit: a K is not 0
+    };
+    Bits traceWord(size_t word, const Light &light, const Emitter &emitter, const glm::dvec3 &from,
+                   const Pass &pass, double kernel[kWord]) const;
+    // Traces point `row` of points_ and hands each lit vertex to add(v, a K, visible).
+    template <typename Add>
+    void tracePoint(size_t row, const LightSet &lights, Pass pass, Add add);
+    // An emitter's light on the receivers: its points' sum, or for a
+    // rectangle, the closed form times the points' visible fraction.
+    void radianceOf(size_t e, const LightSet &lights, const Pass &pass, std::vector<glm::dvec3> &out);
     // One emitter per light, with as many points as the plan gives it.
     void placeEmitters(const LightSet &lights);
+    int pointsPerAxis(const Light &light);
     template <typename Real>
     void accumulateGradient(const LightSet &lights, const std::vector<glm::dvec3> &dphi_dL,
                             std::vector<LightGradient> &out) const;
+    // A rectangle's d(U_v)/d(light) R_v and its channel sums.
+    void addUnshadowedGradient(size_t e, const Light &light, const std::vector<glm::dvec3> &dphi_dL,
+                               LightGradient &out) const;
 
     const Scene &scene_;
     Precision accumulate_;
@@ -107,7 +140,11 @@ private:
     size_t words_;
     std::vector<Emitter> emitters_;                       // of the last radiance()
     std::vector<std::pair<size_t, size_t>> points_;      // (emitter, point) in order
+    std::vector<size_t> first_point_;                    // per emitter, into points_
     std::vector<uint64_t> visible_;  // point-major bit matrix
+    std::vector<uint64_t> lit_;      // the same, of the pairs with a K > 0
+    std::vector<std::vector<ShadowRatio>> ratios_;       // per emitter: per vertex, or empty
+    std::map<uint64_t, int> per_axis_;                   // an area light's points per axis, by Light::id
     mutable std::atomic<uint64_t> rays_traced_{0};
 };
 

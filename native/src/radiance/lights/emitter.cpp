@@ -1,5 +1,7 @@
 #include "radiance/lights/emitter.h"
 
+#include <algorithm>
+
 #include <glm/geometric.hpp>
 #include <glm/gtc/quaternion.hpp>
 
@@ -7,6 +9,10 @@ namespace lightopt {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
+
+// The rectangle's corners in units of its size, counter-clockwise about
+// local +Z: so as seen from its emitting side (-Z), Lambert's sum is positive.
+constexpr glm::dvec2 kCorners[4] = {{-0.5, -0.5}, {0.5, -0.5}, {0.5, 0.5}, {-0.5, 0.5}};
 }  // namespace
 
 Emitter::Emitter(const Light &light, size_t light_index, int samples_per_axis, const IesProfile *ies)
@@ -14,6 +20,9 @@ Emitter::Emitter(const Light &light, size_t light_index, int samples_per_axis, c
       light_(light_index),
       rotation_(glm::mat3_cast(light.orientation)),
       size_(light.area.size),
+      shape_(light.area.shape),
+      area_size_(areaOf(light.area)),
+      position_(light.position),
       ies_(ies) {
     if (type_ == LightType::Spot) cone_ = spotCone(light.spot);
     if (type_ != LightType::Area) {
@@ -65,12 +74,42 @@ AngularFactor Emitter::factorWithDerivatives(const glm::dvec3 &w, bool derivativ
 }
 
 void Emitter::chainPoint(size_t s, const glm::dvec3 &d_point, LightGradient &out) const {
-    if (type_ != LightType::Area) return;
+    if (type_ == LightType::Area) chainSurfacePoint(area_.unit[s], d_point, out);
+}
+
+void Emitter::chainSurfacePoint(const glm::dvec2 &unit, const glm::dvec3 &d_point, LightGradient &out) const {
     const glm::dvec3 local_gradient = glm::transpose(rotation_) * d_point;
-    const glm::dvec2 &u = area_.unit[s];
-    // The point is position + R (u * size, 0).
-    out.size += glm::dvec2(u.x * local_gradient.x, u.y * local_gradient.y);
-    out.rotation += glm::cross(glm::dvec3(u * size_, 0.0), local_gradient);
+    out.size += glm::dvec2(unit.x * local_gradient.x, unit.y * local_gradient.y);
+    out.rotation += glm::cross(glm::dvec3(unit * size_, 0.0), local_gradient);
+}
+
+bool Emitter::cornersSeenFrom(const glm::dvec3 &x, Quad &corners) const {
+    const glm::dvec3 axis = rotation_ * glm::dvec3(0.0, 0.0, -1.0);
+    if (glm::dot(x - position_, axis) <= 0.0) return false;  // one-sided
+    for (int i = 0; i < 4; ++i) corners[i] = position_ + rotation_ * glm::dvec3(kCorners[i] * size_, 0.0) - x;
+    return true;
+}
+
+double Emitter::unshadowed(const glm::dvec3 &x, const glm::dvec3 &n) const {
+    Quad corners;
+    if (!cornersSeenFrom(x, corners)) return 0.0;
+    return std::max(0.0, kPi * projectedSolidAngle(corners, n) / area_size_);
+}
+
+double Emitter::unshadowed(const glm::dvec3 &x, const glm::dvec3 &n, double weight, LightGradient &out) const {
+    Quad corners, d_corners;
+    if (!cornersSeenFrom(x, corners)) return 0.0;
+    const double phi = projectedSolidAngle(corners, n, d_corners);
+    if (phi <= 0.0) return 0.0;
+    const double scale = weight * kPi / area_size_;
+    for (int i = 0; i < 4; ++i) {
+        out.position += scale * d_corners[i];
+        chainSurfacePoint(kCorners[i], scale * d_corners[i], out);
+    }
+    // 1 / A = 1 / (size_x size_y).
+    const double value = kPi * phi / area_size_;
+    out.size -= weight * value / size_;
+    return value;
 }
 
 }  // namespace lightopt

@@ -15,6 +15,11 @@
 // differentiable in w and in the light's rotation, and an area light's points
 // move with its position, rotation and size: the chain rule to the light's
 // parameters is here, so direct.cpp stays one loop over emitting points.
+//
+// A rectangle's unoccluded light also has a closed form (Lambert's formula,
+// projected_solid_angle.h): unshadowed() is the exact value of what the sum
+// of a(w) K over its points approximates, and direct.cpp scales it by the
+// points' visible fraction (direct.h).
 #pragma once
 
 #include <cstddef>
@@ -26,6 +31,7 @@
 #include "light.h"
 #include "radiance/lights/area.h"
 #include "radiance/lights/ies.h"
+#include "radiance/lights/projected_solid_angle.h"
 #include "radiance/lights/spot.h"
 
 namespace lightopt {
@@ -58,13 +64,29 @@ public:
     // light's rotation and size (its position takes d_point as it is).
     void chainPoint(size_t s, const glm::dvec3 &d_point, LightGradient &out) const;
 
+    // A rectangular area light: its unoccluded kernel has a closed form.
+    bool exactUnshadowed() const { return type_ == LightType::Area && shape_ == AreaShape::Rectangle; }
+    // That closed form at a receiver x with unit normal n: pi Phi / A, the
+    // limit of sum_s a(w_s) K_s for ever more points (0 behind the light).
+    double unshadowed(const glm::dvec3 &x, const glm::dvec3 &n) const;
+    // The same; adds weight times its derivative in the light's position,
+    // rotation and size to out.
+    double unshadowed(const glm::dvec3 &x, const glm::dvec3 &n, double weight, LightGradient &out) const;
+
 private:
     AngularFactor factorWithDerivatives(const glm::dvec3 &w, bool derivatives) const;
+    // Adds to out what d(phi)/d(p) = d_point means for a point p = position + R (unit * size, 0).
+    void chainSurfacePoint(const glm::dvec2 &unit, const glm::dvec3 &d_point, LightGradient &out) const;
+    // The rectangle's corners relative to x; false where x is not in front of it.
+    bool cornersSeenFrom(const glm::dvec3 &x, Quad &corners) const;
 
     LightType type_;
     size_t light_;
     glm::dmat3 rotation_;   // local to world
     glm::dvec2 size_;       // an area light's
+    AreaShape shape_;
+    double area_size_ = 0.0;  // its area, m^2
+    glm::dvec3 position_;
     SpotCone cone_;
     AreaSamples area_;
     const IesProfile *ies_;

@@ -68,7 +68,7 @@ double catmullRom(double a, double b, double c, double d, double x, double &d_x)
 
 }  // namespace
 
-IesProfile::IesProfile(const std::string &lm63_text) {
+IesProfile::IesProfile(const std::string &lm63_text) : text_(lm63_text) {
     Numbers in(lm63_text);
     in.next("the number of lamps");
     in.next("the lumens per lamp");

@@ -35,6 +35,8 @@ public:
     double value(const glm::dvec3 &l, glm::dvec3 *d_l) const;
 
     size_t horizontalCount() const { return h_.size(); }
+    // The file's text as given (written back into glTF extras).
+    const std::string &text() const { return text_; }
     size_t verticalCount() const { return v_.size(); }
 
 private:
@@ -44,6 +46,7 @@ private:
 
     std::vector<double> h_, v_;     // radians, increasing
     std::vector<double> intensity_;  // [h][v]
+    std::string text_;
 };
 
 }  // namespace lightopt
