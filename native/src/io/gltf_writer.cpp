@@ -210,7 +210,7 @@ void replaceLights(tinygltf::Model &model, const Scene &scene, const LightSet &l
         node.name = lightName(i);
         const glm::dvec3 p = toGltfAxes(lights[i].position, up);
         node.translation = {p.x, p.y, p.z};
-        if (lights[i].type != LightType::Point) {
+        if (lights[i].type != LightType::Point || lights[i].ies) {  // an IES profile turns with its lamp
             const glm::dquat q = toGltfAxes(lights[i].orientation, up);
             node.rotation = {q.x, q.y, q.z, q.w};
         }

@@ -104,7 +104,9 @@ DirectLighting::Bits DirectLighting::traceWord(size_t word, const Light &light, 
     Bits bits;
     uint64_t traced = 0;
     for (size_t packet = 0; packet < kWord / kPacket; ++packet) {
-        RTCRay16 rays;  // Embree wants the packet and its mask 64-byte aligned
+        // Embree wants the packet and its mask 64-byte aligned; zeroed, as
+        // Debian's Embree asserts that the lanes it skips hold finite rays too.
+        RTCRay16 rays{};
         alignas(64) int valid[kPacket];
         bool any = false;
         const size_t first = word * kWord + packet * kPacket;
