@@ -6,9 +6,10 @@ lamp conversion (blender/lamps.py) and bridge.
 Tolerances, as test_cycles.py's (lightopt's own error plus the noise of the
 mean of two bakes, noise / sqrt(2)): 0.5% per vertex and per planar face for
 every type. A spot's cone and blend and an IES profile are evaluated in
-closed form; an area lamp's unshadowed light is too, its shadows come from a
-fixed stratified set of points on it (measured: 0.1% per vertex at the
-default plan). On Cycles 3.x the spot is compared times the cosine to its
+closed form; a rectangle's unshadowed light is too (Lambert's formula), its
+shadow the visible fraction of a fixed stratified set of points on it, and a
+disk's light is the quadrature of those points (measured: 0.1% per vertex at
+the default plan). On Cycles 3.x the spot is compared times the cosine to its
 axis (compare_cycles.legacy_factor). One exception, measured: Cycles 4.0
 changed its IES interpolation, and lightopt follows 3.x's (0.00% on 3.4;
 on 4.5 1.5% per vertex, 3% low near the profile's pole, 6-8% at single
