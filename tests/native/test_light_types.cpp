@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "dynamic/loop.h"
+#include "error.h"
 #include "finite_differences.h"
 #include "mesh_builder.h"
 #include "objective.h"
@@ -292,6 +293,48 @@ TEST(IesProfile, ScalesAPointLightAsCyclesIesNode) {
     const auto with = radianceOf(scene, {lamp}), without = radianceOf(scene, {bare});
     const size_t below = nearestVertex(mesh, {0, 0, 0});
     EXPECT_NEAR(with[below].x, without[below].x * profile.value({0, 0, -1}, nullptr), 1e-9 * with[below].x);
+}
+
+// A type B profile (angles 0-90 both ways) and the type C profile Cycles'
+// process_type_b turns it into, worked by hand: the angles swapped, each
+// range mirrored about 90 degrees, the horizontal one closed at 360.
+const char *const kTypeB =
+    "IESNA:LM-63-2002\nTILT=NONE\n"
+    "1 1000 1 3 2 2 2 0.5 0.5 0.1\n"
+    "1 1 60\n"
+    "0 45 90\n"
+    "0 90\n"
+    "100 80 40\n"
+    "60 50 20\n";
+const char *const kTypeBAsCycles =
+    "IESNA:LM-63-2002\nTILT=NONE\n"
+    "1 1000 1 3 6 1 2 0.5 0.5 0.1\n"
+    "1 1 60\n"
+    "0 90 180\n"
+    "0 45 90 135 180 360\n"
+    "40 40 20\n80 80 50\n100 100 60\n80 80 50\n40 40 20\n40 40 20\n";
+
+TEST(IesProfile, ReadsTypeBAsCyclesAndRefusesTypeA) {
+    const IesProfile b(kTypeB), c(kTypeBAsCycles);
+    int lit = 0;
+    for (const glm::dvec3 &l : {glm::dvec3(0, 0, -1), glm::dvec3(0.3, -0.2, -0.9), glm::dvec3(-0.6, 0.5, -0.4),
+                                glm::dvec3(0.7, 0.1, 0.2), glm::dvec3(-0.1, -0.8, 0.5)}) {
+        const glm::dvec3 unit = glm::normalize(l);
+        glm::dvec3 d_b, d_c;
+        EXPECT_EQ(b.value(unit, &d_b), c.value(unit, &d_c)) << unit.x << " " << unit.y << " " << unit.z;
+        EXPECT_EQ(d_b, d_c);
+        lit += c.value(unit, nullptr) > 0.0;
+    }
+    EXPECT_GE(lit, 4);
+    std::string type_a = kTypeB;
+    type_a.replace(type_a.find("1 1000 1 3 2 2"), 14, "1 1000 1 3 2 3");
+    try {
+        IesProfile{type_a};
+        ADD_FAILURE() << "type A was read";
+    } catch (const Error &error) {
+        EXPECT_NE(std::string(error.what()).find("photometric type 3 is neither C (1) nor B (2)"), std::string::npos)
+            << error.what();
+    }
 }
 
 TEST(LightTypeGradients, IesPointAndSpotMatchFiniteDifferences) {

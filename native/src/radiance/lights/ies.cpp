@@ -66,6 +66,82 @@ double catmullRom(double a, double b, double c, double d, double x, double &d_x)
     return 0.5 * ((p * x + q) * x + r) * x + b;
 }
 
+
+constexpr long kTypeC = 1, kTypeB = 2;
+using Rows = std::vector<std::vector<double>>;  // [horizontal][vertical]
+
+// Type C's symmetries, as Cycles unfolds them (util/ies.cpp): 90-270 shifted
+// to 0-180; one angle: the same all round; a quadrant mirrored to a half, a
+// half to the whole; a missing 360 entry added.
+void unfoldTypeC(std::vector<double> &h, Rows &rows) {
+    if (close(h.front(), 90.0))
+        for (double &angle : h) angle -= 90.0;
+    if (h.size() == 1) {
+        h = {0.0, 360.0};
+        rows.push_back(rows.front());
+    }
+    for (const double mirror : {90.0, 180.0})
+        if (close(h.back(), mirror)) {
+            const size_t count = h.size();
+            for (size_t i = count - 1; i-- > 0;) {
+                h.push_back(2.0 * mirror - h[i]);
+                rows.push_back(rows[i]);
+            }
+        }
+    if (close(h.front(), 0.0) && !close(h.back(), 360.0)) {
+        h.push_back(360.0);
+        rows.push_back(rows.front());
+    }
+}
+
+// angles[0..] = 0..90 mirrored about 90 to 0..180, or -90..90 shifted to 0..180,
+// each angle's values following it (Cycles' process_type_b, for either axis).
+template <typename Mirror>
+void unfoldAboutNinety(std::vector<double> &angles, Mirror mirror) {
+    if (close(angles.front(), 0.0)) {
+        std::vector<double> unfolded;
+        for (size_t i = angles.size(); i-- > 1;) unfolded.push_back(90.0 - angles[i]);
+        for (const double angle : angles) unfolded.push_back(90.0 + angle);
+        angles.swap(unfolded);
+        mirror();
+    } else if (close(angles.front(), -90.0)) {
+        for (double &angle : angles) angle += 90.0;
+    }
+}
+
+// Type B as Cycles reads it: its horizontal and vertical angles swapped (the
+// lamp's axis becomes the profile's pole), each range unfolded about 90
+// degrees, the horizontal one closed at 360 with its first row.
+void unfoldTypeB(std::vector<double> &h, std::vector<double> &v, Rows &rows) {
+    Rows swapped(v.size(), std::vector<double>(h.size()));
+    for (size_t i = 0; i < h.size(); ++i)
+        for (size_t j = 0; j < v.size(); ++j) swapped[j][i] = rows[i][j];
+    rows.swap(swapped);
+    h.swap(v);
+    if (v.size() < 2)
+        fail(LO_ERROR_INVALID_ARGUMENT, "IES profile: a type B profile needs at least 2 horizontal angles, it has ",
+             v.size());
+    if (!close(h.back(), 90.0) || !close(v.back(), 90.0))
+        fail(LO_ERROR_INVALID_ARGUMENT, "IES profile: a type B profile's angles end at ", h.back(), " and ", v.back(),
+             " degrees, not at 90 (as Cycles requires)");
+    unfoldAboutNinety(h, [&] {
+        Rows unfolded(rows.rbegin(), rows.rend() - 1);
+        unfolded.insert(unfolded.end(), rows.begin(), rows.end());
+        rows.swap(unfolded);
+    });
+    h.push_back(360.0);
+    rows.push_back(rows.front());
+    // Cycles mirrors the vertical values one place off its angles: the value
+    // at 90 - v[i] is the one of v[i - 1] (its loop starts a value lower than
+    // its angles' loop). lightopt renders what Cycles renders.
+    unfoldAboutNinety(v, [&] {
+        for (auto &row : rows) {
+            std::vector<double> unfolded(row.rbegin() + 1, row.rend());
+            unfolded.insert(unfolded.end(), row.begin(), row.end());
+            row.swap(unfolded);
+        }
+    });
+}
 }  // namespace
 
 IesProfile::IesProfile(const std::string &lm63_text) : text_(lm63_text) {
@@ -76,9 +152,9 @@ IesProfile::IesProfile(const std::string &lm63_text) : text_(lm63_text) {
     const long v_count = in.integer("the number of vertical angles");
     const long h_count = in.integer("the number of horizontal angles");
     const long type = in.integer("the photometric type");
-    if (type != 1)
+    if (type != kTypeC && type != kTypeB)
         fail(LO_ERROR_INVALID_ARGUMENT, "IES profile: photometric type ", type,
-             " is not C (1); lightopt reads type C profiles (what luminaires for rooms are measured in)");
+             " is neither C (1) nor B (2); Cycles reads no other (type A: none), nor does lightopt");
     if (v_count < 2 || h_count < 1)
         fail(LO_ERROR_INVALID_ARGUMENT, "IES profile: ", v_count, " vertical and ", h_count,
              " horizontal angles; it needs at least 2 and 1");
@@ -101,27 +177,8 @@ IesProfile::IesProfile(const std::string &lm63_text) : text_(lm63_text) {
         if (!(v_[i] > v_[i - 1])) fail(LO_ERROR_INVALID_ARGUMENT, "IES profile: the vertical angles do not increase");
     for (size_t i = 1; i < h_.size(); ++i)
         if (!(h_[i] > h_[i - 1])) fail(LO_ERROR_INVALID_ARGUMENT, "IES profile: the horizontal angles do not increase");
-    // Type C's symmetries, as Cycles unfolds them: 90-270 shifted to 0-180; one
-    // angle: the same all round; a quadrant mirrored to a half, a half to the
-    // whole; a missing 360 entry added.
-    if (close(h_.front(), 90.0))
-        for (double &h : h_) h -= 90.0;
-    if (h_.size() == 1) {
-        h_ = {0.0, 360.0};
-        rows.push_back(rows.front());
-    }
-    for (const double mirror : {90.0, 180.0})
-        if (close(h_.back(), mirror)) {
-            const size_t count = h_.size();
-            for (size_t i = count - 1; i-- > 0;) {
-                h_.push_back(2.0 * mirror - h_[i]);
-                rows.push_back(rows[i]);
-            }
-        }
-    if (close(h_.front(), 0.0) && !close(h_.back(), 360.0)) {
-        h_.push_back(360.0);
-        rows.push_back(rows.front());
-    }
+    if (type == kTypeB) unfoldTypeB(h_, v_, rows);
+    else unfoldTypeC(h_, rows);
     for (double &v : v_) v *= kPi / 180.0;
     for (double &h : h_) h *= kPi / 180.0;
     for (const auto &row : rows) intensity_.insert(intensity_.end(), row.begin(), row.end());

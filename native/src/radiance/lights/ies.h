@@ -14,8 +14,9 @@
 // with Catmull-Rom interpolation along both (negative results clipped to 0)
 // and 0 outside the angles the file covers; type C photometry (what room
 // luminaires are measured in) with its symmetries unfolded as Cycles does
-// them, types A and B refused; tilt data is skipped. The value's derivative
-// in l is exact for that interpolation.
+// them, and type B as Cycles reads it: its two angles swapped and each range
+// unfolded about 90 degrees. Type A is refused, as Cycles reads none; tilt
+// data is skipped. The value's derivative in l is exact for that interpolation.
 #pragma once
 
 #include <string>
