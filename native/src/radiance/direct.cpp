@@ -88,8 +88,8 @@ DirectLighting::DirectLighting(const Scene &scene, Precision accumulate)
 // and of those that also see it, with the kernel of each lit pair in kernel[bit]. Pairs
 // that cannot be shadowed, or whose unshadowed radiance stays below
 // negligible in every channel, count as visible without a ray.
-DirectLighting::Bits DirectLighting::traceWord(size_t word, const Light &light, const Emitter &emitter, const glm::dvec3 &from,
-                                                             const Pass &pass, double kernel[kWord]) const {
+DirectLighting::Bits DirectLighting::traceWord(size_t word, const Light &light, const Emitter &emitter,
+                                               const glm::dvec3 &from, const Pass &pass, double kernel[kWord]) const {
     const auto &x = scene_.positions();
     const auto &n = scene_.normals();
     const auto &rho = scene_.albedo();
@@ -321,8 +321,10 @@ void DirectLighting::accumulateGradient(const LightSet &lights, const std::vecto
         g.rotation += light.power * glm::dvec3(sums.rotation);
         emitter.chainPoint(point, d_point, g);
     }
-    for (size_t e = 0; e < emitters_.size(); ++e)
-        if (!ratios_[e].empty()) addUnshadowedGradient(e, lights[emitters_[e].light()], dphi_dL, out[emitters_[e].light()]);
+    for (size_t e = 0; e < emitters_.size(); ++e) {
+        const size_t l = emitters_[e].light();
+        if (!ratios_[e].empty()) addUnshadowedGradient(e, lights[l], dphi_dL, out[l]);
+    }
 }
 
 // In double whatever accumulate_ says: one pass over the vertices per
