@@ -14,8 +14,9 @@
 // with Catmull-Rom interpolation along both (negative results clipped to 0)
 // and 0 outside the angles the file covers; type C photometry (what room
 // luminaires are measured in) with its symmetries unfolded as Cycles does
-// them, types A and B refused; tilt data is skipped. The value's derivative
-// in l is exact for that interpolation.
+// them, and type B as Cycles reads it: its two angles swapped and each range
+// unfolded about 90 degrees. Type A is refused, as Cycles reads none; tilt
+// data is skipped. The value's derivative in l is exact for that interpolation.
 #pragma once
 
 #include <string>
@@ -35,6 +36,8 @@ public:
     double value(const glm::dvec3 &l, glm::dvec3 *d_l) const;
 
     size_t horizontalCount() const { return h_.size(); }
+    // The file's text as given (written back into glTF extras).
+    const std::string &text() const { return text_; }
     size_t verticalCount() const { return v_.size(); }
 
 private:
@@ -44,6 +47,7 @@ private:
 
     std::vector<double> h_, v_;     // radians, increasing
     std::vector<double> intensity_;  // [h][v]
+    std::string text_;
 };
 
 }  // namespace lightopt
