@@ -104,7 +104,11 @@ uint64_t DirectLighting::traceWord(size_t word, const Light &light, const Emitte
     uint64_t bits = 0;
     uint64_t traced = 0;
     for (size_t packet = 0; packet < kWord / kPacket; ++packet) {
-        RTCRay16 rays;  // Embree wants the packet and its mask 64-byte aligned
+        // Embree wants the packet and its mask 64-byte aligned. Zeroed: a
+        // build of Embree with assertions checks every lane of a coherent
+        // packet's rays (the AVX2 kernels, which trace it as two of 8), so the
+        // lanes not traced must hold finite numbers too.
+        RTCRay16 rays{};
         alignas(64) int valid[kPacket];
         bool any = false;
         const size_t first = word * kWord + packet * kPacket;
