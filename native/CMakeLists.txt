@@ -45,6 +45,7 @@ add_library(lightopt_core STATIC
   src/dynamic/phases.cpp
   src/dynamic/merge.cpp
   src/dynamic/removal.cpp
+  src/dynamic/level.cpp
   src/dynamic/loop.cpp
   src/dynamic/explanation.cpp
   src/light_grid.cpp

@@ -28,6 +28,7 @@ add_executable(native_tests
   native/test_geometry.cpp
   native/test_free_space.cpp
   native/test_units.cpp
+  native/test_level.cpp
   native/test_openarena.cpp
   native/test_mounting.cpp
 )
@@ -49,6 +50,7 @@ add_executable(capi_tests
   native/test_capi_mounting.cpp
   native/test_capi_lights.cpp
   native/test_capi_target_samples.cpp
+  native/test_capi_units.cpp
 )
 target_link_libraries(capi_tests PRIVATE lightopt lightopt_test_scenes GTest::gtest_main)
 gtest_discover_tests(capi_tests DISCOVERY_TIMEOUT 60)

@@ -5,7 +5,7 @@
     python -m lightopt.batch SCENE.blend OPTIONS     (the bpy wheel, addon/ on
                                                       PYTHONPATH or the cwd)
     OPTIONS: [--method dynamic|adam|lbfgs] [--seed N] [--set NAME=VALUE ...] \\
-        [--user-lamps fixed|optimize] [--continue] [--grid NXxNY [--grid-power W]] [--task PRESET] \
+        [--user-lamps fixed|optimize] [--continue] [--grid NXxNY [--grid-power POWER]] [--task PRESET] \
         [--mount OBJECT=ceiling|wall|region|none ...] [--lock LAMP=position|power|all ...] \
         [--out LIT.blend] [--report REPORT.json] [--log LOG.csv] \\
         [--render RENDER.png [--samples N] [--resolution W H]]
@@ -130,8 +130,9 @@ def parse_arguments(argv: list[str], registry=None) -> argparse.Namespace:
                         help="start from the lamps lightopt made before")
     parser.add_argument("--grid", type=grid_size, metavar="NXxNY",
                         help="start with a grid of lamps, e.g. 5x5 (ADAM and L-BFGS need a start)")
-    parser.add_argument("--grid-power", metavar="W",
-                        help=f"power of each grid lamp (the option {settings.GRID_POWER})")
+    parser.add_argument("--grid-power", metavar="POWER",
+                        help=f"power of each grid lamp in the setting units (the option "
+                        f"{settings.GRID_POWER}; W with --set preset=thesis)")
     parser.add_argument("--task", metavar="PRESET",
                         help="Illuminance mode at an EN 12464-1 task area's maintained illuminance "
                         "(lightopt tasks lists them: office.writing is 500 lx)")

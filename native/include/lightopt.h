@@ -385,7 +385,9 @@ LO_API lo_status lo_scene_write_gltf(const lo_scene *scene, const lo_options *op
 
 /* nx * ny lights of the given power on a regular grid over the scene's
  * horizontal extent (the axes other than the options' "up"), three quarters
- * of the way up its bounding box: the baselines' start (thesis 5.1). */
+ * of the way up its bounding box: the baselines' start (thesis 5.1). The
+ * power is in the options' setting units, as the option grid.power (preset
+ * relative: the scene's power unit; thesis: W); the lights hold watts. */
 LO_API lo_status lo_scene_grid_lights(const lo_scene *scene, const lo_options *options, int nx,
                                       int ny, double power, size_t capacity, lo_light *lights,
                                       size_t *count);

@@ -26,7 +26,7 @@ LightSet gridLights(const Scene &scene, Axis up, int nx, int ny, double power,
                     const Mounting *mounting) {
     if (nx < 1 || ny < 1) fail(LO_ERROR_INVALID_ARGUMENT, "grid ", nx, " x ", ny, " needs at least 1 x 1 lights");
     if (!(power >= 0.0) || !std::isfinite(power))
-        fail(LO_ERROR_INVALID_ARGUMENT, "grid power ", power, " W is not a finite, non-negative number");
+        fail(LO_ERROR_INVALID_ARGUMENT, "grid power ", power, " is not a finite, non-negative number");
     const int u = int(up);
     const int a = (u + 1) % 3, b = (u + 2) % 3;  // the horizontal axes, in cyclic order
     const Bounds &box = scene.bounds();

@@ -30,13 +30,17 @@ double weightedSquaredError(const Scene &scene, const std::vector<glm::dvec3> &r
 
 }  // namespace
 
+double darkObjective(const Scene &scene) {
+    return weightedSquaredError(scene, std::vector<glm::dvec3>(scene.vertexCount()), nullptr);
+}
+
 Objective::Objective(const Scene &scene, const Settings &settings)
     : scene_(scene),
       settings_(resolveUnits(scene, settings)),
       plan_(planWithoutLight(scene, settings_)),
       direct_(scene, settings.accumulate) {
     receivers_ = weightedRows(scene_);
-    phi0_ = weightedSquaredError(scene_, std::vector<glm::dvec3>(scene_.vertexCount()), nullptr);
+    phi0_ = lightopt::darkObjective(scene_);
 }
 
 void Objective::completePlan() {

@@ -41,6 +41,9 @@ struct Evaluation {
     double total() const { return phi + penalty; }
 };
 
+// phi_0: phi with no light, 1/2 sum_v w_v A_v |T_v|^2.
+double darkObjective(const Scene &scene);
+
 class Objective {
 public:
     // Plans what needs no light (colour) now; indirect light and shadows

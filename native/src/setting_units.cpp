@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "objective.h"
+
 namespace lightopt {
 
 namespace {
@@ -28,6 +30,8 @@ SettingUnits unitsFor(const Scene &scene, Preset preset) {
     // With no target at all nothing is inserted; any unit serves.
     units.radiance = largest > 0.0 ? largest : 1.0;
     units.power = units.radiance * units.length * units.length;
+    const double phi0 = darkObjective(scene);
+    units.objective = phi0 > 0.0 ? phi0 : 1.0;
     return units;
 }
 
@@ -43,6 +47,10 @@ Settings resolveUnits(const Scene &scene, const Settings &settings) {
     out.area_size *= out.units.length;
     out.insert_separation *= out.units.length;
     out.penalty_falloff *= out.units.length;
+    out.grid_power *= out.units.power;
+    // A pair one length (power) unit apart costs alpha/2 of the objective unit.
+    out.height_penalty *= out.units.objective / (out.units.length * out.units.length);
+    out.power_penalty *= out.units.objective / (out.units.power * out.units.power);
     return out;
 }
 

@@ -8,8 +8,12 @@
 //    (max over vertices of weight times the mean of the target's channels:
 //    the largest radiance difference a vertex can have, in the dark) and a
 //    power unit of radiance x length^2 x 1 sr (what puts the thesis's 3.14 W
-//    and 10 W beside targets near 1 W/(m² sr) in a metre-sized room).
-//  - thesis: metres, W/(m² sr) and watts: the thesis's absolute numbers.
+//    and 10 W beside targets near 1 W/(m² sr) in a metre-sized room), and
+//    an objective unit of the dark scene's phi_0 (the soft constraints'
+//    penalties, per squared length or power unit, as lights.cost and
+//    uniformity.weight are on phi_0).
+//  - thesis: metres, W/(m² sr), watts and phi itself: the thesis's absolute
+//    numbers.
 //
 // resolveUnits turns the settings into absolute ones once per run; the
 // optimisers measure steps in these units too (optim/parameter_space.h).

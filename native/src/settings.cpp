@@ -149,8 +149,9 @@ const std::vector<Option> &registry() {
                "the up axis, for the same-height penalty and the starting grid (glTF: Y, Blender: Z)"),
         number("iterations", &Settings::iterations, 0, big, {"Iterations", "Method", "count"},
                "iterations of ADAM or L-BFGS when they run alone"),
-        number("grid.power", &Settings::grid_power, 0.0, inf, {"Grid Power", "Method", "power", "W"},
-               "power of each light of a starting grid for ADAM or L-BFGS, W"),
+        number("grid.power", &Settings::grid_power, 0.0, inf, {"Grid Power", "Method", "fraction"},
+               "power of each light of a starting grid for ADAM or L-BFGS, in power units (thesis "
+               "preset: W)"),
         number("adam.step", &Settings::adam_step, 1e-12, inf, {"ADAM Step", "ADAM"},
                "how far ADAM moves the lights per iteration, in the setting units (position: "
                "length units, power: the square root of power units)"),
@@ -262,6 +263,13 @@ const std::vector<Option> &registry() {
                {"Uniformity Weight", "Targets", "fraction"},
                "cost of missing the uniformity goal: weight x (goal - U0)^2, on the dark scene's "
                "objective"),
+        choice("level", &Settings::level, {{"mean", "Mean on Target"}, {"off", "Least Squares"}},
+               {"Level", "Targets"},
+               "the last step of a run: mean: every lamp the run may change dimmed or brightened by one "
+               "factor, so that the targets get on average what was painted (area-weighted mean of "
+               "achieved / target 1, as lighting designers specify a maintained average); off: the "
+               "powers least squares found, which leave a surface that cannot be lit evenly below "
+               "its target on average"),
         choice("color", &Settings::color, kAutoOnOff, {"Color", "Effects"},
                "optimize the lights' color; auto: only when the target has color"),
         choice("shadows", &Settings::shadows, kAutoOnOff, {"Shadows", "Effects"},
@@ -311,10 +319,13 @@ const std::vector<Option> &registry() {
         flag("remove.out_of_bounds", &Settings::remove_out_of_bounds, {"Remove Lights Outside", "Clean-up"},
              "remove lights outside free space (inside objects, outside the scene) or lighting "
              "nothing after each clean-up; a result never holds one either way"),
-        number("penalty.height", &Settings::height_penalty, 0.0, inf, {"Same Height", "Constraints"},
-               "how strongly lights are pulled to the same height"),
-        number("penalty.power", &Settings::power_penalty, 0.0, inf, {"Same Power", "Constraints"},
-               "how strongly lights are pulled to the same power"),
+        number("penalty.height", &Settings::height_penalty, 0.0, inf,
+               {"Same Height", "Constraints", "fraction"},
+               "how strongly lights are pulled to the same height: two lights one length unit apart in "
+               "height cost this half of the dark scene's objective (thesis preset: per m², on phi)"),
+        number("penalty.power", &Settings::power_penalty, 0.0, inf, {"Same Power", "Constraints", "fraction"},
+               "how strongly lights are pulled to the same power: two lights one power unit apart cost "
+               "this half of the dark scene's objective (thesis preset: per W², on phi)"),
         number("penalty.falloff", &Settings::penalty_falloff, 0.0, inf,
                {"Penalty Falloff", "Constraints", "fraction"},
                "horizontal distance over which a pair's pull fades, in length units (thesis preset: "

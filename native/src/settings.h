@@ -29,6 +29,9 @@ enum class LightTypes { Point, Spot, Area, PointSpot, PointArea, SpotArea, All }
 // The power a new light starts at: the candidate's (eq. 3.4), or the power
 // that minimises the objective with every other light held (insertion.h).
 enum class InsertPower { Candidate, Fit };
+// The run's last step (dynamic/level.h): every light's power scaled so that
+// the targets' mean is met, or least squares' powers as they are.
+enum class Level { Mean, Off };
 
 // The units a run measures its settings in; resolveUnits (setting_units.h)
 // fills them. Identity for the thesis preset.
@@ -36,6 +39,7 @@ struct SettingUnits {
     double length = 1.0;    // m
     double radiance = 1.0;  // W/(m² sr)
     double power = 1.0;     // W
+    double objective = 1.0; // of phi: the dark objective phi_0 (relative) or 1 (thesis)
     bool resolved = false;  // the settings holding these are absolute
 };
 
@@ -72,7 +76,7 @@ struct Settings {
     double lbfgs_delta = 1e-6;
 
     // The baselines (method adam or lbfgs) run this many iterations, from a
-    // starting grid of lights of this power each (W; light_grid.h).
+    // starting grid of lights of this power each (power units; light_grid.h).
     int iterations = 160;
     double grid_power = 0.5;
 
@@ -108,6 +112,10 @@ struct Settings {
     // (uniformity.h); 0 = none. Its weight is on the dark objective phi_0.
     double uniformity_goal = 0.0;
     double uniformity_weight = 1.0;
+    // The result's powers scaled together so that the mean of achieved /
+    // target is 1 (the maintained average a lighting designer specifies);
+    // Off: the thesis's least squares.
+    Level level = Level::Mean;
     Toggle color = Toggle::Auto;  // optimise colour in phase 2 (effects.h)
     // What a new light may be, and the shape of new spots and area lights.
     LightTypes light_types = LightTypes::Point;
@@ -147,7 +155,8 @@ struct Settings {
     double stuck_gradient = 1e-7;
     bool remove_out_of_bounds = true;
 
-    // Soft constraints (thesis 3.5)
+    // Soft constraints (thesis 3.5): alpha of alpha/2 sum_{i<j} (a_i - a_j)^2,
+    // in objective units per squared length or power unit (setting_units.h).
     double height_penalty = 0.0;
     double power_penalty = 0.0;
     double penalty_falloff = 0.0;  // length; 0 = every pair counts fully

@@ -20,6 +20,18 @@ double targetSum(const Scene &scene, size_t v) {
 
 }  // namespace
 
+double meanShare(const Scene &scene, const std::vector<glm::dvec3> &radiance) {
+    double mass = 0.0, mean = 0.0;
+    for (size_t v = 0; v < scene.vertexCount(); ++v) {
+        const double target = targetSum(scene, v);
+        if (!(target > 0.0)) continue;
+        const double m = double(scene.weight()[v]) * scene.area()[v];
+        mass += m;
+        mean += m * (radiance[v].x + radiance[v].y + radiance[v].z) / target;
+    }
+    return mass > 0.0 ? mean / mass : 0.0;
+}
+
 Uniformity uniformity(const Scene &scene, const std::vector<glm::dvec3> &radiance, double goal,
                       double scale, std::vector<glm::dvec3> *dphi_dL) {
     const size_t count = scene.vertexCount();

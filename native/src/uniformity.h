@@ -46,6 +46,10 @@ inline constexpr double kUniformityPower = -64.0;
 
 // U0 and, with goal > 0, psi for the radiance; adds dpsi/dL_v to *dphi_dL
 // when given. scale = lambda phi_0.
+// e_mean: the m-weighted mean over the weighted receivers with a target of
+// the share of its own target each gets (the level step's measure, level.h).
+double meanShare(const Scene &scene, const std::vector<glm::dvec3> &radiance);
+
 Uniformity uniformity(const Scene &scene, const std::vector<glm::dvec3> &radiance, double goal,
                       double scale, std::vector<glm::dvec3> *dphi_dL);
 

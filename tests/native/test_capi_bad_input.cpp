@@ -172,6 +172,7 @@ TEST_F(CapiBadInput, SmallCapacitiesWriteNoMoreThanTheyHold) {
     std::vector<lo_light> lights = blankLights(9);
     for (lo_light &l : lights) l.power = -7.0;  // a sentinel no light has
     size_t count = 0;
+    ASSERT_EQ(lo_options_set(options, "preset", "thesis"), LO_OK);  // the grid's power in W
     ASSERT_EQ(lo_scene_grid_lights(scene, options, 3, 3, 2.0, 4, lights.data(), &count), LO_OK);
     EXPECT_EQ(count, 9u);
     for (size_t i = 0; i < 9; ++i) EXPECT_EQ(lights[i].power, i < 4 ? 2.0 : -7.0) << i;
@@ -332,9 +333,9 @@ TEST_F(CapiBadInput, AGridOfNoLightsOrOfBadPower) {
     EXPECT_EQ(lo_scene_grid_lights(scene, options, 2, -1, 1.0, 0, nullptr, &count), LO_ERROR_INVALID_ARGUMENT);
     EXPECT_EQ(error(), "grid 2 x -1 needs at least 1 x 1 lights");
     EXPECT_EQ(lo_scene_grid_lights(scene, options, 2, 2, -1.0, 0, nullptr, &count), LO_ERROR_INVALID_ARGUMENT);
-    EXPECT_EQ(error(), "grid power -1 W is not a finite, non-negative number");
+    EXPECT_EQ(error(), "grid power -1 is not a finite, non-negative number");
     EXPECT_EQ(lo_scene_grid_lights(scene, options, 2, 2, NAN, 0, nullptr, &count), LO_ERROR_INVALID_ARGUMENT);
-    EXPECT_EQ(error(), "grid power nan W is not a finite, non-negative number");
+    EXPECT_EQ(error(), "grid power nan is not a finite, non-negative number");
 }
 
 TEST_F(CapiBadInput, ARunIsExecutedOnceAndResultsWaitForIt) {

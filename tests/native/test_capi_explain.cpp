@@ -40,8 +40,8 @@ TEST(CapiOptionsJson, DescribesEveryOptionWithTypeUnitRangeAndChoices) {
     EXPECT_EQ(threshold["group"], "Insertion");
     EXPECT_EQ(threshold["label"], "Insertion Threshold");
     EXPECT_EQ(by_name.at("seed")["type"], "seed");
-    EXPECT_EQ(by_name.at("grid.power")["unit"], "W");
-    EXPECT_EQ(by_name.at("grid.power")["quantity"], "power");
+    EXPECT_EQ(by_name.at("power.max")["unit"], "W");
+    EXPECT_EQ(by_name.at("power.max")["quantity"], "power");
     EXPECT_EQ(by_name.at("color")["label"], "Color");
     const auto &method = by_name.at("method");
     EXPECT_EQ(method["type"], "choice");

@@ -126,7 +126,8 @@ TEST(AdamDynamic, ACancelledRunReturnsItsBestLightsPromptly) {
 TEST(AdamDynamic, TheBestCheckpointNeverRises) {
     const Scene scene = test::twoRoomsWithADoor().scene();
     const RunResult result = optimize(scene, roomSettings());
-    for (const Snapshot &checkpoint : result.checkpoints) EXPECT_LE(result.best.total(), checkpoint.total());
+    // The result is the best checkpoint, then leveled (dynamic/level.h).
+    for (const Snapshot &checkpoint : result.checkpoints) EXPECT_LE(result.fittedTotal(), checkpoint.total());
 }
 
 }  // namespace

@@ -123,7 +123,9 @@ Outcome expectHealthyRun(const Scene &scene, const Settings &settings, const Lig
         const Snapshot &checkpoint = r.checkpoints[c];
         expectValidLights(scene, checkpoint.lights, settings, start.size(), "checkpoint " + std::to_string(c));
         EXPECT_TRUE(std::isfinite(checkpoint.total())) << "checkpoint " << c;
-        EXPECT_LE(r.best.total(), checkpoint.total()) << "the best rose above checkpoint " << c;
+        // The result is the best checkpoint, then leveled (dynamic/level.h).
+        EXPECT_LE(r.fittedTotal(), checkpoint.total())
+            << "the best rose above checkpoint " << c;
     }
 
     const int iteration_cap = settings.method == Method::Dynamic ? std::max(settings.effective_iterations, 1) : 1;
@@ -522,8 +524,9 @@ TEST(HardCases, AFailedLineSearchInsideARun) {
     EXPECT_LT(r.best.normalized, 0.5);
 
     int baseline_evaluations = 0;
-    const Outcome baseline = expectHealthyRun(scene, quickSettings(Method::Lbfgs),
-                                              {whiteLight({2.0, 1.5, 2.0}, 3.0)},
+    Settings fitted = quickSettings(Method::Lbfgs);
+    fitted.level = Level::Off;  // the power L-BFGS leaves, not the leveled one
+    const Outcome baseline = expectHealthyRun(scene, fitted, {whiteLight({2.0, 1.5, 2.0}, 3.0)},
                                               make_filter(baseline_evaluations), {false});
     EXPECT_LE(baseline_evaluations, 2 * (2 * (1 + settings.lbfgs_max_linesearch) + 1));
     EXPECT_NEAR(baseline.result.best.lights[0].power, 3.0, 1e-12);  // the start is the best it saw

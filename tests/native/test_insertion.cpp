@@ -91,9 +91,9 @@ TEST(Polish, LbfgsOnEveryLightEndsNoWorseAndSaysWhyItStopped) {
     const RunResult polished = LightOptimization(scene, settings, {}).run({});
     ASSERT_TRUE(polished.polish.has_value());
     EXPECT_FALSE(plain.polish.has_value());
-    EXPECT_DOUBLE_EQ(polished.polish->before, plain.best.normalized);
+    EXPECT_DOUBLE_EQ(polished.polish->before, plain.fittedNormalized());
     EXPECT_LT(polished.polish->after, polished.polish->before);
-    EXPECT_LE(polished.best.normalized, polished.polish->after);
+    EXPECT_LE(polished.fittedNormalized(), polished.polish->after);
     EXPECT_FALSE(polished.polish->lbfgs_stop.empty());
 }
 

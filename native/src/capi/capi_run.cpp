@@ -8,6 +8,7 @@
 #include "io/atomic_file.h"
 #include "io/report.h"
 #include "light_grid.h"
+#include "setting_units.h"
 #include "target_samples.h"
 
 using namespace lightopt;
@@ -70,7 +71,10 @@ lo_status lo_scene_grid_lights(const lo_scene *scene, const lo_options *options,
     return guarded(scene->context, [&] {
         const Settings &settings = capi::settingsOf(options);
         const Mounting mounting = mountingFor(*scene->scene, settings);
-        const LightSet grid = gridLights(*scene->scene, settings.up, nx, ny, power, &mounting);
+        LightSet grid = gridLights(*scene->scene, settings.up, nx, ny, power, &mounting);
+        // power is in the setting units, as the option grid.power it comes from.
+        const double unit = resolveUnits(*capi::receiversOf(*scene, settings).scene, settings).units.power;
+        for (Light &light : grid) light.power *= unit;
         capi::fromLights(grid, capacity, lights, count);
     });
 }

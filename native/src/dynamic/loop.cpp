@@ -1,6 +1,7 @@
 #include "dynamic/loop.h"
 
 #include "dynamic/insertion.h"
+#include "dynamic/level.h"
 #include "dynamic/light_types.h"
 #include "dynamic/merge.h"
 #include "dynamic/phases.h"
@@ -28,7 +29,7 @@ LightOptimization::LightOptimization(const Scene &scene, const Settings &setting
     : scene_(goalFor(scene, settings)),
       options_(settings),
       settings_(resolveUnits(scene_, settings)),
-      objective_(scene, settings_),
+      objective_(scene_, settings_),
       context_(objective_, cancel_, settings.method == Method::Dynamic ? settings.effective_iterations : 1),
       random_(settings.seed),
       lights_(std::move(initial)) {
@@ -73,6 +74,7 @@ RunResult LightOptimization::run(ProgressFunction progress) {
     }
     result.plan = objective_.plan();  // complete now, unless no light was ever evaluated
     result.best = checkedResult(bestResult(result));
+    level(result);
     result.wall_seconds = context_.elapsedSeconds();
     return result;
 }
@@ -210,6 +212,23 @@ Snapshot LightOptimization::checkedResult(Snapshot best) {
     best.normalized = checked.normalized();
     best.uniformity = checked.uniformity;
     return best;
+}
+
+void LightOptimization::level(RunResult &result) {
+    // A cancelled run's lights stay as they were: leveling them could trace
+    // the transport the cancel stopped.
+    if (settings_.level == Level::Off || result.cancelled) return;
+    Snapshot &best = result.best;
+    std::optional<LevelStep> step = levelPowers(objective_, best.lights, settings_);
+    if (!step) return;
+    step->total_before = best.total();
+    step->normalized_before = best.normalized;
+    const Evaluation leveled = objective_.evaluate(best.lights, false);
+    best.phi = leveled.phi;
+    best.penalty = leveled.penalty;
+    best.normalized = leveled.normalized();
+    best.uniformity = leveled.uniformity;
+    result.level = step;
 }
 
 Snapshot LightOptimization::bestResult(const RunResult &result) const {

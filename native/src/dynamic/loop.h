@@ -12,6 +12,9 @@
 //     checkpoint; search candidates on the new radiance
 //   polish (dynamic.polish > 0): L-BFGS-B on every free parameter of the best
 //     checkpoint's lights; checkpoint
+// Every method ends with the level step (level.h, unless `level off`): the
+// result's powers scaled together so that the targets' mean is met (not a
+// cancelled run's).
 // With no candidate at the start, plain ADAM runs (and the clean-up).
 //
 // The result is the best checkpoint (the light set after an effective
@@ -30,6 +33,7 @@
 #include <vector>
 
 #include "dynamic/candidates.h"
+#include "dynamic/level.h"
 #include "dynamic/removal.h"
 #include "dynamic/run_context.h"
 #include "effects.h"
@@ -63,6 +67,7 @@ struct RunResult {
     Snapshot best;
     std::vector<IterationEvents> events;  // one per effective iteration
     std::optional<PolishEvents> polish;   // when it ran
+    std::optional<LevelStep> level;       // when it scaled the powers
     RemovalCounts removed_at_start;       // of the lights given (removeOutside)
     std::vector<Snapshot> checkpoints;
     CandidateSearch candidates;  // the last search: where the next light would go
@@ -70,6 +75,10 @@ struct RunResult {
     bool cancelled = false;
     int effective_iterations = 0;
     double wall_seconds = 0.0;
+
+    // The best checkpoint's objective: the result's before the level step.
+    double fittedTotal() const { return level ? level->total_before : best.total(); }
+    double fittedNormalized() const { return level ? level->normalized_before : best.normalized; }
 };
 
 class LightOptimization {
@@ -104,6 +113,8 @@ private:
     bool cleanUp(Evaluation &current, IterationEvents &events);
     void checkpoint(RunResult &result, const Evaluation &evaluation);
     Snapshot bestResult(const RunResult &result) const;
+    // The level step (level.h) on the result, rescored; level off: nothing.
+    void level(RunResult &result);
     // best with the lights no result may hold taken out (removeUnusable),
     // rescored when any were.
     Snapshot checkedResult(Snapshot best);

@@ -84,7 +84,7 @@ def test_batch_runs_a_baseline_from_a_grid(repo, tmp_path):
     blend = saved_office(tmp_path)
     report = tmp_path / "report.json"
     result = batch(repo, blend, "--method", "lbfgs", "--grid", "2x2", "--grid-power", "20",
-                   "--set", "iterations=20", "--report", report)
+                   "--set", "iterations=20", "--set", "preset=thesis", "--report", report)
     assert result.returncode == 0, result.stdout + result.stderr
     data = json.loads(report.read_text())
     assert data["method"] == "lbfgs" and len(data["result"]["lights"]) == 4

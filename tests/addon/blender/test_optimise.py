@@ -118,6 +118,8 @@ def test_the_starting_grid_takes_its_power_from_the_registrys_grid_power():
     scene.lightopt_solver.method = "adam"
     scene.lightopt_solver.iterations = 0  # the result is the starting grid itself
     scene.lightopt.start_grid = (2, 1)
+    scene.lightopt_solver.preset = "thesis"  # grid.power in W (relative: the scene's power unit)
+    scene.lightopt_solver.level = "off"  # the powers as the grid gave them
     default = session.registry()["grid.power"].default_value
     for power in (default, 3.0 * default):
         scene.lightopt_solver.grid_power = power
