@@ -260,8 +260,10 @@ def apply_result(context, prepared: Prepared, run: native.Run) -> str:
     plan = prepared.scene.plan(prepared.options)
     log = run.log()
     story = results.iteration_story(log, native.PHASES)
-    # What the lamps' locks kept (the plan's lines say what else constrained it).
-    locks = [line for line in run.explanation().splitlines() if line.startswith("Locked:")]
+    # What the lamps' locks kept (the plan's lines say what else constrained
+    # it) and what the level step did to the powers.
+    locks = [line for line in run.explanation().splitlines()
+             if line.startswith(("Locked:", "level:"))]
     session.last_run = session.LastRun(run, [o.name for o in prepared.user_lamps],
                                        prepared.optimise_user_lamps,
                                        int(summary.checkpoint_count), -1, prepared.messages,

@@ -78,6 +78,14 @@ json iterationsJson(const RunResult &result) {
     return out;
 }
 
+json levelJson(const RunResult &result) {
+    if (!result.level) return nullptr;
+    return {{"factor", result.level->factor},
+            {"mean_before", result.level->mean_before},
+            {"mean_after", result.level->mean_after},
+            {"normalized_before", result.level->normalized_before}};
+}
+
 json polishJson(const RunResult &result) {
     if (!result.polish) return nullptr;
     return {{"normalized_before", result.polish->before},
@@ -135,6 +143,7 @@ std::string reportJson(const RunResult &result, const std::vector<LogRow> &log, 
         {"removed_at_start", removedJson(result.removed_at_start)},
         {"iterations", iterationsJson(result)},
         {"polish", polishJson(result)},
+        {"level", levelJson(result)},
         {"outcome", outcome(result, resolved)},
         {"explanation", explanation(result, resolved)},
     };
