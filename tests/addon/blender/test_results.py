@@ -122,6 +122,7 @@ def test_a_run_that_keeps_no_light_says_why():
 
 def test_a_checkpoint_brings_its_own_table():
     scene = build()
+    scene.lightopt_solver.level = "off"  # the result is the last checkpoint, not it leveled
     bpy.ops.lightopt.optimize()
     final = {r.name: r.achieved_mean for r in results.shown.rows}
     bpy.ops.lightopt.checkpoint(step="FIRST")  # no lamp: dark
