@@ -184,7 +184,8 @@ typedef struct lo_log_row {
     double elapsed_seconds;
 } lo_log_row;
 
-/* Progress, handed to the callback after every evaluation. */
+/* Progress, handed to the callback after every evaluation, and once more at
+ * the end of a run whose level step scaled its lamps (with its result). */
 typedef struct lo_progress {
     uint64_t evaluations;
     int32_t effective_iteration;
@@ -193,9 +194,10 @@ typedef struct lo_progress {
     uint32_t light_count;
     double objective;
     double normalized_objective;
-    /* The lowest of any evaluation so far: what a cancel now would return
-     * at best. A finished run returns its best checkpoint (lights after a
-     * clean-up), which can be higher. */
+    /* The best checkpoint so far (lights after a clean-up): what the run
+     * would hand back if it ended now. The last report of a run whose level
+     * step (option "level") scaled its lamps holds the leveled result, the
+     * one the run returns. */
     double best_normalized_objective;
     double elapsed_seconds;
     /* While phase is LO_PHASE_BUILD: the fraction of the build done, 0..1

@@ -46,6 +46,7 @@ int countCalls(const lo_progress *progress, void *user) {
 }
 
 TEST_F(CapiRun, ReportsProgressAndHandsBackLightsCheckpointsCandidatesAndLog) {
+    set("level", "off");  // one call per evaluation; a leveled run's last report is Level's test
     ASSERT_EQ(lo_run_create(scene, options, 0, nullptr, &run), LO_OK);
     int calls = 0;
     ASSERT_EQ(lo_run_execute(run, countCalls, &calls), LO_OK) << lo_last_error(ctx);

@@ -65,6 +65,22 @@ TEST(Level, TheResultGivesTheTargetsTheirMeanWhereLeastSquaresFallsShort) {
     EXPECT_TRUE(said);
 }
 
+// The progress line's "best" is what the report states, leveled or not.
+TEST(Level, TheLastProgressReportHoldsTheLeveledResult) {
+    const test::Mesh mesh = roomWithItsFloorPainted();
+    const Scene scene = mesh.scene();
+    const LightSet lamp = {lampAt({3.0, 2.0, 2.5}, LO_LIGHT_FREE_POWER)};
+    lo_progress last{};
+    const RunResult leveled = LightOptimization(scene, powerFit(Level::Mean), lamp).run([&](const lo_progress &p) {
+        last = p;
+        return false;
+    });
+    ASSERT_TRUE(leveled.level);
+    EXPECT_GT(leveled.best.normalized, leveled.level->normalized_before);
+    EXPECT_DOUBLE_EQ(last.best_normalized_objective, leveled.best.normalized);
+    EXPECT_DOUBLE_EQ(last.normalized_objective, leveled.best.normalized);
+}
+
 TEST(Level, ALampWhosePowerIsLockedKeepsItAndTheOthersMakeUpTheMean) {
     const test::Mesh mesh = roomWithItsFloorPainted();
     const Scene scene = mesh.scene();

@@ -229,6 +229,7 @@ void LightOptimization::level(RunResult &result) {
     best.normalized = leveled.normalized();
     best.uniformity = leveled.uniformity;
     result.level = step;
+    context_.reportResult(uint32_t(best.lights.size()), leveled.phi, best.normalized);
 }
 
 Snapshot LightOptimization::bestResult(const RunResult &result) const {

@@ -75,6 +75,20 @@ void RunContext::reportBuild(double fraction) {
     publish(report);
 }
 
+void RunContext::reportResult(uint32_t light_count, double objective, double normalized) {
+    lo_progress report = latestProgress();
+    report.light_count = light_count;
+    report.objective = objective;
+    report.normalized_objective = normalized;
+    report.best_normalized_objective = normalized;
+    report.elapsed_seconds = elapsedSeconds();
+    {
+        std::lock_guard<std::mutex> lock(current_mutex_);
+        latest_ = report;
+    }
+    if (progress_) progress_(report);  // the run is over: a cancel asked now has nothing left to stop
+}
+
 void RunContext::publish(const lo_progress &report) {
     {
         std::lock_guard<std::mutex> lock(current_mutex_);

@@ -81,6 +81,9 @@ public:
 
     LightSet currentLights() const;  // thread-safe
     lo_progress latestProgress() const;  // thread-safe
+    // The run's result, once the level step has changed it, as the last
+    // progress report: its best is then what the run hands back.
+    void reportResult(uint32_t light_count, double objective, double normalized);
     const std::vector<LogRow> &log() const { return log_; }
     double elapsedSeconds() const;
     Objective &objective() { return objective_; }
