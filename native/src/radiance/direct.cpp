@@ -65,11 +65,11 @@ using WordSums = LightSums<double>;
 ReceiverWeights receiverWeights(const Scene &scene, const std::vector<glm::dvec3> &dphi_dL, size_t padded_count) {
     const auto &rho = scene.albedo();
     ReceiverWeights h;
-    for (int k = 0; k < 3; ++k) {
-        std::vector<double> &channel = h[size_t(k)];
-        channel.assign(padded_count, 0.0);
-        for (size_t v = 0; v < dphi_dL.size(); ++v) channel[v] = dphi_dL[v][k] * double(rho[v][k]) * kDirectFactor;
-    }
+    for (std::vector<double> &channel : h) channel.assign(padded_count, 0.0);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, dphi_dL.size(), kGrainWords * 64), [&](const auto &range) {
+        for (size_t v = range.begin(); v != range.end(); ++v)
+            for (int k = 0; k < 3; ++k) h[size_t(k)][v] = dphi_dL[v][k] * double(rho[v][k]) * kDirectFactor;
+    });
     return h;
 }
 
