@@ -66,7 +66,7 @@ ReceiverWeights receiverWeights(const Scene &scene, const std::vector<glm::dvec3
     const auto &rho = scene.albedo();
     ReceiverWeights h;
     for (std::vector<double> &channel : h) channel.assign(padded_count, 0.0);
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, dphi_dL.size(), kGrainWords * 64), [&](const auto &range) {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, dphi_dL.size(), kGrainWords * kWordLanes), [&](const auto &range) {
         for (size_t v = range.begin(); v != range.end(); ++v)
             for (int k = 0; k < 3; ++k) h[size_t(k)][v] = dphi_dL[v][k] * double(rho[v][k]) * kDirectFactor;
     });
