@@ -259,7 +259,8 @@ def apply_result(context, prepared: Prepared, run: native.Run) -> str:
     # After the run: its transport is the scene's, so planning again is cheap.
     plan = prepared.scene.plan(prepared.options)
     log = run.log()
-    story = results.iteration_story(log, native.PHASES)
+    phases = run.library.phases
+    story = results.iteration_story(log, phases)
     # What the lamps' locks kept (the plan's lines say what else constrained
     # it) and what the level step did to the powers.
     locks = [line for line in run.explanation().splitlines()
@@ -271,11 +272,11 @@ def apply_result(context, prepared: Prepared, run: native.Run) -> str:
     achieved.record(context, prepared.scene, prepared.options, prepared.gathered, prepared.unlit,
                  lights)
     made = run_lights[(run_lights["flags"] & native.LIGHT_KEEP) == 0]
-    if len(made) == 0 and results.inserted(log, native.PHASES):
+    if len(made) == 0 and results.inserted(log, phases):
         prepared.messages.append(
             f"No light is left: the run merged away or removed every one of the "
-            f"{results.inserted(log, native.PHASES)} lights it inserted (see Details)")
-    text = _describe(summary, made, results.story_summary(story, log, native.PHASES))
+            f"{results.inserted(log, phases)} lights it inserted (see Details)")
+    text = _describe(summary, made, results.story_summary(story, log, phases))
     if kept:
         text = f"{kept} (this run: {text})"
     if len(candidates) == 0:

@@ -12,7 +12,7 @@ from __future__ import annotations
 import threading
 from dataclasses import dataclass
 
-from .native import PHASES, Run
+from .native import Run
 
 
 @dataclass(frozen=True)
@@ -28,8 +28,10 @@ class Progress:
     build_fraction: float = 0.0  # of the indirect-light transport, while phase is "build"
 
     @classmethod
-    def from_native(cls, p) -> "Progress":
-        building = PHASES[p.phase] == "build" if 0 <= p.phase < len(PHASES) else False
+    def from_native(cls, p, phases: tuple[str, ...]) -> "Progress":
+        """From an lo_progress; phases: the library's names (Library.phases)."""
+        phase = phases[p.phase] if 0 <= p.phase < len(phases) else "unknown"
+        building = phase == "build"
         if p.evaluations == 0 and not building:  # nothing yet: lo_progress is all zero
             return cls()
         if p.evaluations == 0:  # the transport is traced before the first evaluation
@@ -38,7 +40,7 @@ class Progress:
                        elapsed_seconds=float(p.elapsed_seconds))
         return cls(evaluations=int(p.evaluations), effective_iteration=int(p.effective_iteration),
                    max_effective_iterations=int(p.max_effective_iterations),
-                   phase=PHASES[p.phase] if 0 <= p.phase < len(PHASES) else "unknown",
+                   phase=phase,
                    light_count=int(p.light_count),
                    normalized_objective=float(p.normalized_objective),
                    best_normalized_objective=float(p.best_normalized_objective),
@@ -87,7 +89,7 @@ class Job:
 
     @property
     def progress(self) -> Progress:
-        return Progress.from_native(self.run.progress())
+        return Progress.from_native(self.run.progress(), self.run.library.phases)
 
     @property
     def finished(self) -> bool:
@@ -112,6 +114,6 @@ def run_synchronously(run: Run, report=None):
     def on_progress(native_progress) -> bool:
         if native_progress.effective_iteration != reported[0]:
             reported[0] = native_progress.effective_iteration
-            report(Progress.from_native(native_progress))
+            report(Progress.from_native(native_progress, run.library.phases))
         return False
     return run.execute(on_progress if report is not None else None)

@@ -58,9 +58,6 @@ MOUNT_NONE, MOUNT_CEILING, MOUNT_WALL = 0, 1, 2
 LIGHT_POINT, LIGHT_SPOT, LIGHT_AREA = 0, 1, 2
 AREA_RECTANGLE, AREA_DISK = 0, 1
 
-PHASES = ("start", "insert", "lbfgs", "adam", "merge", "remove", "build")
-
-
 # ---- errors ------------------------------------------------------------------
 
 class LightoptError(Exception):
@@ -295,6 +292,13 @@ class Library:
                                   f"{minor.value}; this add-on needs {VERSION_MAJOR}.x with x >= "
                                   f"{VERSION_MINOR}. {FIX_HINT}")
         self.version = self.lo_version_string().decode()
+        self.phases = self._phase_names()  # every lo_phase's name, by number
+
+    def _phase_names(self) -> tuple[str, ...]:
+        names: list[str] = []
+        while (name := self.phase_name(len(names))) != "unknown":
+            names.append(name)
+        return tuple(names)
 
     def context(self) -> "Context":
         return Context(self)

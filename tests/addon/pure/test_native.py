@@ -112,6 +112,7 @@ def test_the_loaded_library_has_the_expected_version(library):
     assert major.value == native.VERSION_MAJOR and minor.value >= native.VERSION_MINOR
     assert re.fullmatch(r"\d+\.\d+\.\d+", library.version)
     assert library.phase_name(4) == "merge"
+    assert library.phases[4] == "merge" and library.phases[-1] == "build"  # the library's list
 
 
 def test_a_bad_vertex_raises_invalid_scene_naming_it(context):

@@ -86,8 +86,8 @@ def test_the_false_colour_runs_blue_green_red_grey_and_magenta():
     assert (colours[:, 3] == 1.0).all()
 
 
-def test_the_story_counts_what_each_iteration_inserted_merged_and_removed():
-    phases = native.PHASES
+def test_the_story_counts_what_each_iteration_inserted_merged_and_removed(library):
+    phases = library.phases
     rows = [(0, "start", 0), (1, "insert", 1), (1, "adam", 1), (2, "insert", 2), (2, "adam", 2),
             (2, "merge", 1), (2, "remove", 0)]
     log = np.zeros(len(rows), native.LOG_ROW_DTYPE)
@@ -121,8 +121,8 @@ def test_a_render_is_told_when_it_needs_exposure():
     assert results.mean_radiance(arrays, radiance) == pytest.approx(0.5)
 
 
-def test_an_empty_log_tells_no_story():
+def test_an_empty_log_tells_no_story(library):
     log = np.zeros(0, native.LOG_ROW_DTYPE)
-    assert results.iteration_story(log, native.PHASES) == []
-    assert results.story_summary([], log, native.PHASES) == ""
-    assert results.inserted(log, native.PHASES) == 0
+    assert results.iteration_story(log, library.phases) == []
+    assert results.story_summary([], log, library.phases) == ""
+    assert results.inserted(log, library.phases) == 0
