@@ -78,6 +78,7 @@ from mathutils import Vector  # noqa: E402
 from small_office import MeshBuilder, material  # noqa: E402
 
 from lightopt.blender import gather, lamps, session  # noqa: E402
+from lightopt.core.settings import fixed_values  # noqa: E402
 
 BAKE_ATTRIBUTE = "cycles_bake"
 DIRECT = frozenset({"DIRECT", "COLOR"})
@@ -302,8 +303,10 @@ def bake_meshes(scene, sources, passes, samples: int, seed: int, bounces: int) -
 def lightopt_radiance(arrays, scene, values: dict[str, str]) -> np.ndarray:
     """lo_scene_create + lo_scene_evaluate through the add-on's bridge, for
     the Blender scene's lamps (the add-on's conversion), with the given
-    options over the defaults."""
+    options over the defaults and the ones the add-on sets for this Blender
+    (its IES interpolation)."""
     context = session.library().context()
+    values = {**fixed_values(session.registry(), bpy.app.version), **values}
     with context.scene(arrays) as native_scene, context.options(values) as options:
         lights = lamps.lights_of(lamps.user_lamps(scene), 0, native_scene)
         return native_scene.evaluate(lights, options, radiance=True).radiance

@@ -38,7 +38,7 @@ Objective::Objective(const Scene &scene, const Settings &settings)
     : scene_(scene),
       settings_(resolveUnits(scene, settings)),
       plan_(planWithoutLight(scene, settings_)),
-      direct_(scene, settings.accumulate) {
+      direct_(scene, settings.accumulate, settings.ies_interpolation) {
     receivers_ = weightedRows(scene_);
     phi0_ = lightopt::darkObjective(scene_);
 }

@@ -301,6 +301,11 @@ const std::vector<Option> &registry() {
                "most points along each side of an area light (n x n in all)"),
         choice("accumulate", &Settings::accumulate, {{"double", "Double"}, {"float", "Float"}},
                {"Accumulate In", "Effects"}, "type of the gradient's sums over vertices (float: faster, less exact)"),
+        choice("ies.interpolation", &Settings::ies_interpolation,
+               {{"cycles5", "Cycles 5.x"}, {"cycles4", "Cycles 4.x"}, {"cycles3", "Cycles 3.x"}},
+               {"IES Interpolation", "Effects"},
+               "whose lookup of an IES profile to model: Cycles 5.x's, 4.x's or 3.x's (they differ "
+               "near the ends of the profile's angles); the add-on picks the running Blender's"),
         flag("merge.enabled", &Settings::merge, {"Merge", "Clean-up"}, "merge dim lights into bright ones"),
         number("merge.threshold", &Settings::merge_threshold, 0.0, inf,
                {"Merge Threshold", "Clean-up", "fraction"},

@@ -32,6 +32,9 @@ enum class InsertPower { Candidate, Fit };
 // The run's last step (dynamic/level.h): every light's power scaled so that
 // the targets' mean is met, or least squares' powers as they are.
 enum class Level { Mean, Off };
+// Whose lookup of an IES profile lightopt models (radiance/lights/ies.h):
+// Cycles 5.x's, 4.x's or 3.x's, which differ at the ends of its angles.
+enum class IesInterpolation { Cycles5, Cycles4, Cycles3 };
 
 // The units a run measures its settings in; resolveUnits (setting_units.h)
 // fills them. Identity for the thesis preset.
@@ -143,6 +146,9 @@ struct Settings {
 
     // Accuracy against speed
     Precision accumulate = Precision::Double;
+
+    // Light types
+    IesInterpolation ies_interpolation = IesInterpolation::Cycles4;  // the add-on passes its Blender's
 
     // Clean-up (thesis 3.4)
     bool merge = true;

@@ -280,9 +280,14 @@ const char *const kProfile =
 
 TEST(IesProfile, ScalesAPointLightAsCyclesIesNode) {
     const IesProfile profile(kProfile);
-    // Straight down (local -Z): 900 cd * 4 pi / 177.83.
-    EXPECT_NEAR(profile.value({0, 0, -1}, nullptr), 900.0 * 0.0706650768394, 1e-9);
-    EXPECT_EQ(profile.value({0, 0, 1}, nullptr), 0.0);  // above the horizon: outside the file
+    // Straight down (local -Z): 900 cd * 4 pi / 177.83, but in Cycles 4.x: its
+    // one column, closed at 360 degrees, reads 0 past the unwrapped seam, so
+    // Catmull-Rom gives 9/8 of it halfway, at 180 degrees (where atan2 puts
+    // the axis).
+    for (const IesInterpolation cycles : {IesInterpolation::Cycles5, IesInterpolation::Cycles3})
+        EXPECT_NEAR(profile.value({0, 0, -1}, cycles, nullptr), 900.0 * 0.0706650768394, 1e-9);
+    EXPECT_NEAR(profile.value({0, 0, -1}, IesInterpolation::Cycles4, nullptr), 1.125 * 900.0 * 0.0706650768394, 1e-9);
+    EXPECT_EQ(profile.value({0, 0, 1}, IesInterpolation::Cycles4, nullptr), 0.0);  // above the horizon: outside the file
     test::Mesh mesh = floorMesh();
     Scene scene = mesh.scene();
     const uint32_t number = scene.addIesProfile(std::make_shared<const IesProfile>(kProfile));
@@ -292,7 +297,7 @@ TEST(IesProfile, ScalesAPointLightAsCyclesIesNode) {
     bare.ies = 0;
     const auto with = radianceOf(scene, {lamp}), without = radianceOf(scene, {bare});
     const size_t below = nearestVertex(mesh, {0, 0, 0});
-    EXPECT_NEAR(with[below].x, without[below].x * profile.value({0, 0, -1}, nullptr), 1e-9 * with[below].x);
+    EXPECT_NEAR(with[below].x, without[below].x * profile.value({0, 0, -1}, IesInterpolation::Cycles4, nullptr), 1e-9 * with[below].x);
 }
 
 // A type B profile (angles 0-90 both ways) and the type C profile Cycles'
@@ -320,10 +325,14 @@ TEST(IesProfile, ReadsTypeBAsCyclesAndRefusesTypeA) {
     for (const glm::dvec3 &l : {glm::dvec3(0, 0, -1), glm::dvec3(0.3, -0.2, -0.9), glm::dvec3(-0.6, 0.5, -0.4),
                                 glm::dvec3(0.7, 0.1, 0.2), glm::dvec3(-0.1, -0.8, 0.5)}) {
         const glm::dvec3 unit = glm::normalize(l);
-        glm::dvec3 d_b, d_c;
-        EXPECT_EQ(b.value(unit, &d_b), c.value(unit, &d_c)) << unit.x << " " << unit.y << " " << unit.z;
-        EXPECT_EQ(d_b, d_c);
-        lit += c.value(unit, nullptr) > 0.0;
+        for (const IesInterpolation cycles :
+             {IesInterpolation::Cycles5, IesInterpolation::Cycles4, IesInterpolation::Cycles3}) {
+            glm::dvec3 d_b, d_c;
+            EXPECT_EQ(b.value(unit, cycles, &d_b), c.value(unit, cycles, &d_c))
+                << unit.x << " " << unit.y << " " << unit.z;
+            EXPECT_EQ(d_b, d_c);
+        }
+        lit += c.value(unit, IesInterpolation::Cycles4, nullptr) > 0.0;
     }
     EXPECT_GE(lit, 4);
     std::string type_a = kTypeB;
@@ -335,6 +344,54 @@ TEST(IesProfile, ReadsTypeBAsCyclesAndRefusesTypeA) {
         EXPECT_NE(std::string(error.what()).find("photometric type 3 is neither C (1) nor B (2)"), std::string::npos)
             << error.what();
     }
+}
+
+// Four quadrants of different widths, 0-180 and 0-360 degrees: the
+// horizontal seam at 0/360 is where Cycles 3.x wraps and 4.x does not.
+const char *const kQuadrants =
+    "IESNA:LM-63-2002\nTILT=NONE\n"
+    "1 -1 1 5 5 1 2 0.0 0.0 0.0\n"
+    "1 1 100\n"
+    "0 45 90 135 180\n"
+    "0 90 180 270 360\n"
+    "900 700 270 60 0\n900 500 150 40 0\n900 600 220 50 0\n900 400 110 30 0\n900 700 270 60 0\n";
+
+// The direction at vertical angle v and horizontal angle h (degrees), as
+// IesProfile::value reads them.
+glm::dvec3 iesDirection(double v, double h) {
+    constexpr double kPi = 3.14159265358979323846, kDegree = kPi / 180.0;
+    const double vr = v * kDegree, hr = h * kDegree - kPi;
+    return {std::sin(vr) * std::sin(hr), std::sin(vr) * std::cos(hr), -std::cos(vr)};
+}
+
+TEST(IesProfile, CyclesFourAndFiveDoNotWrapTheSeamThreeDoes) {
+    const IesProfile profile(kQuadrants);
+    const auto value = [&](IesInterpolation cycles, double v, double h) {
+        return profile.value(iesDirection(v, h), cycles, nullptr);
+    };
+    // Between 90 and 270 degrees every sample lies inside the range: the same.
+    for (const double h : {100.0, 180.0, 260.0})
+        for (const double v : {5.0, 40.0, 100.0}) {
+            const double three = value(IesInterpolation::Cycles3, v, h);
+            EXPECT_EQ(value(IesInterpolation::Cycles4, v, h), three) << v << " " << h;
+            EXPECT_EQ(value(IesInterpolation::Cycles5, v, h), three) << v << " " << h;
+        }
+    // In the seam's segments 3.x reads across the seam, 4.x reads 0 and 5.x
+    // the segment's first column there; toward the axis, where every column
+    // is 900 cd, the difference fades.
+    for (const double h : {45.0, 315.0})
+        for (const double v : {40.0, 100.0}) {
+            const double three = value(IesInterpolation::Cycles3, v, h),
+                         four = value(IesInterpolation::Cycles4, v, h),
+                         five = value(IesInterpolation::Cycles5, v, h);
+            EXPECT_GT(std::abs(four - three), 0.005 * three) << v << " " << h;
+            EXPECT_GT(std::abs(five - three), 0.005 * three) << v << " " << h;
+            EXPECT_GT(std::abs(five - four), 0.005 * three) << v << " " << h;
+            std::printf("v %.0f h %.0f: Cycles 3.x %.5g, 4.x %+.2f%%, 5.x %+.2f%%\n", v, h, three,
+                        100.0 * (four / three - 1.0), 100.0 * (five / three - 1.0));
+        }
+    for (const IesInterpolation cycles : {IesInterpolation::Cycles4, IesInterpolation::Cycles5})
+        EXPECT_NEAR(value(cycles, 0.0, 45.0), value(IesInterpolation::Cycles3, 0.0, 45.0), 1e-12);
 }
 
 TEST(LightTypeGradients, IesPointAndSpotMatchFiniteDifferences) {

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+import bpy
 import numpy as np
 
 from ..core import job as jobs
@@ -40,7 +41,8 @@ def solver_options(context_handle: native.Context, scene, overrides=None) -> nat
         raise UserError(session.library_message())
     try:
         values = settings.native_values(session.registry(),
-                                        properties.solver_values(scene.lightopt_solver))
+                                        properties.solver_values(scene.lightopt_solver),
+                                        bpy.app.version)
         for name, text in (overrides or {}).items():
             if name in settings.FIXED_OPTIONS:
                 raise ValueError(f"option {name} is set by the add-on "

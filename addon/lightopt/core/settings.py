@@ -26,8 +26,11 @@ TYPES = (NUMBER, INTEGER, BOOL, CHOICE, SEED)
 QUANTITIES = ("power", "length", "radiance", "fraction", "count", "none")
 SEED_MAX = 2 ** 64 - 1
 
-# Set by the add-on itself, never by the panel: Blender is z-up.
-FIXED_OPTIONS = {"up": "z"}
+# Set by the add-on itself, never by the panel (fixed_values): Blender is
+# z-up, and lightopt looks IES profiles up as the running Blender's Cycles
+# does (Cycles 4.0 changed how; native/src/radiance/lights/ies.h).
+IES_INTERPOLATION = "ies.interpolation"
+FIXED_OPTIONS = {"up": "z", IES_INTERPOLATION: "the running Blender's Cycles"}
 
 # The light types ADAM Dynamic may insert (issue 14); its choices are the
 # registry's.
@@ -187,10 +190,25 @@ def _same(option: Option, value) -> bool:
     return format_value(option, value) == format_value(option, option.default_value)
 
 
-def native_values(registry: dict[str, Option], values: dict[str, object]) -> dict[str, str]:
-    """The options to set: the fixed ones plus every widget value (keyed by
-    native name) that differs from its default."""
-    out = dict(FIXED_OPTIONS)
+def ies_interpolation(registry: dict[str, Option], blender_version) -> str:
+    """The registry's IES interpolation of the Cycles in that Blender
+    (bpy.app.version): its choice cyclesN of the highest N up to Blender's
+    major version."""
+    majors = {int(value.removeprefix("cycles")): value
+              for value, _ in registry[IES_INTERPOLATION].choices}
+    return majors[max(major for major in majors if major <= blender_version[0])]
+
+
+def fixed_values(registry: dict[str, Option], blender_version) -> dict[str, str]:
+    """The values of FIXED_OPTIONS in that Blender (bpy.app.version)."""
+    return {"up": "z", IES_INTERPOLATION: ies_interpolation(registry, blender_version)}
+
+
+def native_values(registry: dict[str, Option], values: dict[str, object],
+                  blender_version) -> dict[str, str]:
+    """The options to set: the fixed ones (for that Blender) plus every
+    widget value (keyed by native name) that differs from its default."""
+    out = fixed_values(registry, blender_version)
     for name, value in values.items():
         if name in FIXED_OPTIONS:
             raise ValueError(f"option {name} is set by the add-on ({FIXED_OPTIONS[name]})")

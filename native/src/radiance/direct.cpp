@@ -147,9 +147,10 @@ int areaSamplesPerAxis(const ShadowRays &rays, double area, double distance) {
     return int(std::clamp(n, 1.0, double(std::max(rays.max_per_axis, 1))));
 }
 
-DirectLighting::DirectLighting(const Scene &scene, Precision accumulate)
+DirectLighting::DirectLighting(const Scene &scene, Precision accumulate, IesInterpolation ies_interpolation)
     : scene_(scene),
       accumulate_(accumulate),
+      ies_interpolation_(ies_interpolation),
       epsilon2_(std::pow(1e-5 * scene.lengthScale(), 2)),
       words_((scene.vertexCount() + kWord - 1) / kWord),
       lanes_(scene.geometry(), words_ * kWord) {}
@@ -242,7 +243,8 @@ void DirectLighting::placeEmitters(const LightSet &lights) {
     for (size_t l = 0; l < lights.size(); ++l) {
         const Light &light = lights[l];
         first_point_.push_back(points_.size());
-        emitters_.emplace_back(light, l, pointsPerAxis(light), light.ies ? &scene_.iesProfile(light.ies, l) : nullptr);
+        emitters_.emplace_back(light, l, pointsPerAxis(light), light.ies ? &scene_.iesProfile(light.ies, l) : nullptr,
+                               ies_interpolation_);
         for (size_t s = 0; s < emitters_.back().pointCount(); ++s) points_.emplace_back(l, s);
     }
 }

@@ -86,8 +86,9 @@ public:
     // accumulate: the type of the gradient's sums over all vertices (the
     // long sums, where float loses digits). The kernel is always evaluated in
     // double, and a vertex's radiance, a sum over a few lights, always
-    // summed in double.
-    explicit DirectLighting(const Scene &scene, Precision accumulate = Precision::Double);
+    // summed in double. ies_interpolation: whose lookup of IES profiles.
+    explicit DirectLighting(const Scene &scene, Precision accumulate = Precision::Double,
+                            IesInterpolation ies_interpolation = IesInterpolation::Cycles4);
 
     void setShadowRays(const ShadowRays &rays) { shadow_rays_ = rays; }
 
@@ -142,6 +143,7 @@ private:
 
     const Scene &scene_;
     Precision accumulate_;
+    IesInterpolation ies_interpolation_;
     ShadowRays shadow_rays_;
     double epsilon2_;  // regularises 1/r^2 for a light touching a surface
     size_t words_;

@@ -68,36 +68,47 @@ def test_only_changed_values_are_sent_and_up_is_z(registry):
     untouched = {name: registry[name].default_value for name in settings.PANEL_SHOWN}
     # A float widget stores float32: its default must not count as a change.
     untouched["insert.threshold"] = float(np.float32(untouched["insert.threshold"]))
-    assert settings.native_values(registry, untouched) == {"up": "z"}
+    assert settings.native_values(registry, untouched, (4, 5, 0)) == {
+        "up": "z", "ies.interpolation": "cycles4"}
     changed = dict(untouched, **{"insert.threshold": float(np.float32(0.3)),
                                  "merge.enabled": False, "method": "lbfgs", "seed": "7"})
-    assert settings.native_values(registry, changed) == {
-        "up": "z", "insert.threshold": "0.3", "merge.enabled": "false", "method": "lbfgs",
+    assert settings.native_values(registry, changed, (4, 5, 0)) == {
+        "up": "z", "ies.interpolation": "cycles4", "insert.threshold": "0.3", "merge.enabled": "false", "method": "lbfgs",
         "seed": "7"}
 
 
 def test_the_seed_is_unsigned_64_bit_end_to_end(registry, context):
     largest = str(2 ** 64 - 1)
-    values = settings.native_values(registry, {"seed": largest})
+    values = settings.native_values(registry, {"seed": largest}, (4, 5, 0))
     assert values["seed"] == largest
     assert context.options(values).get("seed") == largest
     for bad in ("-1", str(2 ** 64), "1.5", "lots", ""):
         with pytest.raises(ValueError, match="is not a whole number from 0 to "
                            "18446744073709551615"):
-            settings.native_values(registry, {"seed": bad})
+            settings.native_values(registry, {"seed": bad}, (4, 5, 0))
 
 
 def test_a_float32_value_reaches_the_library_as_the_number_typed(context, registry):
-    values = settings.native_values(registry, {"adam.step": float(np.float32(0.2))})
+    values = settings.native_values(registry, {"adam.step": float(np.float32(0.2))}, (4, 5, 0))
     assert context.options(values).get("adam.step") == context.options(
         {"adam.step": "0.2"}).get("adam.step")
 
 
+def test_ies_interpolation_is_the_running_blenders_cycles(registry, context):
+    for version, expected in (((3, 4, 1), "cycles3"), ((3, 6, 0), "cycles3"), ((4, 0, 0), "cycles4"),
+                              ((4, 5, 17), "cycles4"), ((5, 0, 1), "cycles5"), ((6, 1, 0), "cycles5")):
+        values = settings.native_values(registry, {}, version)
+        assert values["ies.interpolation"] == expected, version
+        assert context.options(values).get("ies.interpolation") == expected
+    with pytest.raises(ValueError, match="option ies.interpolation is set by the add-on"):
+        settings.native_values(registry, {"ies.interpolation": "cycles3"}, (4, 5, 0))
+
+
 def test_the_add_on_refuses_to_set_up_or_unknown_options(registry):
     with pytest.raises(ValueError, match="option up is set by the add-on"):
-        settings.native_values(registry, {"up": "y"})
+        settings.native_values(registry, {"up": "y"}, (4, 5, 0))
     with pytest.raises(ValueError, match="unknown option 'nope'"):
-        settings.native_values(registry, {"nope": 1})
+        settings.native_values(registry, {"nope": 1}, (4, 5, 0))
 
 
 def test_a_library_without_a_panel_option_is_a_clear_mismatch(data):

@@ -15,7 +15,8 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr glm::dvec2 kCorners[4] = {{-0.5, -0.5}, {0.5, -0.5}, {0.5, 0.5}, {-0.5, 0.5}};
 }  // namespace
 
-Emitter::Emitter(const Light &light, size_t light_index, int samples_per_axis, const IesProfile *ies)
+Emitter::Emitter(const Light &light, size_t light_index, int samples_per_axis, const IesProfile *ies,
+                 IesInterpolation ies_interpolation)
     : type_(light.type),
       light_(light_index),
       rotation_(glm::mat3_cast(light.orientation)),
@@ -23,7 +24,8 @@ Emitter::Emitter(const Light &light, size_t light_index, int samples_per_axis, c
       shape_(light.area.shape),
       area_size_(areaOf(light.area)),
       position_(light.position),
-      ies_(ies) {
+      ies_(ies),
+      ies_interpolation_(ies_interpolation) {
     if (type_ == LightType::Spot) cone_ = spotCone(light.spot);
     if (type_ != LightType::Area) {
         points_.push_back(light.position);
@@ -63,7 +65,7 @@ AngularFactor Emitter::factorWithDerivatives(const glm::dvec3 &w, bool derivativ
     }
     if (ies_) {
         glm::dvec3 g_ies(0.0);
-        const double profile = ies_->value(l, derivatives ? &g_ies : nullptr);
+        const double profile = ies_->value(l, ies_interpolation_, derivatives ? &g_ies : nullptr);
         g_l = profile * g_l + a.value * g_ies;
         a.value *= profile;
     }

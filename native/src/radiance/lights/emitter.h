@@ -48,8 +48,10 @@ class Emitter {
 public:
     // samples_per_axis: an area light emits from samples_per_axis^2 points
     // (the effects plan's choice); other types from their position. ies: the
-    // light's profile (a point or spot light's), null for none.
-    Emitter(const Light &light, size_t light_index, int samples_per_axis, const IesProfile *ies);
+    // light's profile (a point or spot light's), null for none, looked up as
+    // ies_interpolation's Cycles does.
+    Emitter(const Light &light, size_t light_index, int samples_per_axis, const IesProfile *ies,
+            IesInterpolation ies_interpolation);
 
     size_t light() const { return light_; }
     size_t pointCount() const { return points_.size(); }
@@ -90,6 +92,7 @@ private:
     SpotCone cone_;
     AreaSamples area_;
     const IesProfile *ies_;
+    IesInterpolation ies_interpolation_;
     std::vector<glm::dvec3> points_;
 };
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <utility>
 
 #include "error.h"
 
@@ -142,6 +143,17 @@ void unfoldTypeB(std::vector<double> &h, std::vector<double> &v, Rows &rows) {
         }
     });
 }
+
+// The outer samples of the segment [i, i + 1] of count samples: the ones
+// beside it; past an end, the wrapped range's sample beyond it (low_twin,
+// high_twin; -1 where the range does not wrap there), else the segment's
+// own sample (i at the lower end, high_own at the upper) or, where none is
+// read, -1 (the value 0).
+std::pair<int, int> outerSamples(int i, int count, int low_twin, int high_twin, int high_own, bool own_past_end) {
+    const int before = i > 0 ? i - 1 : low_twin >= 0 ? low_twin : own_past_end ? i : -1;
+    const int after = i + 2 < count ? i + 2 : high_twin >= 0 ? high_twin : own_past_end ? high_own : -1;
+    return {before, after};
+}
 }  // namespace
 
 IesProfile::IesProfile(const std::string &lm63_text) : text_(lm63_text) {
@@ -179,37 +191,64 @@ IesProfile::IesProfile(const std::string &lm63_text) : text_(lm63_text) {
         if (!(h_[i] > h_[i - 1])) fail(LO_ERROR_INVALID_ARGUMENT, "IES profile: the horizontal angles do not increase");
     if (type == kTypeB) unfoldTypeB(h_, v_, rows);
     else unfoldTypeC(h_, rows);
+    float_wraps_ = floatWraps(v_, h_);
     for (double &v : v_) v *= kPi / 180.0;
     for (double &h : h_) h *= kPi / 180.0;
     for (const auto &row : rows) intensity_.insert(intensity_.end(), row.begin(), row.end());
 }
 
-void IesProfile::vertical(int h, int v, double v_frac, double &value, double &d_frac) const {
-    const int count = int(v_.size());
-    const bool wrap_low = v_.front() < 1e-7, wrap_high = v_.back() > kPi - 1e-7;
-    const double a = v > 0 ? at(h, v - 1) : wrap_low ? at(h, 1) : 0.0;
-    const double d = v + 2 < count ? at(h, v + 2) : wrap_high ? at(h, count - 2) : 0.0;
-    value = catmullRom(a, at(h, v), at(h, v + 1), d, v_frac, d_frac);
+// Cycles 4.x and 5.x (kernel/util/ies.h) wrap a range's end where the angle,
+// turned to radians in float as util/ies.cpp does, lies within 1e-7 of 0, pi
+// or 2 pi; those margins are below half a float step at pi and 2 pi, so 180
+// and 360 degrees, which round to M_PI_F and M_2PI_F, do not wrap.
+IesProfile::Ends IesProfile::floatWraps(const std::vector<double> &v_degrees, const std::vector<double> &h_degrees) {
+    constexpr float kPiF = 3.14159265358979323846f, kTwoPiF = 6.2831853071795864f;
+    const auto radians = [](double degrees) { return float(degrees) * (kPiF / 180.f); };
+    return {.v_low = radians(v_degrees.front()) < 1e-7f,
+            .v_high = radians(v_degrees.back()) > kPiF - 1e-7f,
+            .h = radians(h_degrees.front()) < 1e-7f && radians(h_degrees.back()) > kTwoPiF - 1e-7f,
+            .own_past_end = false};
 }
 
-double IesProfile::value(const glm::dvec3 &l, glm::dvec3 *d_l) const {
+IesProfile::Ends IesProfile::ends(IesInterpolation interpolation) const {
+    switch (interpolation) {
+    case IesInterpolation::Cycles5: return {float_wraps_.v_low, float_wraps_.v_high, float_wraps_.h, true};
+    case IesInterpolation::Cycles4: return float_wraps_;
+    case IesInterpolation::Cycles3: break;
+    }
+    return {.v_low = true, .v_high = false, .h = true, .own_past_end = true};  // whatever the angles
+}
+
+void IesProfile::vertical(int h, int v, double v_frac, const Ends &ends, double &value, double &d_frac) const {
+    // Across the pole the sample mirrored about it (Cycles assumes symmetry).
+    const int count = int(v_.size());
+    const auto [a, d] =
+        outerSamples(v, count, ends.v_low ? 1 : -1, ends.v_high ? count - 2 : -1, v + 1, ends.own_past_end);
+    value = catmullRom(sample(h, a), at(h, v), at(h, v + 1), sample(h, d), v_frac, d_frac);
+}
+
+double IesProfile::value(const glm::dvec3 &l, IesInterpolation interpolation, glm::dvec3 *d_l) const {
     if (d_l) *d_l = glm::dvec3(0.0);
     const double z = std::clamp(-l.z, -1.0, 1.0);
     const double v_angle = std::acos(z);
     const double h_angle = std::atan2(l.x, l.y) + kPi;
     if (v_angle < v_.front() || v_angle >= v_.back() || h_angle < h_.front() || h_angle >= h_.back()) return 0.0;
-    const int h_count = int(h_.size());
-    const bool wrap_h = h_.front() < 1e-7 && h_.back() > 2.0 * kPi - 1e-7;
+    const Ends end = ends(interpolation);
     int hi = 0, vi = 0;
     while (h_[size_t(hi + 1)] < h_angle) ++hi;
     while (v_[size_t(vi + 1)] < v_angle) ++vi;
     const double h_span = h_[size_t(hi + 1)] - h_[size_t(hi)], v_span = v_[size_t(vi + 1)] - v_[size_t(vi)];
     const double h_frac = (h_angle - h_[size_t(hi)]) / h_span, v_frac = (v_angle - v_[size_t(vi)]) / v_span;
+    // Across the seam the column beyond the twin 0/360 degree one; an
+    // unwrapped end reads 0 or the segment's first column at both ends
+    // (Cycles 5.x's kernel_ies_interp).
+    const int h_count = int(h_.size());
+    const auto [h_before, h_after] =
+        outerSamples(hi, h_count, end.h ? h_count - 2 : -1, end.h ? 1 : -1, hi, end.own_past_end);
     double column[4] = {0, 0, 0, 0}, d_column[4] = {0, 0, 0, 0};
-    const int hs[4] = {hi > 0 ? hi - 1 : wrap_h ? h_count - 2 : -1, hi, hi + 1,
-                       hi + 2 < h_count ? hi + 2 : wrap_h ? 1 : -1};
+    const int hs[4] = {h_before, hi, hi + 1, h_after};
     for (int k = 0; k < 4; ++k)
-        if (hs[k] >= 0) vertical(hs[k], vi, v_frac, column[k], d_column[k]);
+        if (hs[k] >= 0) vertical(hs[k], vi, v_frac, end, column[k], d_column[k]);
     double d_hfrac = 0.0;
     const double value = catmullRom(column[0], column[1], column[2], column[3], h_frac, d_hfrac);
     if (value <= 0.0) return 0.0;
