@@ -82,19 +82,18 @@ void RunContext::reportResult(uint32_t light_count, double objective, double nor
     report.normalized_objective = normalized;
     report.best_normalized_objective = normalized;
     report.elapsed_seconds = elapsedSeconds();
-    {
-        std::lock_guard<std::mutex> lock(current_mutex_);
-        latest_ = report;
-    }
+    remember(report);
     if (progress_) progress_(report);  // the run is over: a cancel asked now has nothing left to stop
 }
 
 void RunContext::publish(const lo_progress &report) {
-    {
-        std::lock_guard<std::mutex> lock(current_mutex_);
-        latest_ = report;
-    }
+    remember(report);
     if (progress_ && progress_(report)) throw RunCancelled{};
+}
+
+void RunContext::remember(const lo_progress &report) {
+    std::lock_guard<std::mutex> lock(current_mutex_);
+    latest_ = report;
 }
 
 }  // namespace lightopt

@@ -91,6 +91,7 @@ public:
 private:
     // Publishes report for lo_run_progress, then hands it to the callback.
     void publish(const lo_progress &report);
+    void remember(const lo_progress &report);  // as latestProgress(), thread-safe
 
     Objective &objective_;
     ProgressFunction progress_;

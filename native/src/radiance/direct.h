@@ -87,8 +87,7 @@ public:
     // long sums, where float loses digits). The kernel is always evaluated in
     // double, and a vertex's radiance, a sum over a few lights, always
     // summed in double. ies_interpolation: whose lookup of IES profiles.
-    explicit DirectLighting(const Scene &scene, Precision accumulate = Precision::Double,
-                            IesInterpolation ies_interpolation = IesInterpolation::Cycles4);
+    DirectLighting(const Scene &scene, Precision accumulate, IesInterpolation ies_interpolation);
 
     void setShadowRays(const ShadowRays &rays) { shadow_rays_ = rays; }
 
