@@ -55,7 +55,7 @@ extern "C" {
  * functions or enum values are added (a caller needing minor m works with any
  * minor >= m). lo_version returns the library's own. */
 #define LO_VERSION_MAJOR 3
-#define LO_VERSION_MINOR 1
+#define LO_VERSION_MINOR 2
 
 typedef enum lo_status {
     LO_OK = 0,
@@ -63,7 +63,8 @@ typedef enum lo_status {
     LO_ERROR_INVALID_SCENE = 2,    /* mesh arrays that fail validation */
     LO_ERROR_IO = 3,               /* a file that cannot be read or written */
     LO_ERROR_OUT_OF_MEMORY = 4,
-    LO_ERROR_INTERNAL = 5          /* a bug: please report the message */
+    LO_ERROR_INTERNAL = 5,         /* a bug: please report the message */
+    LO_CANCELLED = 6               /* the caller's progress callback asked to stop (3.2) */
 } lo_status;
 
 typedef struct lo_context lo_context;
@@ -280,6 +281,19 @@ LO_API lo_status lo_geometry_create(lo_context *ctx, size_t vertex_count, const 
                                     const float *normals, const float *albedo,
                                     size_t triangle_count, const uint32_t *triangles,
                                     lo_geometry **out);
+/* The same, telling progress how much of the BVH is built (fraction 0..1:
+ * 0 first, 1 last, at most once per percent between); the BVH is nearly all
+ * of the time. progress may be called on the calling thread or on the
+ * library's build threads, one call at a time. When it returns non-zero the
+ * build stops: LO_CANCELLED, *out NULL, nothing kept. progress may be NULL.
+ * (3.2) */
+typedef int (*lo_build_progress_fn)(double fraction, void *user_data);
+LO_API lo_status lo_geometry_create_with_progress(lo_context *ctx, size_t vertex_count,
+                                                  const float *positions, const float *normals,
+                                                  const float *albedo, size_t triangle_count,
+                                                  const uint32_t *triangles,
+                                                  lo_build_progress_fn progress, void *user_data,
+                                                  lo_geometry **out);
 LO_API void lo_geometry_retain(lo_geometry *geometry);
 /* Frees the geometry when this was the last reference. */
 LO_API void lo_geometry_release(lo_geometry *geometry);

@@ -31,7 +31,7 @@ bool Bounds::contains(const glm::dvec3 &p, double margin) const {
     return true;
 }
 
-Geometry::Geometry(const GeometryArrays &arrays) {
+Geometry::Geometry(const GeometryArrays &arrays, const BuildProgress &progress) {
     validateGeometryArrays(arrays);
     const size_t n = arrays.vertex_count;
     positions_ = copyVec3(arrays.positions, n);
@@ -42,7 +42,7 @@ Geometry::Geometry(const GeometryArrays &arrays) {
                          arrays.triangles[3 * t + 2]};
     deriveNormals(arrays.normals);
     deriveAreasAndBounds();
-    rays_ = std::make_unique<RayTracer>(positions_, triangles_, normals_, 2.0 * ray_offset_);
+    rays_ = std::make_unique<RayTracer>(positions_, triangles_, normals_, 2.0 * ray_offset_, progress);
 }
 
 // Input normals are normalised. Where none was given, or one has zero length,

@@ -43,7 +43,9 @@ struct Bounds {
 
 class Geometry {
 public:
-    explicit Geometry(const GeometryArrays &arrays);  // validates, then copies
+    // Validates, copies, builds the BVH; progress hears how much of the BVH
+    // is built and may throw to stop (the BVH is nearly all of the time).
+    explicit Geometry(const GeometryArrays &arrays, const BuildProgress &progress = {});
 
     size_t vertexCount() const { return positions_.size(); }
     size_t triangleCount() const { return triangles_.size(); }

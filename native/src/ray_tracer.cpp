@@ -1,7 +1,10 @@
 #include "ray_tracer.h"
 
+#include <atomic>
 #include <cstring>
+#include <exception>
 #include <limits>
+#include <mutex>
 #include <string>
 
 #include <glm/geometric.hpp>
@@ -36,11 +39,71 @@ std::vector<glm::vec3> orientedFaceNormals(const std::vector<glm::vec3> &positio
     return out;
 }
 
+// Hands Embree's build progress to a BuildProgress. Embree calls its monitor
+// from several build threads at once and cannot take an exception through
+// its C frames, so: one report at a time (a thread that finds another one
+// reporting skips its own, as progress is only a hint), at most one per
+// percent, 0 and 1 told by commitScene itself, and a throw from the caller is kept, turned into "stop", and
+// rethrown once the commit has returned.
+class BuildMonitor {
+public:
+    explicit BuildMonitor(const BuildProgress &progress) : progress_(progress) {}
+
+    static bool report(void *self, double fraction) {
+        return static_cast<BuildMonitor *>(self)->tell(fraction);
+    }
+
+    // The caller's throw, if it stopped the build.
+    void rethrowIfStopped() const {
+        if (stopped_) std::rethrow_exception(stopped_);
+    }
+
+private:
+    bool tell(double fraction) {
+        std::unique_lock<std::mutex> lock(mutex_, std::try_to_lock);
+        if (!lock.owns_lock()) return !stop_.load(std::memory_order_relaxed);
+        if (stopped_) return false;
+        if (fraction < next_ || fraction >= 1.0) return true;  // the ends are commitScene's
+        next_ = fraction + 0.01;
+        try {
+            progress_(fraction);
+            return true;
+        } catch (...) {
+            stopped_ = std::current_exception();
+            stop_.store(true, std::memory_order_relaxed);
+            return false;
+        }
+    }
+
+    const BuildProgress &progress_;
+    std::mutex mutex_;
+    double next_ = 0.01;
+    std::exception_ptr stopped_;
+    std::atomic<bool> stop_{false};
+};
+
+// Commits the scene, its progress told to progress (when there is one).
+void commitScene(RTCDevice device, RTCScene scene, const BuildProgress &progress) {
+    if (!progress) {
+        rtcCommitScene(scene);
+        checkDevice(device, "building the BVH");
+        return;
+    }
+    progress(0.0);
+    BuildMonitor monitor(progress);
+    rtcSetSceneProgressMonitorFunction(scene, &BuildMonitor::report, &monitor);
+    rtcCommitScene(scene);
+    rtcSetSceneProgressMonitorFunction(scene, nullptr, nullptr);
+    monitor.rethrowIfStopped();
+    checkDevice(device, "building the BVH");
+    progress(1.0);
+}
+
 }  // namespace
 
 RayTracer::RayTracer(const std::vector<glm::vec3> &positions,
                      const std::vector<glm::uvec3> &triangles, const std::vector<glm::vec3> &normals,
-                     double near_distance)
+                     double near_distance, const BuildProgress &progress)
     : face_normals_(orientedFaceNormals(positions, triangles, normals)),
       near_distance_(float(near_distance)) {
     device_ = rtcNewDevice(nullptr);
@@ -68,8 +131,7 @@ RayTracer::RayTracer(const std::vector<glm::vec3> &positions,
         rtcCommitGeometry(geometry);
         rtcAttachGeometry(scene_, geometry);
         rtcReleaseGeometry(geometry);
-        rtcCommitScene(scene_);
-        checkDevice(device_, "building the BVH");
+        commitScene(device_, scene_, progress);
     } catch (...) {
         if (scene_) rtcReleaseScene(scene_);
         rtcReleaseDevice(device_);

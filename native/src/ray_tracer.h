@@ -18,6 +18,8 @@
 #include <embree3/rtcore.h>
 #include <glm/vec3.hpp>
 
+#include "build_progress.h"
+
 namespace lightopt {
 
 // Embree traces rays whose origin and direction components stay below
@@ -37,8 +39,11 @@ class RayTracer {
 public:
     // normals: the vertex normals, which orient each face (front: the side
     // they point to; faces without any keep their winding's normal).
+    // progress hears how much of the BVH is built (0 first, 1 last) and may
+    // throw to stop the build; the throw leaves here.
     RayTracer(const std::vector<glm::vec3> &positions, const std::vector<glm::uvec3> &triangles,
-              const std::vector<glm::vec3> &normals, double near_distance);
+              const std::vector<glm::vec3> &normals, double near_distance,
+              const BuildProgress &progress = {});
     ~RayTracer();
     RayTracer(const RayTracer &) = delete;
     RayTracer &operator=(const RayTracer &) = delete;

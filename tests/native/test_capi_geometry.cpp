@@ -175,4 +175,68 @@ TEST_F(CapiGeometry, BadGeometriesAndMissingHandlesAreNamed) {
     lo_geometry_release(nullptr);  // as free(NULL): nothing
 }
 
+// A build big enough for Embree's builder to report between its ends.
+struct ProgressLog {
+    std::vector<double> fractions;
+    double cancel_above = 2.0;  // the first report above this fraction cancels
+};
+
+int logProgress(double fraction, void *user_data) {
+    auto *log = static_cast<ProgressLog *>(user_data);
+    log->fractions.push_back(fraction);
+    return fraction > log->cancel_above;
+}
+
+class CapiGeometryBuild : public CapiGeometry {
+protected:
+    void SetUp() override {
+        CapiGeometry::SetUp();
+        big.addGrid({0, 0, 0}, {40, 0, 0}, {0, 40, 0}, 400, 400);
+    }
+    lo_status build(ProgressLog &log, lo_geometry **out) {
+        return lo_geometry_create_with_progress(ctx, big.vertexCount(), big.positions.data(), big.normals.data(),
+                                                big.albedo.data(), big.triangles.size() / 3,
+                                                big.triangles.data(), logProgress, &log, out);
+    }
+    Mesh big;
+};
+
+TEST_F(CapiGeometryBuild, TheBvhBuildReportsItsProgressFromZeroToOne) {
+    ProgressLog log;
+    lo_geometry *built = nullptr;
+    ASSERT_EQ(build(log, &built), LO_OK) << lo_last_error(ctx);
+    size_t vertices = 0;
+    EXPECT_EQ(lo_geometry_counts(built, &vertices, nullptr), LO_OK);
+    EXPECT_EQ(vertices, big.vertexCount());
+    lo_geometry_release(built);
+    ASSERT_GT(log.fractions.size(), 3u) << "no report between the build's ends";
+    EXPECT_EQ(log.fractions.front(), 0.0);
+    EXPECT_EQ(log.fractions.back(), 1.0);
+    for (size_t i = 1; i < log.fractions.size(); ++i) EXPECT_GE(log.fractions[i], log.fractions[i - 1]) << i;
+}
+
+TEST_F(CapiGeometryBuild, ACancelDuringTheBvhBuildStopsItAndKeepsNothing) {
+    ProgressLog log;
+    log.cancel_above = 0.0;  // the first report after the start
+    lo_geometry *built = reinterpret_cast<lo_geometry *>(&log);
+    EXPECT_EQ(build(log, &built), LO_CANCELLED);
+    EXPECT_EQ(built, nullptr);
+    ASSERT_GE(log.fractions.size(), 2u);
+    EXPECT_LT(log.fractions.back(), 1.0) << "the build ran to its end before it stopped";
+    EXPECT_NE(std::string(lo_last_error(ctx)).find("cancelled with"), std::string::npos) << lo_last_error(ctx);
+    // The context works on: the next build, not cancelled, succeeds.
+    ProgressLog again;
+    ASSERT_EQ(build(again, &built), LO_OK) << lo_last_error(ctx);
+    lo_geometry_release(built);
+}
+
+TEST_F(CapiGeometryBuild, ACancelBeforeTheBvhIsStartedIsHonoured) {
+    ProgressLog log;
+    log.cancel_above = -1.0;
+    lo_geometry *built = nullptr;
+    EXPECT_EQ(build(log, &built), LO_CANCELLED);
+    EXPECT_EQ(log.fractions, std::vector<double>{0.0});
+    EXPECT_EQ(built, nullptr);
+}
+
 }  // namespace

@@ -265,25 +265,50 @@ class LIGHTOPT_OT_optimize(bpy.types.Operator):
         return {"FINISHED"}
 
     def invoke(self, context, event):
+        """Two stages on worker threads, both shown and cancellable: the
+        geometry's build (its BVH; skipped when the meshes are those of the
+        last press), then the run."""
         if bpy.app.background:  # modal handlers never run there
             return self.execute(context)
         try:
-            self._prepared = solve.prepare(context)
-            solve.start(context)
-            run = solve.create_run(self._prepared)
+            self._gathered = solve.gather_target(context)
+            session.job = solve.geometry_job(self._gathered)
+            if session.job is None:
+                self._start_run(context)
         except (UserError, native.LightoptError) as error:
             return self._fail(error)
-        session.job = jobs.Job(run).start()
         session.progress_text = "Starting..."
         self._next_status = time.monotonic() + STATUS_SECONDS
-        self._next_viewport = time.monotonic() + PREVIEW_DELAY_SECONDS
         wm = context.window_manager
         self._timer = wm.event_timer_add(0.1, window=context.window)
         wm.modal_handler_add(self)
         wm.progress_begin(0, 1000)
+        return {"RUNNING_MODAL"}
+
+    def _start_run(self, context) -> None:
+        """The run, on the geometry now kept. Nothing in the scene changes
+        before this (a build cancelled or failed leaves it as it was)."""
+        self._prepared = solve.prepare(context, gathered=self._gathered)
+        solve.start(context)
+        session.job = jobs.Job(solve.create_run(self._prepared)).start()
+        self._next_viewport = time.monotonic() + PREVIEW_DELAY_SECONDS
         from . import preview
         preview.enable()
-        return {"RUNNING_MODAL"}
+
+    def _built(self, context, build: jobs.GeometryJob) -> set:
+        """The geometry's build ended: kept, and the run started; or why not."""
+        if build.error is None:
+            session.geometries.keep(self._gathered.arrays, build.result)
+            try:
+                self._start_run(context)
+                return {"RUNNING_MODAL"}
+            except (UserError, native.LightoptError) as error:
+                build.error = error
+        self._stop(context)
+        if isinstance(build.error, native.Cancelled):
+            self.report({"INFO"}, "Cancelled while building the scene's BVH: nothing changed")
+            return {"CANCELLED"}
+        return self._fail(build.error)
 
     def _show_progress(self, context) -> None:
         """The progress in the status bar now and then; the sidebar and the
@@ -303,7 +328,7 @@ class LIGHTOPT_OT_optimize(bpy.types.Operator):
         if context.workspace is not None:
             context.workspace.status_text_set(f"lightopt: {session.progress_text} "
                                               "(Esc to stop)")
-        if now >= self._next_viewport and preview.drawn():
+        if isinstance(job, jobs.Job) and now >= self._next_viewport and preview.drawn():
             # Spaced so that redrawing takes at most VIEWPORT_SHARE of the time.
             self._next_viewport = now + max(STATUS_SECONDS,
                                             preview.frame_seconds / VIEWPORT_SHARE)
@@ -319,6 +344,8 @@ class LIGHTOPT_OT_optimize(bpy.types.Operator):
         if not job.finished:
             self._show_progress(context)
             return {"RUNNING_MODAL"}
+        if isinstance(job, jobs.GeometryJob):
+            return self._built(context, job)
         self._stop(context)
         if job.error is not None:
             return self._fail(job.error)

@@ -107,10 +107,8 @@ def starting_lights(context, scene: native.Scene, options: native.Options):
     return np.concatenate(parts), user, optimise, messages
 
 
-def _target_scene(context, overrides=None):
-    """The gathered scene with its target, as a native scene, and the
-    options; a UserError when there is nothing to light for."""
-    library = session.library()
+def gather_target(context) -> gather.Gathered:
+    """The gathered scene; a UserError when there is nothing to light for."""
     gathered = gather_scene(context)
     if not gathered.has_target:
         raise UserError("No mesh has a lightopt target: select meshes and press Create Target "
@@ -118,6 +116,24 @@ def _target_scene(context, overrides=None):
     if not np.any(gathered.arrays.weight > 0):
         raise UserError(f"Every vertex weighs 0: paint the vertex group "
                         f"'{gather.WEIGHT_GROUP}' where the target matters.")
+    return gathered
+
+
+def geometry_job(gathered: gather.Gathered) -> jobs.GeometryJob | None:
+    """The build of the gathered meshes' geometry (its BVH), started on a
+    worker thread; None when the geometry of the last press is theirs. Once
+    it is done, session.geometries.keep() makes prepare() use it."""
+    if session.geometries.holds(gathered.arrays):
+        return None
+    return jobs.GeometryJob(session.library().context(), gathered.arrays).start()
+
+
+def _target_scene(context, overrides=None, gathered=None):
+    """The gathered scene (gathered now unless given) with its target, as a
+    native scene, and the options; a UserError when there is nothing to
+    light for."""
+    library = session.library()
+    gathered = gathered or gather_target(context)
     handle = library.context()
     scene = native_scene(handle, gathered.arrays)
     try:
@@ -148,9 +164,10 @@ def set_image_goal(context, gathered: gather.Gathered, scene: native.Scene, opti
         raise UserError(str(error)) from error
 
 
-def prepare(context, overrides=None) -> Prepared:
-    """Everything a run needs, or a UserError saying what is missing."""
-    handle, gathered, scene, options = _target_scene(context, overrides)
+def prepare(context, overrides=None, gathered=None) -> Prepared:
+    """Everything a run needs, or a UserError saying what is missing.
+    gathered: the scene as gather_target() read it, when it was read already."""
+    handle, gathered, scene, options = _target_scene(context, overrides, gathered)
     lights, user, optimise, messages = starting_lights(context, scene, options)
     if options.get("method") != "dynamic" and not np.any(
             lights["flags"] & native.LIGHT_FREE_ALL):

@@ -39,14 +39,21 @@ class GeometryCache:
         self._key: bytes | None = None
         self._geometry: native.Geometry | None = None
 
+    def holds(self, arrays) -> bool:
+        """Whether the kept geometry is the arrays' (a scene needs no build)."""
+        return self._key is not None and geometry_key(arrays) == self._key
+
+    def keep(self, arrays, geometry: native.Geometry) -> None:
+        """Keeps geometry, built of the arrays elsewhere (a worker thread),
+        in place of the one kept before."""
+        self.clear()
+        self._key, self._geometry = geometry_key(arrays), geometry
+
     def scene(self, context: native.Context, arrays) -> native.Scene:
         """A scene of the arrays' goal on the kept geometry, or on a new one
         (then kept) when the arrays' geometry differs."""
-        key = geometry_key(arrays)
-        if key != self._key:
-            self.clear()
-            self._geometry = context.geometry(arrays)
-            self._key = key
+        if not self.holds(arrays):
+            self.keep(arrays, context.geometry(arrays))
         return native.Scene.on_geometry(context, self._geometry, arrays.target, arrays.weight)
 
     def clear(self) -> None:

@@ -1,18 +1,20 @@
-"""A run of the solver on a worker thread, watched from the UI thread.
+"""Work for the solver on a worker thread, watched from the UI thread: the
+geometry's build (its BVH) and the run.
 
-The worker makes one call, lo_run_execute without a progress callback:
+A run's worker makes one call, lo_run_execute without a progress callback:
 ctypes releases the GIL for it, and the worker never runs Python (nor bpy)
 until the run ends, so it neither waits for the UI's GIL nor holds it. The
 UI thread polls from a timer: lo_run_progress, lo_run_current_lights (both
 safe during execute) and lo_run_cancel; a cancelled run still ends with its
-best lights.
+best lights. A geometry's build has no such poll: its callback (at most one
+call per percent of the BVH) stores the fraction and answers the cancel.
 """
 from __future__ import annotations
 
 import threading
 from dataclasses import dataclass
 
-from .native import Run
+from .native import Context, Geometry, Run
 
 
 @dataclass(frozen=True)
@@ -64,32 +66,40 @@ class Progress:
                 f"{100.0 * self.best_normalized_objective:.2f}%)")
 
 
-class Job:
-    """Runs run.execute() on a daemon thread."""
+@dataclass(frozen=True)
+class BuildProgress:
+    fraction: float = 0.0  # of the geometry's BVH built
 
-    def __init__(self, run: Run):
-        self.run = run
+    def describe(self) -> str:
+        return (f"building the scene's ray-tracing structure (BVH), "
+                f"{100.0 * self.fraction:.0f}% (once per geometry)")
+
+
+class _Worker:
+    """Runs self._call() on a daemon thread; its result, or the error it
+    raised, is kept for the UI thread."""
+
+    def __init__(self, name: str):
         self._done = threading.Event()
-        self.summary = None
+        self.result = None
         self.error: Exception | None = None
         self.cancel_requested = False
-        self._thread = threading.Thread(target=self._work, name="lightopt-run", daemon=True)
+        self._thread = threading.Thread(target=self._work, name=name, daemon=True)
 
-    def start(self) -> "Job":
+    def start(self):
         self._thread.start()
         return self
 
+    def _call(self):
+        raise NotImplementedError
+
     def _work(self) -> None:
         try:
-            self.summary = self.run.execute()
+            self.result = self._call()
         except Exception as error:  # LightoptError, or a bug: the UI reports either
             self.error = error
         finally:
             self._done.set()
-
-    @property
-    def progress(self) -> Progress:
-        return Progress.from_native(self.run.progress(), self.run.library.phases)
 
     @property
     def finished(self) -> bool:
@@ -100,6 +110,49 @@ class Job:
 
     def cancel(self) -> None:
         self.cancel_requested = True
+
+
+class GeometryJob(_Worker):
+    """Builds the geometry of packing.SceneArrays; a cancel stops the build
+    (error: native.Cancelled) and keeps nothing."""
+
+    def __init__(self, context: Context, arrays):
+        super().__init__("lightopt-geometry")
+        self._context, self._arrays = context, arrays
+        self._fraction = 0.0
+
+    def _call(self) -> Geometry:
+        return Geometry.from_arrays(self._context, self._arrays, self._told)
+
+    def _told(self, fraction: float) -> bool:
+        self._fraction = fraction
+        return self.cancel_requested
+
+    @property
+    def progress(self) -> BuildProgress:
+        return BuildProgress(self._fraction)
+
+
+class Job(_Worker):
+    """Runs run.execute() on a daemon thread."""
+
+    def __init__(self, run: Run):
+        super().__init__("lightopt-run")
+        self.run = run
+
+    def _call(self):
+        return self.run.execute()
+
+    @property
+    def summary(self):
+        return self.result
+
+    @property
+    def progress(self) -> Progress:
+        return Progress.from_native(self.run.progress(), self.run.library.phases)
+
+    def cancel(self) -> None:
+        super().cancel()
         self.run.cancel()
 
     def current_lights(self):

@@ -38,7 +38,7 @@ from .platforms import library_file_name
 # The header this file follows: a library of the same major version with at
 # least this minor (lo_version) has every function and layout used here.
 VERSION_MAJOR = 3
-VERSION_MINOR = 1
+VERSION_MINOR = 2
 LIBRARY_NAME = library_file_name()
 ENV_LIBRARY = "LIGHTOPT_LIBRARY"
 configured_path = ""  # the add-on preferences' Library Path; "" when not set
@@ -91,8 +91,13 @@ class InternalError(LightoptError):
     status = 5
 
 
+class Cancelled(LightoptError):
+    """The caller's progress callback stopped the call (a geometry build)."""
+    status = 6
+
+
 _ERRORS = {cls.status: cls for cls in (InvalidArgument, InvalidScene, FileError, OutOfMemory,
-                                       InternalError)}
+                                       InternalError, Cancelled)}
 
 
 class LibraryNotFound(LightoptError):
@@ -156,6 +161,20 @@ CANDIDATE_DTYPE = np.dtype(LoCandidate)
 LOG_ROW_DTYPE = np.dtype(LoLogRow)
 
 PROGRESS_FN = ctypes.CFUNCTYPE(c_int, POINTER(LoProgress), c_void_p)
+BUILD_PROGRESS_FN = ctypes.CFUNCTYPE(c_int, c_double, c_void_p)
+
+
+def _cancelling_callback(kind, progress, read=lambda argument: argument):
+    """A C progress callback of type kind that hands progress(read(its first
+    argument)) and returns 1 (stop) when that is true or raises (an exception
+    must not unwind through C++); NULL when progress is None."""
+    def trampoline(argument, _user):
+        try:
+            return 1 if progress(read(argument)) else 0
+        except Exception:
+            return 1
+    return kind(trampoline) if progress else kind()
+
 
 _ctx, _opt, _geometry, _scene, _cand, _run = (c_void_p,) * 6
 _f32, _u32, _f64 = POINTER(c_float), POINTER(c_uint32), POINTER(c_double)
@@ -181,6 +200,9 @@ _FUNCTIONS = {
     "lo_options_get": (_status, [_opt, c_char_p, ctypes.c_char_p, c_size_t]),
     "lo_geometry_create": (_status, [_ctx, c_size_t, _f32, _f32, _f32, c_size_t, _u32,
                                      POINTER(c_void_p)]),
+    "lo_geometry_create_with_progress": (_status, [_ctx, c_size_t, _f32, _f32, _f32, c_size_t,
+                                                   _u32, BUILD_PROGRESS_FN, c_void_p,
+                                                   POINTER(c_void_p)]),
     "lo_geometry_retain": (None, [_geometry]),
     "lo_geometry_release": (None, [_geometry]),
     "lo_geometry_counts": (_status, [_geometry, POINTER(c_size_t), POINTER(c_size_t)]),
@@ -530,13 +552,17 @@ class Geometry(_Handle):
     only (a scene keeps its own)."""
 
     @classmethod
-    def from_arrays(cls, context: Context, arrays) -> "Geometry":
+    def from_arrays(cls, context: Context, arrays, progress=None) -> "Geometry":
+        """progress(fraction of the BVH built) -> bool (true cancels: Cancelled
+        is raised) may be called on the library's build threads."""
+        callback = _cancelling_callback(BUILD_PROGRESS_FN, progress)
         handle = c_void_p()
         lib = context.library
-        context.check(lib.lo_geometry_create(
+        context.check(lib.lo_geometry_create_with_progress(
             context.handle, arrays.vertex_count, _pointer(arrays.positions, c_float),
             _pointer(arrays.normals, c_float), _pointer(arrays.albedo, c_float),
-            arrays.triangle_count, _pointer(arrays.triangles, c_uint32), ctypes.byref(handle)))
+            arrays.triangle_count, _pointer(arrays.triangles, c_uint32), callback, None,
+            ctypes.byref(handle)))
         return cls(context, handle, lib.lo_geometry_release)
 
     def counts(self) -> tuple[int, int]:
@@ -762,12 +788,7 @@ class Run(_Handle):
     def execute(self, progress=None) -> "LoRunSummary":
         """progress(LoProgress) -> bool (true cancels) is called after every
         evaluation on the calling thread."""
-        def trampoline(pointer, _user):
-            try:
-                return 1 if progress(pointer.contents) else 0
-            except Exception:  # an exception must not unwind through C++
-                return 1
-        callback = PROGRESS_FN(trampoline) if progress else PROGRESS_FN()
+        callback = _cancelling_callback(PROGRESS_FN, progress, lambda pointer: pointer.contents)
         self.context.check(self.library.lo_run_execute(self.handle, callback, None))
         return self.summary()
 

@@ -26,11 +26,26 @@ extern "C" {
 lo_status lo_geometry_create(lo_context *ctx, size_t vertex_count, const float *positions,
                              const float *normals, const float *albedo, size_t triangle_count,
                              const uint32_t *triangles, lo_geometry **out) {
+    return lo_geometry_create_with_progress(ctx, vertex_count, positions, normals, albedo, triangle_count,
+                                            triangles, nullptr, nullptr, out);
+}
+
+lo_status lo_geometry_create_with_progress(lo_context *ctx, size_t vertex_count, const float *positions,
+                                           const float *normals, const float *albedo, size_t triangle_count,
+                                           const uint32_t *triangles, lo_build_progress_fn progress,
+                                           void *user_data, lo_geometry **out) {
     if (!ctx || !out) return refuseNull(__func__);
     *out = nullptr;
     return guarded(ctx, [&] {
+        BuildProgress told;
+        if (progress)
+            told = [progress, user_data](double fraction) {
+                if (progress(fraction, user_data))
+                    fail(LO_CANCELLED, "the geometry build was cancelled with ", int(100.0 * fraction),
+                         "% of its BVH built; nothing was kept");
+            };
         const GeometryArrays arrays{vertex_count, positions, normals, albedo, triangle_count, triangles};
-        *out = capi::referenceTo(std::make_shared<const Geometry>(arrays)).release();
+        *out = capi::referenceTo(std::make_shared<const Geometry>(arrays, told)).release();
     });
 }
 

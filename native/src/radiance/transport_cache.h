@@ -5,19 +5,17 @@
 // a goal with other weighted vertices extends it (transport.h).
 #pragma once
 
-#include <functional>
 #include <memory>
 #include <mutex>
 #include <vector>
+
+#include "build_progress.h"
 
 namespace lightopt {
 
 class Geometry;
 struct Transport;
 
-// Called on the building thread between parts of a build with the fraction
-// done (0..1); it may throw to abandon the build (a cancelled run).
-using BuildProgress = std::function<void(double fraction)>;
 // Flags per vertex (the rows of a transport estimate); empty: every vertex.
 using RowSet = std::vector<uint8_t>;
 

@@ -5,7 +5,8 @@ modal operators run:
         --enable-event-simulate --python tests/addon/gui/window_check.py -- [--screenshots DIR]
 
 Steps, driven by a timer: build the small office, open the lightopt tab,
-Optimise (modal: worker thread, progress, lights drawn while they move),
+press Optimise with a million-vertex plane added and stop its BVH build
+with Esc (nothing changes), then, without the plane, Optimise (modal: worker thread, progress, lights drawn while they move),
 check that one Undo removes the whole result and Redo brings it back, then a
 long run stopped with a simulated Esc, which keeps the best lamps so far.
 Then Find Candidates draws the arrows for the lamps the stopped run kept;
@@ -41,7 +42,8 @@ addon_utils.enable("lightopt", default_set=True, handle_error=None)
 import small_office  # noqa: E402
 from lightopt.blender import lamps, panel, results, session  # noqa: E402
 from lightopt.core import results as core_results  # noqa: E402
-from lightopt.core import settings  # noqa: E402
+from lightopt.core import job as jobs  # noqa: E402
+from lightopt.core import native, settings  # noqa: E402
 
 TIMEOUT = 360.0
 started = time.monotonic()
@@ -158,6 +160,34 @@ def press_escape():
     window.event_simulate(type="ESC", value="RELEASE", x=x, y=y)
 
 
+def cancel_a_geometry_build():
+    """Optimise with a million-vertex plane under the office: the press
+    starts the geometry's build and returns; Esc, handled while the BVH is
+    built, stops it. The plane is removed again for the steps after."""
+    scene = bpy.context.scene
+    with override():
+        bpy.ops.mesh.primitive_grid_add(x_subdivisions=1000, y_subdivisions=1000, size=8.0,
+                                        location=(0.0, 0.0, -0.5))
+    plane = bpy.context.active_object
+    # Drawn as its box: a frame of a million vertices in software OpenGL
+    # would hold the event loop, and Esc with it, until the build is done.
+    plane.display_type = "BOUNDS"
+    before = (scene.lightopt.result_text, lightopt_lamp_names())
+    with override():
+        assert bpy.ops.lightopt.optimize("INVOKE_DEFAULT") == {"RUNNING_MODAL"}
+    build = session.job
+    assert isinstance(build, jobs.GeometryJob), f"the press built no geometry on a worker: {build}"
+    press_escape()
+    while session.job is not None:
+        yield 0.1
+    assert isinstance(build.error, native.Cancelled), f"Esc did not stop the build: {build.error}"
+    assert build.progress.fraction < 1.0, build.progress.fraction
+    assert (scene.lightopt.result_text, lightopt_lamp_names()) == before, "a cancelled build changed the scene"
+    log("Esc stopped the geometry's build at", build.progress.describe())
+    bpy.data.objects.remove(plane)
+    bpy.ops.ed.undo_push(message="Small office")
+
+
 def steps():
     """A generator of the test's steps; each yield waits that many seconds."""
     state = {}
@@ -170,6 +200,10 @@ def steps():
         click_next_tab_candidate(state)
         yield 0.2
     log("lightopt tab open")
+
+    # 0. A press on new, large meshes: their BVH is built on a worker thread,
+    # shown, and Esc stops it with nothing changed (issue 17).
+    yield from cancel_a_geometry_build()
 
     # 1. A whole run in the window: modal, with progress, then one undo step.
     with override():

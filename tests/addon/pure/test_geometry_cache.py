@@ -4,7 +4,7 @@ import time
 import numpy as np
 from scenes import box_room
 
-from lightopt.core import geometry_cache
+from lightopt.core import geometry_cache, native
 from lightopt.core import job as jobs
 
 
@@ -56,3 +56,25 @@ def test_a_run_on_a_fresh_geometry_reports_the_build_and_can_be_cancelled_in_it(
     assert job.wait(timeout=60)
     assert job.error is None and job.summary.cancelled
     assert job.summary.evaluations == 0  # stopped inside the build, before any evaluation
+
+
+def test_a_geometry_built_on_a_worker_reports_its_bvh_and_is_kept(context):
+    arrays = box_room(cells=48)
+    build = jobs.GeometryJob(context, arrays).start()
+    assert build.wait(timeout=60)
+    assert build.error is None
+    assert build.progress.fraction == 1.0 and "BVH" in build.progress.describe()
+    cache = geometry_cache.GeometryCache()
+    assert not cache.holds(arrays)
+    cache.keep(arrays, build.result)
+    assert cache.holds(arrays)
+    scene = cache.scene(context, arrays)  # on the worker's geometry: nothing built again
+    assert scene.geometry_handle() == build.result.handle.value
+
+
+def test_a_cancelled_geometry_build_keeps_nothing(context):
+    build = jobs.GeometryJob(context, box_room(cells=48))
+    build.cancel()  # before it starts: the build's first report stops it
+    assert build.start().wait(timeout=60)
+    assert isinstance(build.error, native.Cancelled), build.error
+    assert "cancelled" in str(build.error) and build.result is None
