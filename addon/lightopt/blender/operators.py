@@ -73,6 +73,110 @@ class _SceneOperator(_Operator):
     bl_options = {"REGISTER", "UNDO"}
 
 
+class _GeometryFirst:
+    """For a press that reads the scene's geometry. In a window, when the
+    meshes are not those of the last press, their BVH is built first on a
+    worker thread (session.job: progress in the sidebar and the status bar;
+    Esc or Cancel stops it and nothing changes); then after_build() goes on.
+    Subclasses say what they gather (gather()) and may watch a job of their
+    own after the build (job_finished(), show_progress())."""
+    _timer = None
+    _gathered = None
+
+    @classmethod
+    def poll(cls, context):
+        return session.job is None  # one build or run at a time
+
+    def gather(self, context):
+        return solve.gather_target(context)
+
+    def gathered(self, context):
+        """What invoke() gathered, or (scripts, blender -b) a gather now."""
+        if self._gathered is None:
+            self._gathered = self.gather(context)
+        return self._gathered
+
+    def after_build(self, context) -> set:
+        return self.execute(context)
+
+    def invoke(self, context, event):
+        if bpy.app.background:  # modal handlers never run there
+            return self.execute(context)
+        try:
+            build = solve.geometry_job(self.gathered(context))
+        except (UserError, native.LightoptError) as error:
+            self.report({"ERROR"}, str(error))
+            return {"CANCELLED"}
+        if build is None:
+            return self.after_build(context)
+        session.job = build
+        self._watch(context)
+        return {"RUNNING_MODAL"}
+
+    def _watch(self, context) -> None:
+        session.progress_text = "Starting..."
+        self._next_status = time.monotonic() + STATUS_SECONDS
+        wm = context.window_manager
+        self._timer = wm.event_timer_add(0.1, window=context.window)
+        wm.modal_handler_add(self)
+        wm.progress_begin(0, 1000)
+
+    def modal(self, context, event):
+        job = session.job
+        if event.type == "ESC" and event.value == "PRESS":
+            job.cancel()
+            return {"RUNNING_MODAL"}
+        if event.type != "TIMER":
+            return {"PASS_THROUGH"}
+        if not job.finished:
+            self.show_progress(context, job)
+            return {"RUNNING_MODAL"}
+        return self.job_finished(context, job)
+
+    def show_progress(self, context, job) -> None:
+        """The job's progress in the sidebar and the status bar, every
+        STATUS_SECONDS (a redraw costs the solver's threads CPU time)."""
+        now = time.monotonic()
+        if now < self._next_status:
+            return
+        self._next_status = now + STATUS_SECONDS
+        session.progress_text = job.progress.describe()
+        context.window_manager.progress_update(int(1000 * job.progress.fraction))
+        if context.workspace is not None:
+            context.workspace.status_text_set(f"lightopt: {session.progress_text} "
+                                              "(Esc to stop)")
+
+    def job_finished(self, context, build: jobs.GeometryJob) -> set:
+        """The geometry's build ended: kept, and after_build() (which may go
+        on watching a job of its own); or why not."""
+        if build.error is None:
+            session.geometries.keep(self._gathered.arrays, build.result)
+            session.job_done()
+            result = self.after_build(context)
+            if "RUNNING_MODAL" not in result:
+                self.stop_watching(context)
+            return result
+        self.stop_watching(context)
+        if isinstance(build.error, native.Cancelled):
+            self.report({"INFO"}, "Cancelled while building the scene's BVH: nothing changed")
+        else:
+            self.report({"ERROR"}, str(build.error))
+        return {"CANCELLED"}
+
+    def stop_watching(self, context) -> None:
+        wm = context.window_manager
+        wm.event_timer_remove(self._timer)
+        wm.progress_end()
+        if context.workspace is not None:
+            context.workspace.status_text_set(None)
+        session.job_done()
+
+    def cancel(self, context):  # Blender closes the window or the file
+        session.job.cancel()
+        session.job.wait()
+        self.stop_watching(context)
+
+
 class LIGHTOPT_OT_retry_library(_Operator):
     bl_idname = "lightopt.retry_library"
     bl_label = "Retry Loading liblightopt"
@@ -135,17 +239,20 @@ class LIGHTOPT_OT_target_clear(_SceneOperator):
         return f"Cleared the target of {cleared} mesh(es)"
 
 
-class LIGHTOPT_OT_target_from_lighting(_SceneOperator):
+class LIGHTOPT_OT_target_from_lighting(_GeometryFirst, _SceneOperator):
     bl_idname = "lightopt.target_from_lighting"
     bl_label = "Target From Lighting"
     bl_description = ("Set the target of the selected meshes to what the lamps in the "
                       "scene give now (direct light, as the solver computes it)")
 
+    def gather(self, context):
+        names = frozenset(o.name for o in _selected_meshes(context))
+        return solve.gather_scene(context, original_meshes=names)
+
     def run(self, context):
-        meshes = _selected_meshes(context)
-        names = {o.name for o in meshes}
+        names = {o.name for o in _selected_meshes(context)}
         library = session.library()
-        gathered = solve.gather_scene(context, original_meshes=frozenset(names))
+        gathered = self.gathered(context)
         handle = library.context()
         scene = solve.native_scene(handle, gathered.arrays)
         every_lamp = lamps.user_lamps(context.scene) + lamps.lightopt_lamps(context.scene)
@@ -188,14 +295,14 @@ class LIGHTOPT_OT_weight_show(_SceneOperator):
         return None
 
 
-class LIGHTOPT_OT_find_candidates(_SceneOperator):
+class LIGHTOPT_OT_find_candidates(_GeometryFirst, _SceneOperator):
     bl_idname = "lightopt.find_candidates"
     bl_label = "Find Candidates"
     bl_description = ("Show where lights would be inserted for the lamps in the scene now "
                       "(arrows from vertex to proposed light, red to green by difference)")
 
     def run(self, context):
-        prepared = solve.prepare(context)
+        prepared = solve.prepare(context, gathered=self.gathered(context))
         lights = prepared.lights
         if not context.scene.lightopt.continue_previous:  # prepare() left lightopt's lamps out
             lights = np.concatenate([lights, lamps.lights_of(lamps.lightopt_lamps(context.scene),
@@ -207,7 +314,7 @@ class LIGHTOPT_OT_find_candidates(_SceneOperator):
         return f"{total} candidates above the threshold"
 
 
-class LIGHTOPT_OT_evaluate(_SceneOperator):
+class LIGHTOPT_OT_evaluate(_GeometryFirst, _SceneOperator):
     bl_idname = "lightopt.evaluate"
     bl_label = "Evaluate Lamps"
     bl_description = (f"Compute what the lamps in the scene give now: the color attributes "
@@ -216,7 +323,7 @@ class LIGHTOPT_OT_evaluate(_SceneOperator):
                       "table per object")
 
     def run(self, context):
-        shown = solve.evaluate_lamps(context)
+        shown = solve.evaluate_lamps(context, self.gathered(context))
         return f"Evaluated {len(shown.rows)} object(s) with a target"
 
 
@@ -233,20 +340,17 @@ VIEWPORT_SHARE = 0.05
 PREVIEW_DELAY_SECONDS = 3.0
 
 
-class LIGHTOPT_OT_optimize(bpy.types.Operator):
+class LIGHTOPT_OT_optimize(_GeometryFirst, bpy.types.Operator):
+    """Two stages on worker threads, both shown and cancellable: the
+    geometry's build (_GeometryFirst; skipped when the meshes are those of
+    the last press), then the run."""
     bl_idname = "lightopt.optimize"
     bl_label = "Optimize"
     bl_description = ("Place and optimize lamps for the target (Esc or Cancel stops "
                       "with the best lamps so far)")
     bl_options = {"REGISTER", "UNDO"}
 
-    _timer = None
-    _next_status = 0.0
     _next_viewport = 0.0
-
-    @classmethod
-    def poll(cls, context):
-        return session.job is None
 
     def _fail(self, error) -> set:
         self.report({"ERROR"}, str(error))
@@ -264,89 +368,41 @@ class LIGHTOPT_OT_optimize(bpy.types.Operator):
         self.report({"INFO"}, text)
         return {"FINISHED"}
 
-    def invoke(self, context, event):
-        """Two stages on worker threads, both shown and cancellable: the
-        geometry's build (its BVH; skipped when the meshes are those of the
-        last press), then the run."""
-        if bpy.app.background:  # modal handlers never run there
-            return self.execute(context)
-        try:
-            self._gathered = solve.gather_target(context)
-            session.job = solve.geometry_job(self._gathered)
-            if session.job is None:
-                self._start_run(context)
-        except (UserError, native.LightoptError) as error:
-            return self._fail(error)
-        session.progress_text = "Starting..."
-        self._next_status = time.monotonic() + STATUS_SECONDS
-        wm = context.window_manager
-        self._timer = wm.event_timer_add(0.1, window=context.window)
-        wm.modal_handler_add(self)
-        wm.progress_begin(0, 1000)
-        return {"RUNNING_MODAL"}
-
-    def _start_run(self, context) -> None:
+    def after_build(self, context) -> set:
         """The run, on the geometry now kept. Nothing in the scene changes
         before this (a build cancelled or failed leaves it as it was)."""
-        self._prepared = solve.prepare(context, gathered=self._gathered)
-        solve.start(context)
-        session.job = jobs.Job(solve.create_run(self._prepared)).start()
+        try:
+            self._prepared = solve.prepare(context, gathered=self.gathered(context))
+            solve.start(context)
+            session.job = jobs.Job(solve.create_run(self._prepared)).start()
+        except (UserError, native.LightoptError) as error:
+            return self._fail(error)
+        if self._timer is None:  # no build came first
+            self._watch(context)
         self._next_viewport = time.monotonic() + PREVIEW_DELAY_SECONDS
         from . import preview
         preview.enable()
+        return {"RUNNING_MODAL"}
 
-    def _built(self, context, build: jobs.GeometryJob) -> set:
-        """The geometry's build ended: kept, and the run started; or why not."""
-        if build.error is None:
-            session.geometries.keep(self._gathered.arrays, build.result)
-            try:
-                self._start_run(context)
-                return {"RUNNING_MODAL"}
-            except (UserError, native.LightoptError) as error:
-                build.error = error
-        self._stop(context)
-        if isinstance(build.error, native.Cancelled):
-            self.report({"INFO"}, "Cancelled while building the scene's BVH: nothing changed")
-            return {"CANCELLED"}
-        return self._fail(build.error)
-
-    def _show_progress(self, context) -> None:
-        """The progress in the status bar now and then; the sidebar and the
-        moving lights, which redraw the viewports, rarely: a viewport redraw
-        takes CPU time from the solver's threads (all of it with software
-        OpenGL, about a CPU-second a frame of the small office under Xvfb:
-        redrawn at every tick, a run took 3.5 times as long as in batch;
-        docs/RESULTS.md)."""
-        now = time.monotonic()
-        if now < self._next_status:
-            return
-        self._next_status = now + STATUS_SECONDS
+    def show_progress(self, context, job) -> None:
+        """Besides the progress (_GeometryFirst), the moving lights, which
+        redraw the viewports, rarely: a viewport redraw takes CPU time from
+        the solver's threads (all of it with software OpenGL, about a
+        CPU-second a frame of the small office under Xvfb: redrawn at every
+        tick, a run took 3.5 times as long as in batch; docs/RESULTS.md)."""
+        super().show_progress(context, job)
         from . import preview
-        job = session.job
-        session.progress_text = job.progress.describe()
-        context.window_manager.progress_update(int(1000 * job.progress.fraction))
-        if context.workspace is not None:
-            context.workspace.status_text_set(f"lightopt: {session.progress_text} "
-                                              "(Esc to stop)")
+        now = time.monotonic()
         if isinstance(job, jobs.Job) and now >= self._next_viewport and preview.drawn():
             # Spaced so that redrawing takes at most VIEWPORT_SHARE of the time.
             self._next_viewport = now + max(STATUS_SECONDS,
                                             preview.frame_seconds / VIEWPORT_SHARE)
             preview.set_lights(job.current_lights())  # tags the viewports, sidebar included
 
-    def modal(self, context, event):
-        job = session.job
-        if event.type == "ESC" and event.value == "PRESS":
-            job.cancel()
-            return {"RUNNING_MODAL"}
-        if event.type != "TIMER":
-            return {"PASS_THROUGH"}
-        if not job.finished:
-            self._show_progress(context)
-            return {"RUNNING_MODAL"}
+    def job_finished(self, context, job) -> set:
         if isinstance(job, jobs.GeometryJob):
-            return self._built(context, job)
-        self._stop(context)
+            return super().job_finished(context, job)
+        self.stop_watching(context)
         if job.error is not None:
             return self._fail(job.error)
         try:
@@ -358,20 +414,10 @@ class LIGHTOPT_OT_optimize(bpy.types.Operator):
         self.report({"INFO"}, text)
         return {"FINISHED"}
 
-    def _stop(self, context) -> None:
+    def stop_watching(self, context) -> None:
         from . import preview
         preview.disable()
-        wm = context.window_manager
-        wm.event_timer_remove(self._timer)
-        wm.progress_end()
-        if context.workspace is not None:
-            context.workspace.status_text_set(None)
-        session.job_done()
-
-    def cancel(self, context):  # Blender closes the window or the file
-        session.job.cancel()
-        session.job.wait()
-        self._stop(context)
+        super().stop_watching(context)
 
 
 class LIGHTOPT_OT_cancel(bpy.types.Operator):

@@ -188,10 +188,11 @@ def start(context) -> None:
     achieved.clear()
 
 
-def evaluate_lamps(context) -> "achieved.Shown":
+def evaluate_lamps(context, gathered=None) -> "achieved.Shown":
     """The lamps in the scene now, against the target: both colour
-    attributes and the per-object table (Evaluate)."""
-    _, gathered, scene, options = _target_scene(context)
+    attributes and the per-object table (Evaluate). gathered: as
+    gather_target() read the scene, when it was read already."""
+    _, gathered, scene, options = _target_scene(context, gathered=gathered)
     every = lamps.user_lamps(context.scene) + lamps.lightopt_lamps(context.scene)
     achieved.record(context, scene, options, gathered, scene.unlit_targets(options),
                  lamps.lights_of(every, native.LIGHT_KEEP, scene))

@@ -6,7 +6,8 @@ modal operators run:
 
 Steps, driven by a timer: build the small office, open the lightopt tab,
 press Optimise with a million-vertex plane added and stop its BVH build
-with Esc (nothing changes), then, without the plane, Optimise (modal: worker thread, progress, lights drawn while they move),
+with Esc (nothing changes), Evaluate Lamps there (built, then evaluated),
+then, without the plane, Optimise (modal: worker thread, progress, lights drawn while they move),
 check that one Undo removes the whole result and Redo brings it back, then a
 long run stopped with a simulated Esc, which keeps the best lamps so far.
 Then Find Candidates draws the arrows for the lamps the stopped run kept;
@@ -184,6 +185,14 @@ def cancel_a_geometry_build():
     assert build.progress.fraction < 1.0, build.progress.fraction
     assert (scene.lightopt.result_text, lightopt_lamp_names()) == before, "a cancelled build changed the scene"
     log("Esc stopped the geometry's build at", build.progress.describe())
+    # Evaluate Lamps builds it the same way, to the end, and then evaluates.
+    with override():
+        assert bpy.ops.lightopt.evaluate("INVOKE_DEFAULT") == {"RUNNING_MODAL"}
+    assert isinstance(session.job, jobs.GeometryJob)
+    while session.job is not None:
+        yield 0.1
+    assert results.shown is not None and len(results.shown.rows) == 2, "Evaluate did not finish"
+    log("Evaluate built the geometry on a worker, then evaluated")
     bpy.data.objects.remove(plane)
     bpy.ops.ed.undo_push(message="Small office")
 
