@@ -210,6 +210,24 @@ typedef struct lo_progress {
  * lo_run_execute. */
 typedef int (*lo_progress_fn)(const lo_progress *progress, void *user_data);
 
+/* Told how far a build is (a geometry's BVH, the indirect-light
+ * transport), fraction 0..1; return non-zero to stop it (LO_CANCELLED).
+ * (3.2) */
+typedef int (*lo_build_progress_fn)(double fraction, void *user_data);
+
+/* For a caller that polls rather than takes calls from a build's threads (a
+ * UI thread; Python, whose callbacks need its global lock): pass
+ * lo_build_watch_progress as the progress and an lo_build_watch as its
+ * user_data. The build stores its fraction there, and stops once cancel is
+ * non-zero, set from any thread. The library reads and writes both
+ * atomically; the caller's thread reads fraction and sets cancel with plain
+ * aligned accesses. (3.2) */
+typedef struct lo_build_watch {
+    double fraction;
+    int32_t cancel;
+} lo_build_watch;
+LO_API int lo_build_watch_progress(double fraction, void *watch);
+
 typedef struct lo_run_summary {
     uint64_t evaluations;
     int32_t effective_iterations;
@@ -281,13 +299,11 @@ LO_API lo_status lo_geometry_create(lo_context *ctx, size_t vertex_count, const 
                                     const float *normals, const float *albedo,
                                     size_t triangle_count, const uint32_t *triangles,
                                     lo_geometry **out);
-/* The same, telling progress how much of the BVH is built (fraction 0..1:
- * 0 first, 1 last, at most once per percent between); the BVH is nearly all
- * of the time. progress may be called on the calling thread or on the
- * library's build threads, one call at a time. When it returns non-zero the
- * build stops: LO_CANCELLED, *out NULL, nothing kept. progress may be NULL.
- * (3.2) */
-typedef int (*lo_build_progress_fn)(double fraction, void *user_data);
+/* The same, telling progress how much of the BVH is built (0 first, 1 last,
+ * at most once per percent between); the BVH is nearly all of the time.
+ * progress may be called on the calling thread or on the library's build
+ * threads, one call at a time. When it returns non-zero the build stops:
+ * LO_CANCELLED, *out NULL, nothing kept. progress may be NULL. (3.2) */
 LO_API lo_status lo_geometry_create_with_progress(lo_context *ctx, size_t vertex_count,
                                                   const float *positions, const float *normals,
                                                   const float *albedo, size_t triangle_count,
@@ -417,6 +433,16 @@ LO_API lo_status lo_scene_grid_lights(const lo_scene *scene, const lo_options *o
 LO_API lo_status lo_scene_evaluate(lo_scene *scene, const lo_options *options,
                                    size_t light_count, const lo_light *lights, float *radiance,
                                    lo_evaluation *evaluation, double *gradient);
+
+/* Traces now what lo_scene_evaluate (with radiance when every_vertex is
+ * non-zero), lo_scene_find_candidates or lo_scene_plan with lights would
+ * trace on first need: the indirect-light transport the effects plan asks
+ * for, kept with the geometry. Nothing when the plan needs none or the
+ * geometry holds it already. progress (may be NULL) is told the fraction
+ * traced, on the calling thread; when it returns non-zero the trace stops:
+ * LO_CANCELLED, nothing kept. (3.2) */
+LO_API lo_status lo_scene_prepare(lo_scene *scene, const lo_options *options, int every_vertex,
+                                  lo_build_progress_fn progress, void *user_data);
 
 /* The effects plan: which effects the solver simulates for this scene and
  * options (colour, shadows, indirect light), each with the reason, as JSON

@@ -63,6 +63,11 @@ void Objective::gatherEveryVertex() {
     indirect_.emplace(scene_, transportFor(scene_, settings_, build_progress_, true), plan_.bounces);
 }
 
+void Objective::prepare(bool all_vertices) {
+    completePlan();
+    if (all_vertices) gatherEveryVertex();
+}
+
 Evaluation Objective::evaluate(const LightSet &lights, bool with_gradient, bool all_vertices) {
     if (!lights.empty()) completePlan();
     if (all_vertices) gatherEveryVertex();

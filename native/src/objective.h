@@ -67,6 +67,9 @@ public:
     // Decides indirect light and shadows now (tracing the transport when the
     // plan may need it); nothing when they are decided already.
     void completePlan();
+    // What an evaluation of lights traces on first need, traced now: the
+    // plan completed and, for all_vertices, the gather into every vertex.
+    void prepare(bool all_vertices);
     const DirectLighting &direct() const { return direct_; }
 
 private:

@@ -2,6 +2,8 @@
 // and default options, released in reverse order after each test.
 #pragma once
 
+#include <vector>
+
 #include <gtest/gtest.h>
 
 #include "lightopt.h"
@@ -34,5 +36,18 @@ protected:
     lo_scene *scene = nullptr;
     lo_options *options = nullptr;
 };
+
+// An lo_build_progress_fn's reports, and a cancel: the first report above
+// cancel_above stops the build.
+struct ProgressLog {
+    std::vector<double> fractions;
+    double cancel_above = 2.0;
+};
+
+inline int logProgress(double fraction, void *user_data) {
+    auto *log = static_cast<ProgressLog *>(user_data);
+    log->fractions.push_back(fraction);
+    return fraction > log->cancel_above;
+}
 
 }  // namespace lightopt::test

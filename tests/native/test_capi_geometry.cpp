@@ -175,18 +175,10 @@ TEST_F(CapiGeometry, BadGeometriesAndMissingHandlesAreNamed) {
     lo_geometry_release(nullptr);  // as free(NULL): nothing
 }
 
+using lightopt::test::logProgress;
+using lightopt::test::ProgressLog;
+
 // A build big enough for Embree's builder to report between its ends.
-struct ProgressLog {
-    std::vector<double> fractions;
-    double cancel_above = 2.0;  // the first report above this fraction cancels
-};
-
-int logProgress(double fraction, void *user_data) {
-    auto *log = static_cast<ProgressLog *>(user_data);
-    log->fractions.push_back(fraction);
-    return fraction > log->cancel_above;
-}
-
 class CapiGeometryBuild : public CapiGeometry {
 protected:
     void SetUp() override {
@@ -228,6 +220,24 @@ TEST_F(CapiGeometryBuild, ACancelDuringTheBvhBuildStopsItAndKeepsNothing) {
     ProgressLog again;
     ASSERT_EQ(build(again, &built), LO_OK) << lo_last_error(ctx);
     lo_geometry_release(built);
+}
+
+TEST_F(CapiGeometryBuild, AWatchHoldsTheFractionAndTakesTheCancel) {
+    lo_build_watch watch{-1.0, 0};
+    lo_geometry *built = nullptr;
+    const auto create = [&] {
+        return lo_geometry_create_with_progress(ctx, big.vertexCount(), big.positions.data(), big.normals.data(),
+                                                big.albedo.data(), big.triangles.size() / 3,
+                                                big.triangles.data(), lo_build_watch_progress, &watch, &built);
+    };
+    ASSERT_EQ(create(), LO_OK) << lo_last_error(ctx);
+    EXPECT_EQ(watch.fraction, 1.0);
+    lo_geometry_release(built);
+    watch = {-1.0, 1};
+    EXPECT_EQ(create(), LO_CANCELLED);
+    EXPECT_EQ(watch.fraction, 0.0);  // stopped at its first report
+    EXPECT_EQ(built, nullptr);
+    EXPECT_EQ(lo_build_watch_progress(0.5, nullptr), 0);
 }
 
 TEST_F(CapiGeometryBuild, ACancelBeforeTheBvhIsStartedIsHonoured) {

@@ -59,4 +59,33 @@ TEST_F(CapiPlan, ASmallBufferOrNoSizePointerIsAnError) {
     EXPECT_EQ(lo_scene_plan(nullptr, nullptr, nullptr, 0, &needed), LO_ERROR_INVALID_ARGUMENT);
 }
 
+using lightopt::test::logProgress;
+using lightopt::test::ProgressLog;
+
+TEST_F(CapiPlan, PrepareTracesTheTransportOnceTellingItsProgress) {
+    ProgressLog log;
+    ASSERT_EQ(lo_scene_prepare(scene, options, 1, logProgress, &log), LO_OK) << lo_last_error(ctx);
+    ASSERT_GE(log.fractions.size(), 2u);
+    EXPECT_EQ(log.fractions.back(), 1.0);
+    for (size_t i = 1; i < log.fractions.size(); ++i) EXPECT_GE(log.fractions[i], log.fractions[i - 1]) << i;
+    ProgressLog again;  // kept with the geometry: nothing to trace
+    ASSERT_EQ(lo_scene_prepare(scene, options, 1, logProgress, &again), LO_OK);
+    EXPECT_TRUE(again.fractions.empty());
+    ProgressLog direct;  // a plan without indirect light traces nothing
+    set("indirect", "off");
+    EXPECT_EQ(lo_scene_prepare(scene, options, 1, logProgress, &direct), LO_OK);
+    EXPECT_TRUE(direct.fractions.empty());
+}
+
+TEST_F(CapiPlan, ACancelledPrepareKeepsNothing) {
+    ProgressLog log;
+    log.cancel_above = -1.0;
+    EXPECT_EQ(lo_scene_prepare(scene, options, 0, logProgress, &log), LO_CANCELLED);
+    EXPECT_NE(std::string(lo_last_error(ctx)).find("of the indirect-light transport built"), std::string::npos)
+        << lo_last_error(ctx);
+    ProgressLog again;
+    ASSERT_EQ(lo_scene_prepare(scene, options, 0, logProgress, &again), LO_OK) << lo_last_error(ctx);
+    EXPECT_EQ(again.fractions.back(), 1.0) << "the cancelled trace was kept";
+}
+
 }  // namespace

@@ -58,8 +58,12 @@ class _Operator(bpy.types.Operator):
     """Turns a UserError or LightoptError into a report and CANCELLED."""
 
     def execute(self, context):
+        return self.reported(self.run, context)
+
+    def reported(self, step, context) -> set:
+        """step(context) -> message or None, its failure reported."""
         try:
-            message = self.run(context)
+            message = step(context)
         except (UserError, native.LightoptError) as error:
             self.report({"ERROR"}, str(error))
             return {"CANCELLED"}
@@ -74,13 +78,15 @@ class _SceneOperator(_Operator):
 
 
 class _GeometryFirst:
-    """For a press that reads the scene's geometry. In a window, when the
-    meshes are not those of the last press, their BVH is built first on a
-    worker thread (session.job: progress in the sidebar and the status bar;
-    Esc or Cancel stops it and nothing changes); then after_build() goes on.
-    Subclasses say what they gather (gather()) and may watch a job of their
-    own after the build (job_finished(), show_progress())."""
-    _timer = None
+    """For a press that reads the scene's geometry and evaluates lights on
+    it. In a window the slow native parts run on worker threads, watched
+    (session.job: progress in the sidebar and the status bar; Esc or Cancel
+    stops them and nothing changes): first the meshes' BVH, when they are
+    not those of the last press; then, after setup(), what conclude() will
+    evaluate (Scene.prepare: the indirect-light transport, once per
+    geometry); then conclude() on the UI thread. Run as a script or in
+    blender -b, run() does all on the calling thread."""
+    _watching = False
     _gathered = None
 
     @classmethod
@@ -96,8 +102,34 @@ class _GeometryFirst:
             self._gathered = self.gather(context)
         return self._gathered
 
+    def setup(self, context) -> None:
+        """Reads the scene for conclude() (bpy: the UI thread)."""
+
+    def evaluates(self):
+        """(scene, options, every_vertex) of what conclude() evaluates, or
+        None when it evaluates no light."""
+        return None
+
+    def conclude(self, context) -> str | None:
+        raise NotImplementedError
+
+    def run(self, context):
+        self.setup(context)
+        return self.conclude(context)
+
     def after_build(self, context) -> set:
-        return self.execute(context)
+        """The geometry is kept: setup(), then the trace on a worker."""
+        try:
+            self.setup(context)
+            evaluated = self.evaluates()
+        except (UserError, native.LightoptError) as error:
+            self.report({"ERROR"}, str(error))
+            return {"CANCELLED"}
+        if evaluated is None:
+            return self.reported(self.conclude, context)
+        session.job = jobs.PrepareJob(*evaluated).start()
+        self.watch(context)
+        return {"RUNNING_MODAL"}
 
     def invoke(self, context, event):
         if bpy.app.background:  # modal handlers never run there
@@ -110,10 +142,15 @@ class _GeometryFirst:
         if build is None:
             return self.after_build(context)
         session.job = build
-        self._watch(context)
+        self.watch(context)
         return {"RUNNING_MODAL"}
 
-    def _watch(self, context) -> None:
+    def watch(self, context) -> None:
+        """Watches session.job from a timer (once per press: a second job
+        goes on in the same watch)."""
+        if self._watching:
+            return
+        self._watching = True
         session.progress_text = "Starting..."
         self._next_status = time.monotonic() + STATUS_SECONDS
         wm = context.window_manager
@@ -146,30 +183,36 @@ class _GeometryFirst:
             context.workspace.status_text_set(f"lightopt: {session.progress_text} "
                                               "(Esc to stop)")
 
-    def job_finished(self, context, build: jobs.GeometryJob) -> set:
-        """The geometry's build ended: kept, and after_build() (which may go
-        on watching a job of its own); or why not."""
-        if build.error is None:
-            session.geometries.keep(self._gathered.arrays, build.result)
+    def job_finished(self, context, job) -> set:
+        """A build ended: the geometry kept and after_build(), or the trace
+        done and conclude(); or why not. A next step that watches a job of
+        its own keeps the watch."""
+        if job.error is None:
+            if isinstance(job, jobs.GeometryJob):
+                session.geometries.keep(self._gathered.arrays, job.result)
             session.job_done()
-            result = self.after_build(context)
+            result = (self.after_build(context) if isinstance(job, jobs.GeometryJob)
+                      else self.reported(self.conclude, context))
             if "RUNNING_MODAL" not in result:
                 self.stop_watching(context)
             return result
         self.stop_watching(context)
-        if isinstance(build.error, native.Cancelled):
-            self.report({"INFO"}, "Cancelled while building the scene's BVH: nothing changed")
+        if isinstance(job.error, native.Cancelled):
+            self.report({"INFO"}, f"Cancelled while {job.progress.what}: nothing changed")
         else:
-            self.report({"ERROR"}, str(build.error))
+            self.report({"ERROR"}, str(job.error))
         return {"CANCELLED"}
 
     def stop_watching(self, context) -> None:
+        session.job_done()
+        if not self._watching:
+            return
+        self._watching = False
         wm = context.window_manager
         wm.event_timer_remove(self._timer)
         wm.progress_end()
         if context.workspace is not None:
             context.workspace.status_text_set(None)
-        session.job_done()
 
     def cancel(self, context):  # Blender closes the window or the file
         session.job.cancel()
@@ -249,16 +292,20 @@ class LIGHTOPT_OT_target_from_lighting(_GeometryFirst, _SceneOperator):
         names = frozenset(o.name for o in _selected_meshes(context))
         return solve.gather_scene(context, original_meshes=names)
 
-    def run(self, context):
-        names = {o.name for o in _selected_meshes(context)}
-        library = session.library()
-        gathered = self.gathered(context)
-        handle = library.context()
-        scene = solve.native_scene(handle, gathered.arrays)
+    def setup(self, context) -> None:
+        handle = session.library().context()
+        self._scene = solve.native_scene(handle, self.gathered(context).arrays)
         every_lamp = lamps.user_lamps(context.scene) + lamps.lightopt_lamps(context.scene)
-        lights = lamps.lights_of(every_lamp, native.LIGHT_KEEP, scene)
-        options = solve.solver_options(handle, context.scene)
-        radiance = scene.evaluate(lights, options, radiance=True).radiance
+        self._lights = lamps.lights_of(every_lamp, native.LIGHT_KEEP, self._scene)
+        self._options = solve.solver_options(handle, context.scene)
+
+    def evaluates(self):
+        return (self._scene, self._options, True) if len(self._lights) else None
+
+    def conclude(self, context):
+        names = {o.name for o in _selected_meshes(context)}
+        gathered = self.gathered(context)
+        radiance = self._scene.evaluate(self._lights, self._options, radiance=True).radiance
         props = context.scene.lightopt
         written = 0
         for source in gathered.sources:
@@ -273,7 +320,7 @@ class LIGHTOPT_OT_target_from_lighting(_GeometryFirst, _SceneOperator):
             ensure_target(mesh).data.foreach_set("color", rgba.ravel())
             mesh.update()
             written += 1
-        return f"Target set from {len(lights)} lamp(s) on {written} mesh(es)"
+        return f"Target set from {len(self._lights)} lamp(s) on {written} mesh(es)"
 
 
 class LIGHTOPT_OT_weight_show(_SceneOperator):
@@ -301,14 +348,19 @@ class LIGHTOPT_OT_find_candidates(_GeometryFirst, _SceneOperator):
     bl_description = ("Show where lights would be inserted for the lamps in the scene now "
                       "(arrows from vertex to proposed light, red to green by difference)")
 
-    def run(self, context):
-        prepared = solve.prepare(context, gathered=self.gathered(context))
-        lights = prepared.lights
+    def setup(self, context) -> None:
+        self._prepared = prepared = solve.prepare(context, gathered=self.gathered(context))
+        self._lights = prepared.lights
         if not context.scene.lightopt.continue_previous:  # prepare() left lightopt's lamps out
-            lights = np.concatenate([lights, lamps.lights_of(lamps.lightopt_lamps(context.scene),
-                                                             native.LIGHT_FREE_ALL,
-                                                             prepared.scene)])
-        candidates = prepared.scene.find_candidates(lights, prepared.options)
+            self._lights = np.concatenate([self._lights, lamps.lights_of(
+                lamps.lightopt_lamps(context.scene), native.LIGHT_FREE_ALL, prepared.scene)])
+
+    def evaluates(self):
+        return ((self._prepared.scene, self._prepared.options, False) if len(self._lights)
+                else None)
+
+    def conclude(self, context):
+        candidates = self._prepared.scene.find_candidates(self._lights, self._prepared.options)
         total, _ = candidates.counts()
         overlay.draw_candidates(context.scene, candidates.shown())
         return f"{total} candidates above the threshold"
@@ -322,8 +374,15 @@ class LIGHTOPT_OT_evaluate(_GeometryFirst, _SceneOperator):
                       f"'{results.RATIO_ATTRIBUTE}' (achieved / target as false color), and the "
                       "table per object")
 
-    def run(self, context):
-        shown = solve.evaluate_lamps(context, self.gathered(context))
+    def setup(self, context) -> None:
+        self._evaluation = solve.lamps_evaluation(context, self.gathered(context))
+
+    def evaluates(self):
+        evaluation = self._evaluation
+        return (evaluation.scene, evaluation.options, True) if len(evaluation.lights) else None
+
+    def conclude(self, context):
+        shown = solve.record_evaluation(context, self._evaluation)
         return f"Evaluated {len(shown.rows)} object(s) with a target"
 
 
@@ -343,7 +402,7 @@ PREVIEW_DELAY_SECONDS = 3.0
 class LIGHTOPT_OT_optimize(_GeometryFirst, bpy.types.Operator):
     """Two stages on worker threads, both shown and cancellable: the
     geometry's build (_GeometryFirst; skipped when the meshes are those of
-    the last press), then the run."""
+    the last press), then the run, which traces the transport itself."""
     bl_idname = "lightopt.optimize"
     bl_label = "Optimize"
     bl_description = ("Place and optimize lamps for the target (Esc or Cancel stops "
@@ -377,8 +436,7 @@ class LIGHTOPT_OT_optimize(_GeometryFirst, bpy.types.Operator):
             session.job = jobs.Job(solve.create_run(self._prepared)).start()
         except (UserError, native.LightoptError) as error:
             return self._fail(error)
-        if self._timer is None:  # no build came first
-            self._watch(context)
+        self.watch(context)
         self._next_viewport = time.monotonic() + PREVIEW_DELAY_SECONDS
         from . import preview
         preview.enable()
@@ -423,7 +481,8 @@ class LIGHTOPT_OT_optimize(_GeometryFirst, bpy.types.Operator):
 class LIGHTOPT_OT_cancel(bpy.types.Operator):
     bl_idname = "lightopt.cancel"
     bl_label = "Cancel"
-    bl_description = "Stop the run; the best lamps so far are kept"
+    bl_description = ("Stop the run (the best lamps so far are kept) or the build before it "
+                      "(nothing changes)")
 
     @classmethod
     def poll(cls, context):

@@ -188,14 +188,28 @@ def start(context) -> None:
     achieved.clear()
 
 
-def evaluate_lamps(context, gathered=None) -> "achieved.Shown":
-    """The lamps in the scene now, against the target: both colour
-    attributes and the per-object table (Evaluate). gathered: as
-    gather_target() read the scene, when it was read already."""
+@dataclass
+class LampsEvaluation:
+    """What Evaluate Lamps evaluates: every lamp in the scene, as it is."""
+    gathered: gather.Gathered
+    scene: native.Scene
+    options: native.Options
+    lights: np.ndarray
+
+
+def lamps_evaluation(context, gathered=None) -> LampsEvaluation:
+    """gathered: as gather_target() read the scene, when it was read already."""
     _, gathered, scene, options = _target_scene(context, gathered=gathered)
     every = lamps.user_lamps(context.scene) + lamps.lightopt_lamps(context.scene)
-    achieved.record(context, scene, options, gathered, scene.unlit_targets(options),
-                 lamps.lights_of(every, native.LIGHT_KEEP, scene))
+    return LampsEvaluation(gathered, scene, options, lamps.lights_of(every, native.LIGHT_KEEP, scene))
+
+
+def record_evaluation(context, evaluation: LampsEvaluation) -> "achieved.Shown":
+    """The lamps against the target: both colour attributes and the
+    per-object table."""
+    scene, options = evaluation.scene, evaluation.options
+    achieved.record(context, scene, options, evaluation.gathered, scene.unlit_targets(options),
+                    evaluation.lights)
     return achieved.shown
 
 

@@ -6,15 +6,16 @@ ctypes releases the GIL for it, and the worker never runs Python (nor bpy)
 until the run ends, so it neither waits for the UI's GIL nor holds it. The
 UI thread polls from a timer: lo_run_progress, lo_run_current_lights (both
 safe during execute) and lo_run_cancel; a cancelled run still ends with its
-best lights. A geometry's build has no such poll: its callback (at most one
-call per percent of the BVH) stores the fraction and answers the cancel.
+best lights. A build (the geometry's BVH, the indirect-light transport)
+is watched alike: the library's own callback stores its fraction in an
+lo_build_watch and reads its cancel there, so no Python runs on its threads.
 """
 from __future__ import annotations
 
 import threading
 from dataclasses import dataclass
 
-from .native import Context, Geometry, Run
+from .native import Context, Geometry, LoBuildWatch, Options, Run, Scene
 
 
 @dataclass(frozen=True)
@@ -68,11 +69,11 @@ class Progress:
 
 @dataclass(frozen=True)
 class BuildProgress:
-    fraction: float = 0.0  # of the geometry's BVH built
+    what: str  # what is built, for people
+    fraction: float = 0.0
 
     def describe(self) -> str:
-        return (f"building the scene's ray-tracing structure (BVH), "
-                f"{100.0 * self.fraction:.0f}% (once per geometry)")
+        return f"{self.what}, {100.0 * self.fraction:.0f}% (once per geometry)"
 
 
 class _Worker:
@@ -112,25 +113,48 @@ class _Worker:
         self.cancel_requested = True
 
 
-class GeometryJob(_Worker):
-    """Builds the geometry of packing.SceneArrays; a cancel stops the build
-    (error: native.Cancelled) and keeps nothing."""
+class _BuildJob(_Worker):
+    """A build that tells its progress to a native LoBuildWatch, polled
+    here; a cancel stops it (error: native.Cancelled) and keeps nothing."""
+    WHAT = ""
+
+    def __init__(self, name: str):
+        super().__init__(name)
+        self._watch = LoBuildWatch()
+
+    def cancel(self) -> None:
+        super().cancel()
+        self._watch.cancel = 1
+
+    @property
+    def progress(self) -> BuildProgress:
+        return BuildProgress(self.WHAT, max(0.0, float(self._watch.fraction)))
+
+
+class GeometryJob(_BuildJob):
+    """Builds the geometry of packing.SceneArrays (its BVH)."""
+    WHAT = "building the scene's ray-tracing structure (BVH)"
 
     def __init__(self, context: Context, arrays):
         super().__init__("lightopt-geometry")
         self._context, self._arrays = context, arrays
-        self._fraction = 0.0
 
     def _call(self) -> Geometry:
-        return Geometry.from_arrays(self._context, self._arrays, self._told)
+        return Geometry.from_arrays(self._context, self._arrays, self._watch)
 
-    def _told(self, fraction: float) -> bool:
-        self._fraction = fraction
-        return self.cancel_requested
 
-    @property
-    def progress(self) -> BuildProgress:
-        return BuildProgress(self._fraction)
+class PrepareJob(_BuildJob):
+    """Traces what evaluating lights on a scene needs (Scene.prepare: the
+    indirect-light transport), so that the evaluation after it, on the UI
+    thread, traces nothing."""
+    WHAT = "tracing indirect light"
+
+    def __init__(self, scene: Scene, options: Options, every_vertex: bool):
+        super().__init__("lightopt-prepare")
+        self._scene, self._options, self._every_vertex = scene, options, every_vertex
+
+    def _call(self) -> None:
+        self._scene.prepare(self._options, self._every_vertex, self._watch)
 
 
 class Job(_Worker):

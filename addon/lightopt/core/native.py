@@ -164,17 +164,19 @@ PROGRESS_FN = ctypes.CFUNCTYPE(c_int, POINTER(LoProgress), c_void_p)
 BUILD_PROGRESS_FN = ctypes.CFUNCTYPE(c_int, c_double, c_void_p)
 
 
-def _cancelling_callback(kind, progress, read=lambda argument: argument):
-    """A C progress callback of type kind that hands progress(read(its first
-    argument)) and returns 1 (stop) when that is true or raises (an exception
-    must not unwind through C++); NULL when progress is None."""
-    def trampoline(argument, _user):
-        try:
-            return 1 if progress(read(argument)) else 0
-        except Exception:
-            return 1
-    return kind(trampoline) if progress else kind()
+class LoBuildWatch(Structure):
+    """Polled from the UI thread while a build runs on another: the library
+    stores the fraction built; cancel = 1 stops it. The build's threads never
+    run Python (no callback, so they never wait for the GIL)."""
+    _fields_ = [("fraction", c_double), ("cancel", c_int32)]
 
+
+def _watched(library, watch):
+    """The (progress, user_data) arguments that tell a build's progress to
+    watch: the library's own lo_build_watch_progress, or none."""
+    if watch is None:
+        return BUILD_PROGRESS_FN(), None
+    return ctypes.cast(library.lo_build_watch_progress, BUILD_PROGRESS_FN), ctypes.byref(watch)
 
 _ctx, _opt, _geometry, _scene, _cand, _run = (c_void_p,) * 6
 _f32, _u32, _f64 = POINTER(c_float), POINTER(c_uint32), POINTER(c_double)
@@ -203,6 +205,7 @@ _FUNCTIONS = {
     "lo_geometry_create_with_progress": (_status, [_ctx, c_size_t, _f32, _f32, _f32, c_size_t,
                                                    _u32, BUILD_PROGRESS_FN, c_void_p,
                                                    POINTER(c_void_p)]),
+    "lo_build_watch_progress": (c_int, [c_double, c_void_p]),
     "lo_geometry_retain": (None, [_geometry]),
     "lo_geometry_release": (None, [_geometry]),
     "lo_geometry_counts": (_status, [_geometry, POINTER(c_size_t), POINTER(c_size_t)]),
@@ -217,6 +220,7 @@ _FUNCTIONS = {
                                   POINTER(c_void_p)]),
     "lo_scene_load": (_status, [_ctx, c_char_p, POINTER(c_void_p)]),
     "lo_scene_destroy": (None, [_scene]),
+    "lo_scene_prepare": (_status, [_scene, _opt, c_int, BUILD_PROGRESS_FN, c_void_p]),
     "lo_scene_counts": (_status, [_scene, POINTER(c_size_t), POINTER(c_size_t),
                                   POINTER(c_size_t)]),
     "lo_scene_arrays": (_status, [_scene, _f32, _f32, _f32, _f32, _f32, _u32]),
@@ -552,17 +556,17 @@ class Geometry(_Handle):
     only (a scene keeps its own)."""
 
     @classmethod
-    def from_arrays(cls, context: Context, arrays, progress=None) -> "Geometry":
-        """progress(fraction of the BVH built) -> bool (true cancels: Cancelled
-        is raised) may be called on the library's build threads."""
-        callback = _cancelling_callback(BUILD_PROGRESS_FN, progress)
+    def from_arrays(cls, context: Context, arrays, watch: "LoBuildWatch | None" = None
+                    ) -> "Geometry":
+        """watch, when given, is told the fraction of the BVH built, and a
+        cancel set in it (from any thread) stops the build: Cancelled."""
         handle = c_void_p()
         lib = context.library
         context.check(lib.lo_geometry_create_with_progress(
             context.handle, arrays.vertex_count, _pointer(arrays.positions, c_float),
             _pointer(arrays.normals, c_float), _pointer(arrays.albedo, c_float),
-            arrays.triangle_count, _pointer(arrays.triangles, c_uint32), callback, None,
-            ctypes.byref(handle)))
+            arrays.triangle_count, _pointer(arrays.triangles, c_uint32),
+            *_watched(context.library, watch), ctypes.byref(handle)))
         return cls(context, handle, lib.lo_geometry_release)
 
     def counts(self) -> tuple[int, int]:
@@ -727,6 +731,16 @@ class Scene(_Handle):
             _pointer(gradient_out, c_double)))
         return Evaluation(evaluation, radiance_out, gradient_out)
 
+    def prepare(self, options: Options | None = None, every_vertex: bool = False,
+                watch: "LoBuildWatch | None" = None) -> None:
+        """Traces now what evaluating lights with these options would trace
+        on first need (the indirect-light transport, kept with the geometry;
+        every_vertex: as evaluate(radiance=True) needs it). watch: as for
+        Geometry.from_arrays, the fraction traced."""
+        self.context.check(self.library.lo_scene_prepare(
+            self.handle, _handle_of(options), int(every_vertex),
+            *_watched(self.library, watch)))
+
     def plan(self, options: Options | None = None) -> dict:
         """The effects plan a run with these options follows: for "color",
         "shadows" and "indirect" whether it is on and why, and "lines", one
@@ -788,7 +802,12 @@ class Run(_Handle):
     def execute(self, progress=None) -> "LoRunSummary":
         """progress(LoProgress) -> bool (true cancels) is called after every
         evaluation on the calling thread."""
-        callback = _cancelling_callback(PROGRESS_FN, progress, lambda pointer: pointer.contents)
+        def trampoline(pointer, _user):
+            try:
+                return 1 if progress(pointer.contents) else 0
+            except Exception:  # an exception must not unwind through C++
+                return 1
+        callback = PROGRESS_FN(trampoline) if progress else PROGRESS_FN()
         self.context.check(self.library.lo_run_execute(self.handle, callback, None))
         return self.summary()
 

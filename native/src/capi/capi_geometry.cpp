@@ -1,5 +1,7 @@
 // Geometry entry points: creation and the reference count (as Embree's
 // rtcRetainScene / rtcReleaseScene).
+#include <atomic>
+
 #include "capi/handles.h"
 
 using namespace lightopt;
@@ -19,9 +21,24 @@ GeometryReference referenceTo(lo_geometry *handle) {
     return GeometryReference(handle);
 }
 
+BuildProgress buildProgressOf(lo_build_progress_fn progress, void *user_data, const char *what) {
+    if (!progress) return {};
+    return [progress, user_data, what](double fraction) {
+        if (progress(fraction, user_data))
+            fail(LO_CANCELLED, "cancelled with ", int(100.0 * fraction), "% of ", what, " built; nothing was kept");
+    };
+}
+
 }  // namespace lightopt::capi
 
 extern "C" {
+
+int lo_build_watch_progress(double fraction, void *watch) {
+    auto *told = static_cast<lo_build_watch *>(watch);
+    if (!told) return 0;
+    std::atomic_ref<double>(told->fraction).store(fraction, std::memory_order_relaxed);
+    return std::atomic_ref<int32_t>(told->cancel).load(std::memory_order_relaxed) != 0;
+}
 
 lo_status lo_geometry_create(lo_context *ctx, size_t vertex_count, const float *positions,
                              const float *normals, const float *albedo, size_t triangle_count,
@@ -37,13 +54,7 @@ lo_status lo_geometry_create_with_progress(lo_context *ctx, size_t vertex_count,
     if (!ctx || !out) return refuseNull(__func__);
     *out = nullptr;
     return guarded(ctx, [&] {
-        BuildProgress told;
-        if (progress)
-            told = [progress, user_data](double fraction) {
-                if (progress(fraction, user_data))
-                    fail(LO_CANCELLED, "the geometry build was cancelled with ", int(100.0 * fraction),
-                         "% of its BVH built; nothing was kept");
-            };
+        const BuildProgress told = capi::buildProgressOf(progress, user_data, "the geometry's BVH");
         const GeometryArrays arrays{vertex_count, positions, normals, albedo, triangle_count, triangles};
         *out = capi::referenceTo(std::make_shared<const Geometry>(arrays, told)).release();
     });

@@ -256,6 +256,18 @@ lo_status lo_scene_evaluate(lo_scene *scene, const lo_options *options, size_t l
     });
 }
 
+lo_status lo_scene_prepare(lo_scene *scene, const lo_options *options, int every_vertex,
+                           lo_build_progress_fn progress, void *user_data) {
+    if (!scene) return refuseNull(__func__);
+    return guarded(scene->context, [&] {
+        const Settings &settings = capi::settingsOf(options);
+        const Receivers receivers = capi::receiversOf(*scene, settings);
+        Objective objective(*receivers.scene, settings);
+        objective.setBuildProgress(capi::buildProgressOf(progress, user_data, "the indirect-light transport"));
+        objective.prepare(every_vertex != 0);
+    });
+}
+
 lo_status lo_scene_plan(lo_scene *scene, const lo_options *options, char *buffer, size_t size,
                         size_t *needed) {
     if (!scene) return refuseNull(__func__);

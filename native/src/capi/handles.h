@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "build_progress.h"
 #include "error.h"
 #include "io/gltf.h"
 #include "lightopt.h"
@@ -109,6 +110,9 @@ Receivers receiversOf(const lo_scene &scene, const Settings &settings);
 LightSet toLights(size_t count, const lo_light *lights);
 void fromLights(const LightSet &lights, size_t capacity, lo_light *out, size_t *count);
 const Settings &settingsOf(const lo_options *options);
+// The caller's build progress as a BuildProgress: empty for NULL; throws
+// LO_CANCELLED, naming what was built and how far, when the caller stops it.
+BuildProgress buildProgressOf(lo_build_progress_fn progress, void *user_data, const char *what);
 // The buffer protocol of the text functions (lo_scene_plan and its kind):
 // *needed gets the size with the terminating NUL; a NULL buffer only asks for
 // it, a smaller one is an error naming `what`.

@@ -6,8 +6,9 @@ modal operators run:
 
 Steps, driven by a timer: build the small office, open the lightopt tab,
 press Optimise with a million-vertex plane added and stop its BVH build
-with Esc (nothing changes), Evaluate Lamps there (built, then evaluated),
-then, without the plane, Optimise (modal: worker thread, progress, lights drawn while they move),
+with Cancel (nothing changes), Evaluate Lamps there (built, then evaluated)
+and, with a lamp added, stop its trace of indirect light with Cancel; then,
+without the plane, Optimise (modal: worker thread, progress, lights drawn while they move),
 check that one Undo removes the whole result and Redo brings it back, then a
 long run stopped with a simulated Esc, which keeps the best lamps so far.
 Then Find Candidates draws the arrows for the lamps the stopped run kept;
@@ -161,30 +162,43 @@ def press_escape():
     window.event_simulate(type="ESC", value="RELEASE", x=x, y=y)
 
 
+def press_and_cancel(press, job_kind):
+    """Invokes press, which is to start a job_kind on a worker, and stops it
+    with the panel's Cancel at once: an Esc reaches the modal handler only
+    after the window's next redraw (here 0.5 to 1 s, which a quiet machine's
+    build can beat). Esc and Cancel both end in job.cancel(); step 2 presses
+    Esc. Yields while the job winds down; its last value is the job."""
+    with override():
+        assert press("INVOKE_DEFAULT") == {"RUNNING_MODAL"}
+    job = session.job
+    assert isinstance(job, job_kind), f"the press started no {job_kind.__name__}: {job}"
+    with override():
+        assert bpy.ops.lightopt.cancel() == {"FINISHED"}
+    while session.job is not None:
+        yield 0.1
+    assert isinstance(job.error, native.Cancelled), f"Cancel did not stop it: {job.error}"
+    assert job.progress.fraction < 1.0, job.progress.fraction
+    log("Cancel stopped", job.progress.describe())
+    return job
+
+
 def cancel_a_geometry_build():
-    """Optimise with a million-vertex plane under the office: the press
-    starts the geometry's build and returns; Esc, handled while the BVH is
-    built, stops it. The plane is removed again for the steps after."""
+    """Presses with a million-vertex plane under the office: Cancel stops
+    Optimise's build of the geometry; Evaluate builds it to the end; with a
+    lamp, Cancel stops Evaluate's trace of indirect light. Nothing changes
+    when a press is cancelled. The plane and the lamp are removed again for
+    the steps after."""
     scene = bpy.context.scene
     with override():
         bpy.ops.mesh.primitive_grid_add(x_subdivisions=1000, y_subdivisions=1000, size=8.0,
                                         location=(0.0, 0.0, -0.5))
     plane = bpy.context.active_object
     # Drawn as its box: a frame of a million vertices in software OpenGL
-    # would hold the event loop, and Esc with it, until the build is done.
+    # would hold the event loop for seconds.
     plane.display_type = "BOUNDS"
     before = (scene.lightopt.result_text, lightopt_lamp_names())
-    with override():
-        assert bpy.ops.lightopt.optimize("INVOKE_DEFAULT") == {"RUNNING_MODAL"}
-    build = session.job
-    assert isinstance(build, jobs.GeometryJob), f"the press built no geometry on a worker: {build}"
-    press_escape()
-    while session.job is not None:
-        yield 0.1
-    assert isinstance(build.error, native.Cancelled), f"Esc did not stop the build: {build.error}"
-    assert build.progress.fraction < 1.0, build.progress.fraction
+    yield from press_and_cancel(bpy.ops.lightopt.optimize, jobs.GeometryJob)
     assert (scene.lightopt.result_text, lightopt_lamp_names()) == before, "a cancelled build changed the scene"
-    log("Esc stopped the geometry's build at", build.progress.describe())
     # Evaluate Lamps builds it the same way, to the end, and then evaluates.
     with override():
         assert bpy.ops.lightopt.evaluate("INVOKE_DEFAULT") == {"RUNNING_MODAL"}
@@ -193,6 +207,14 @@ def cancel_a_geometry_build():
         yield 0.1
     assert results.shown is not None and len(results.shown.rows) == 2, "Evaluate did not finish"
     log("Evaluate built the geometry on a worker, then evaluated")
+    # With a lamp, Evaluate first traces indirect light on a worker.
+    lamp = bpy.data.objects.new("Probe lamp", bpy.data.lights.new("Probe lamp", "POINT"))
+    lamp.location = (0.0, 0.0, 2.0)
+    scene.collection.objects.link(lamp)
+    shown = results.shown
+    yield from press_and_cancel(bpy.ops.lightopt.evaluate, jobs.PrepareJob)
+    assert results.shown is shown, "a cancelled trace changed what the panel shows"
+    bpy.data.objects.remove(lamp)
     bpy.data.objects.remove(plane)
     bpy.ops.ed.undo_push(message="Small office")
 
