@@ -200,7 +200,7 @@ std::shared_ptr<const Transport> transportFor(const Scene &scene, const Settings
                                               const BuildProgress &progress, bool every_row) {
     if (!mayNeedTransport(scene, settings)) return nullptr;
     return scene.geometry().transports().get(scene.geometry(), settings.indirect_samples,
-                                             settings.indirect_bounce_samples,
+                                             settings.indirect_bounce_samples, settings.indirect_gather_cuts,
                                              every_row ? RowSet{} : gatherRows(scene), progress);
 }
 

@@ -28,6 +28,17 @@ double weightedSquaredError(const Scene &scene, const std::vector<glm::dvec3> &r
     return phi;
 }
 
+// sum += more, light by light.
+void addGradients(std::vector<LightGradient> &sum, const std::vector<LightGradient> &more) {
+    for (size_t l = 0; l < sum.size(); ++l) {
+        sum[l].position += more[l].position;
+        sum[l].power += more[l].power;
+        sum[l].color += more[l].color;
+        sum[l].rotation += more[l].rotation;
+        sum[l].size += more[l].size;
+    }
+}
+
 }  // namespace
 
 double darkObjective(const Scene &scene) {
@@ -52,8 +63,21 @@ void Objective::completePlan() {
                            plan_.negligible_radiance, plan_.area_solid_angle, plan_.area_points_per_axis});
     if (plan_.indirect.on) {
         indirect_.emplace(scene_, transport, plan_.bounces, gatherRows(scene_));
+        usePoints(*transport);
+        if (point_direct_) point_receivers_ = indirect_->pointsReaching(receivers_);
         receivers_ = indirect_->reaching(std::move(receivers_));
     }
+}
+
+void Objective::usePoints(const Transport &transport) {
+    const TargetSampling *points = transport.points();
+    if (!points) return;
+    const size_t count = points->corners.size();
+    const std::vector<float> no_target(3 * count, 0.0f), no_weight(count, 0.0f);
+    point_scene_ = std::make_unique<Scene>(points->geometry, no_target.data(), no_weight.data());
+    point_scene_->shareIesProfiles(scene_);
+    point_direct_.emplace(*point_scene_, settings_.accumulate, settings_.ies_interpolation);
+    point_direct_->setShadowRays(direct_.shadowRayPlan());
 }
 
 // Radiance for every vertex needs the last gather into every vertex, not
@@ -69,15 +93,23 @@ Evaluation Objective::evaluate(const LightSet &lights, bool with_gradient, bool 
     Evaluation result;
     result.phi0 = phi0_;
     direct_.radiance(lights, all_vertices ? nullptr : &receivers_, result.radiance);
-    if (indirect_) indirect_->addBounces(result.radiance);
+    std::vector<glm::dvec3> point_radiance;
+    if (point_direct_) point_direct_->radiance(lights, all_vertices ? nullptr : &point_receivers_, point_radiance);
+    if (indirect_) indirect_->addBounces(result.radiance, point_radiance);
     std::vector<glm::dvec3> dphi_dL;
     result.phi = weightedSquaredError(scene_, result.radiance, with_gradient ? &dphi_dL : nullptr);
     const Uniformity u = uniformity(scene_, result.radiance, settings_.uniformity_goal,
                                     settings_.uniformity_weight * phi0_, with_gradient ? &dphi_dL : nullptr);
     result.uniformity = u.measured;
     if (with_gradient) {
-        if (indirect_) indirect_->pullBack(dphi_dL);  // now dphi/dL_direct
+        std::vector<glm::dvec3> point_dphi;
+        if (indirect_) indirect_->pullBack(dphi_dL, &point_dphi);  // now dphi/dL_direct
         direct_.gradient(lights, dphi_dL, result.gradient);
+        if (point_direct_) {
+            std::vector<LightGradient> at_points;
+            point_direct_->gradient(lights, point_dphi, at_points);
+            addGradients(result.gradient, at_points);
+        }
     }
     result.penalty =
         u.penalty + softConstraintPenalty(lights, settings_, with_gradient ? &result.gradient : nullptr) +

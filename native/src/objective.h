@@ -71,6 +71,9 @@ public:
 
 private:
     void gatherEveryVertex();
+    // The direct model on the gather's points, when the transport has them.
+    void usePoints(const Transport &transport);
+
 
     const Scene &scene_;
     Settings settings_;
@@ -82,6 +85,11 @@ private:
     // and, with indirect light, those whose light reaches them (the rest only
     // occlude: no shadow ray of theirs is traced).
     std::vector<uint8_t> receivers_;
+    // With gather points (radiance/transport.h): the points as a scene with
+    // no goal, the direct light there and the points it is needed at.
+    std::unique_ptr<Scene> point_scene_;
+    std::optional<DirectLighting> point_direct_;
+    std::vector<uint8_t> point_receivers_;
     double phi0_ = 0.0;
 };
 

@@ -86,6 +86,8 @@ public:
     // Profile `number` of lights[light]; throws naming the light when the
     // scene has no such profile.
     const IesProfile &iesProfile(uint32_t number, size_t light) const;
+    // The same profiles, by the same numbers, as other's.
+    void shareIesProfiles(const Scene &other) { ies_profiles_ = other.ies_profiles_; }
 
 private:
     std::shared_ptr<const Geometry> geometry_;

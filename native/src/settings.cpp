@@ -287,6 +287,11 @@ const std::vector<Option> &registry() {
                {"Bounce Samples", "Effects", "count"},
                "directions per vertex of the bounces before the last (smooth light needs few); "
                "at or above indirect.samples, the same directions serve both"),
+        number("indirect.gather_cuts", &Settings::indirect_gather_cuts, 1, 8,
+               {"Gather Cuts", "Effects", "count"},
+               "the last bounce reads the direct light at the points of every triangle cut this "
+               "many times per edge (1: at the mesh's vertices), so that shadow edges and hot "
+               "spots between vertices reach it; pays with indirect.samples 1024 and more"),
         number("effects.tolerance", &Settings::effects_tolerance, 0.0, 1.0,
                {"Effects Tolerance", "Effects", "fraction"},
                "what a skipped effect may change: the bounces not simulated carry at most this "

@@ -146,6 +146,15 @@ TargetSampling sampleTargets(const Geometry &geometry, double spacing) {
     return refinement.finish();
 }
 
+TargetSampling cutTriangles(const Geometry &geometry, size_t cuts) {
+    if (geometry.vertexCount() + geometry.triangleCount() * newSamples(cuts) > kMaxTargetSamples)
+        fail(LO_ERROR_INVALID_ARGUMENT, "indirect.gather_cuts = ", cuts, " would make more than ",
+             kMaxTargetSamples, " points on ", geometry.triangleCount(), " triangles: lower it");
+    Refinement refinement(geometry);
+    for (size_t t = 0; t < geometry.triangleCount(); ++t) refinement.cut(uint32_t(t), cuts);
+    return refinement.finish();
+}
+
 std::shared_ptr<const TargetSampling> TargetSamplingCache::get(const Geometry &geometry, double spacing) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!kept_ || spacing_ != spacing) {

@@ -70,6 +70,9 @@ TargetSampling vertexSamples(const Geometry &geometry);
 // Refines geometry at the spacing (> 0, in scene units). Throws Error when the
 // spacing would make more than kMaxTargetSamples samples, naming both.
 TargetSampling sampleTargets(const Geometry &geometry, double spacing);
+// Cuts every triangle of geometry `cuts` times per edge (>= 1), whatever its
+// size: the points the indirect light's last gather reads (transport.h).
+TargetSampling cutTriangles(const Geometry &geometry, size_t cuts);
 
 // The sampling of one geometry at the spacing last asked for, made on first
 // use and kept, with the transport its refined mesh traces (a second run on

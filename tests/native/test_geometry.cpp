@@ -16,7 +16,8 @@ const Settings kDefaults;
 const LightSet kLamp = {Light{{3.0, 2.0, 2.5}, 40.0, {1, 1, 1}, LO_LIGHT_FREE_ALL}};
 
 std::shared_ptr<const Transport> keptTransport(const Scene &scene) {
-    return scene.geometry().transports().find(kDefaults.indirect_samples, kDefaults.indirect_bounce_samples);
+    return scene.geometry().transports().find(kDefaults.indirect_samples, kDefaults.indirect_bounce_samples,
+                                              kDefaults.indirect_gather_cuts);
 }
 
 TEST(Geometry, ASceneWithNoLightTracesNoTransport) {
@@ -64,7 +65,7 @@ TEST(Geometry, AGoalWithMoreWeightedVerticesExtendsTheGatherAndKeepsTheBounce) {
     EXPECT_EQ(&extended->bounce(), &traced->bounce());  // shared, not traced again
     // Only the rows not traced before are traced now.
     EXPECT_EQ(extended->gather().raysTraced(), (first.vertexCount() - weighted) * size_t(kDefaults.indirect_samples));
-    EXPECT_TRUE(extended->gather().holds({}));
+    EXPECT_TRUE(extended->gathers({}));
 }
 
 TEST(Geometry, ARunReportsTheBuildAndACancelInItKeepsNoTransport) {

@@ -83,6 +83,72 @@ TEST(Indirect, GradientMatchesFiniteDifferencesAwayFromShadowEdges) {
     test::expectGradientMatchesFiniteDifferences(scene, bounces(3), lights, 1e-5);
 }
 
+Settings withGatherCuts(Settings settings, int cuts) {
+    settings.indirect_gather_cuts = cuts;
+    return settings;
+}
+
+TEST(Indirect, PullBackIsTheExactTransposeWithGatherPoints) {
+    const Scene scene = roomWithABlock().scene();
+    const auto transport = std::make_shared<const Transport>(scene.geometry(), 32, 8, RowSet{}, BuildProgress{}, 3);
+    ASSERT_NE(transport->points(), nullptr);
+    const size_t points = transport->points()->corners.size();
+    ASSERT_GT(points, scene.vertexCount());
+    const IndirectLighting indirect(scene, transport, 5);
+    // The map (L_direct, E) -> L; its transpose y -> (dphi/dL_direct, dphi/dE).
+    const std::vector<glm::dvec3> x = randomField(scene.vertexCount(), 1);
+    std::vector<glm::dvec3> e = randomField(points, 3);
+    std::fill(e.begin(), e.begin() + std::ptrdiff_t(scene.vertexCount()), glm::dvec3(0.0));  // not read
+    const std::vector<glm::dvec3> y = randomField(scene.vertexCount(), 2);
+    std::vector<glm::dvec3> ax = x, aty = y, ate;
+    indirect.addBounces(ax, e);
+    indirect.pullBack(aty, &ate);
+    const double left = dot(y, ax), right = dot(aty, x) + dot(ate, e);
+    EXPECT_NEAR(left, right, 1e-12 * (std::abs(left) + dot(x, x) + dot(e, e)));
+    EXPECT_GT(std::abs(dot(ate, e)), 1e-3 * std::abs(left));  // the points' light counts
+}
+
+TEST(Indirect, GradientMatchesFiniteDifferencesWithGatherPoints) {
+    const Scene scene = roomWithABlock().scene();
+    const LightSet lights = {Light{{0.9, 0.7, 2.1}, 20.0, {1.0, 0.7, 0.4}}};
+    test::expectGradientMatchesFiniteDifferences(scene, withGatherCuts(bounces(3), 3), lights, 1e-5);
+}
+
+// A lamp 0.3 m under the middle of a 2 m square ceiling of one quad: its hot
+// spot lies between the ceiling's vertices, which see little of it. The floor
+// below gathers it: the gather's points bring it within a third of the old
+// error of the vertices alone, against the same ceiling cut 32 times per side.
+TEST(Indirect, GatherPointsSeeAHotSpotBetweenTheVertices) {
+    auto floorIndirect = [](int ceiling_cells, int cuts) {
+        test::Mesh mesh;
+        mesh.addGrid({-1, -1, 0}, {2, 0, 0}, {0, 2, 0}, 8, 8, glm::vec3(0.5f), glm::vec3(0.1f), 1.0f);  // up
+        const size_t floor = mesh.vertexCount();
+        mesh.addGrid({-1, -1, 1}, {0, 2, 0}, {2, 0, 0}, ceiling_cells, ceiling_cells, glm::vec3(0.8f),
+                     glm::vec3(0.0f), 0.0f);  // down
+        const Scene scene = mesh.scene();
+        const LightSet lights = {Light{{0.1, -0.05, 0.7}, 20.0, {1, 1, 1}}};
+        Settings direct_only;
+        direct_only.indirect = Toggle::Off;
+        const auto all = Objective(scene, withGatherCuts(bounces(1), cuts)).evaluate(lights, false).radiance;
+        const auto direct = Objective(scene, direct_only).evaluate(lights, false).radiance;
+        std::vector<double> out;
+        for (size_t v = 0; v < floor; ++v) out.push_back(all[v].x - direct[v].x);
+        return out;
+    };
+    const std::vector<double> reference = floorIndirect(32, 1);
+    auto error = [&](const std::vector<double> &test) {
+        double difference = 0.0, total = 0.0;
+        for (size_t v = 0; v < test.size(); ++v) {
+            difference += std::abs(test[v] - reference[v]);
+            total += reference[v];
+        }
+        return difference / total;
+    };
+    const double vertices = error(floorIndirect(1, 1)), points = error(floorIndirect(1, 4));
+    EXPECT_GT(vertices, 0.3);
+    EXPECT_LT(points, vertices / 3.0) << "vertices alone " << vertices;
+}
+
 // In a closed room seen from inside, every ray hits the lit side of a wall,
 // so T 1 = 1 and a uniform radiance c comes back as c sum_b a^b.
 TEST(Indirect, AClosedBoxSumsTheGeometricSeries) {

@@ -90,6 +90,7 @@ public:
     DirectLighting(const Scene &scene, Precision accumulate, IesInterpolation ies_interpolation);
 
     void setShadowRays(const ShadowRays &rays) { shadow_rays_ = rays; }
+    const ShadowRays &shadowRayPlan() const { return shadow_rays_; }
 
     // The direct radiance of every vertex, or, given receivers (one flag per
     // vertex), only of the flagged ones: the others are left at zero and

@@ -24,6 +24,16 @@
 // light, is averaged away by the last gather into each vertex, the one that
 // decides what the vertex shows. Most of the cost is the B - 1 inner
 // bounces, so few directions there buy many bounces (docs/RESULTS.md).
+// With gather points (radiance/transport.h), G reads x_P, per point: a vertex's
+// own entry of w, or, for a new point p of triangle (a, b, c),
+//
+//   x_p = E_p + sum_k beta_pk (w - L_direct)_k,
+//
+// E_p the direct light at the point itself (what the objective's second
+// direct model computes, there only) and the bounced part of w blended from
+// the corners (smooth: the blend is good there). The adjoint splits the same
+// way: G^T rho dphi/dL on a new point goes to its direct light E_p, and,
+// spread by beta, into the bounces' chain, less the corners' direct light.
 // What the model leaves out: light arriving between the sample directions
 // (a fixed error per scene, falling as the samples grow) and bounces past B
 // (whose size the effects plan bounds, see BounceBounds).
@@ -47,19 +57,32 @@ public:
     IndirectLighting(const Scene &scene, std::shared_ptr<const Transport> transport, int bounces,
                      RowSet gather_rows = {});
 
-    // radiance: L_direct in, L = L_direct + the B bounces out.
-    void addBounces(std::vector<glm::dvec3> &radiance) const;
-    // dphi: dphi/dL in, dphi/dL_direct out: the transpose of addBounces.
-    void pullBack(std::vector<glm::dvec3> &dphi) const;
+    // radiance: L_direct in, L = L_direct + the B bounces out. point_direct:
+    // with gather points, E_p of every point the gather reads (the vertices'
+    // entries are not read).
+    void addBounces(std::vector<glm::dvec3> &radiance, const std::vector<glm::dvec3> &point_direct = {}) const;
+    // dphi: dphi/dL in, dphi/dL_direct out: the transpose of addBounces;
+    // point_dphi, with gather points: dphi/dE_p out (0 on the vertices).
+    void pullBack(std::vector<glm::dvec3> &dphi, std::vector<glm::dvec3> *point_dphi = nullptr) const;
     // The vertices whose direct light reaches the flagged ones through the
     // bounces (the flagged included): the columns of the last gather's rows,
     // then of the bounces' rows, B - 1 times. The flagged vertices' total
     // radiance, and the gradient of anything of it, need the direct light of
     // these only, to the bit: every other entry multiplies a zero.
     std::vector<uint8_t> reaching(std::vector<uint8_t> flagged) const;
+    // With gather points: the new points whose E_p the flagged vertices'
+    // radiance reads (one flag per point; the vertices' never set).
+    std::vector<uint8_t> pointsReaching(const std::vector<uint8_t> &flagged) const;
     bool gathersEveryRow() const { return gather_rows_.empty(); }
 
 private:
+    // The gather's columns of the flagged vertices (flags per vertex, or per
+    // point with gather points).
+    std::vector<uint8_t> gatherColumns(const std::vector<uint8_t> &flagged) const;
+    // x_P from w (sum) and L_direct (above); w itself without gather points.
+    std::vector<glm::dvec3> gatherInput(const std::vector<glm::dvec3> &sum, const std::vector<glm::dvec3> &direct,
+                                        const std::vector<glm::dvec3> &point_direct) const;
+
     const Scene &scene_;
     std::shared_ptr<const Transport> transport_;
     int bounces_;

@@ -186,9 +186,32 @@ RowSet unionOf(const RowSet &a, const RowSet &b) {
     return rows;
 }
 
-double gatherShare(int gather_samples, int bounce_samples) {
-    if (bounce_samples >= gather_samples) return 1.0;
+// Whether the bounce needs its own estimate: the gather's directions serve
+// it where they are no fewer and trace the same rows (the vertices).
+bool ownBounce(int gather_samples, int bounce_samples, int gather_cuts) {
+    return bounce_samples < gather_samples || gather_cuts > 1;
+}
+
+double gatherShare(int gather_samples, int bounce_samples, int gather_cuts) {
+    if (!ownBounce(gather_samples, bounce_samples, gather_cuts)) return 1.0;
+    bounce_samples = std::min(bounce_samples, gather_samples);
     return double(gather_samples) / double(gather_samples + bounce_samples);
+}
+
+std::shared_ptr<const TargetSampling> gatherPoints(const Geometry &geometry, int gather_cuts) {
+    if (gather_cuts < 1)
+        fail(LO_ERROR_INVALID_ARGUMENT, "indirect.gather_cuts must be at least 1, not ", gather_cuts);
+    if (gather_cuts == 1) return nullptr;
+    return std::make_shared<const TargetSampling>(cutTriangles(geometry, size_t(gather_cuts)));
+}
+
+// Rows of the mesh (empty: every vertex) as rows of the gather's points:
+// the same vertices, none of the new points.
+RowSet pointRows(const RowSet &rows, size_t vertices, const TargetSampling *points) {
+    if (!points) return rows;
+    RowSet out(points->corners.size(), 0);
+    for (size_t v = 0; v < vertices; ++v) out[v] = rows.empty() || rows[v];
+    return out;
 }
 
 }  // namespace
@@ -295,18 +318,34 @@ void TransportMatrix::applyTransposed(const std::vector<glm::dvec3> &y, std::vec
 
 // The gather's share of the build is its share of the rays.
 Transport::Transport(const Geometry &geometry, int gather_samples, int bounce_samples, const RowSet &gather_rows,
-                     const BuildProgress &progress)
-    : gather_(geometry, gather_samples, bounce_samples < gather_samples ? gather_rows : RowSet{},
-              partOf(progress, 0.0, gatherShare(gather_samples, bounce_samples))) {
-    if (bounce_samples < gather_samples)
+                     const BuildProgress &progress, int gather_cuts)
+    : vertices_(geometry.vertexCount()),
+      gather_cuts_(gather_cuts),
+      points_(gatherPoints(geometry, gather_cuts)),
+      gather_(points_ ? *points_->geometry : geometry, gather_samples,
+              ownBounce(gather_samples, bounce_samples, gather_cuts)
+                  ? pointRows(gather_rows, vertices_, points_.get())
+                  : RowSet{},
+              partOf(progress, 0.0, gatherShare(gather_samples, bounce_samples, gather_cuts))) {
+    if (ownBounce(gather_samples, bounce_samples, gather_cuts))
         bounce_ = std::make_shared<const TransportMatrix>(
-            geometry, bounce_samples, RowSet{}, partOf(progress, gatherShare(gather_samples, bounce_samples), 1.0));
+            geometry, std::min(bounce_samples, gather_samples), RowSet{},
+            partOf(progress, gatherShare(gather_samples, bounce_samples, gather_cuts), 1.0));
 }
 
 Transport::Transport(const Transport &kept, const Geometry &geometry, const RowSet &gather_rows,
                      const BuildProgress &progress)
-    : gather_(geometry, kept.gather().samples(), unionOf(kept.gather().rows(), gather_rows), progress, &kept.gather()),
+    : vertices_(kept.vertices_),
+      gather_cuts_(kept.gather_cuts_),
+      points_(kept.points_),
+      gather_(points_ ? *points_->geometry : geometry, kept.gather().samples(),
+              unionOf(kept.gather().rows(), pointRows(gather_rows, vertices_, points_.get())), progress,
+              &kept.gather()),
       bounce_(kept.bounce_) {}
+
+bool Transport::gathers(const RowSet &rows) const {
+    return gather_.holds(pointRows(rows, vertices_, points_.get()));
+}
 
 size_t Transport::memoryBytes() const {
     return gather_.memoryBytes() + (bounce_ ? bounce_->memoryBytes() : 0);

@@ -23,6 +23,22 @@
 // gather, with many directions, for the last bounce into each vertex, and
 // the bounce, with few, for the bounces before it.
 //
+// The gather's points (indirect.gather_cuts = n > 1): the gather is traced
+// on the mesh with every triangle cut n times per edge (target_samples.h's
+// refinement: the mesh's vertices first, then the new points), so a hit
+// blends the radiance of points n times closer together than the vertices.
+// Its rows are the mesh's vertices, its columns every point; the bounce stays
+// on the mesh. Why: the light a gather hit reads is mostly direct light, and
+// direct light is sharp (shadow edges, the hot spot under a lamp near a
+// ceiling), so a blend of the vertices' values across a triangle misses it.
+// Measured against Cycles on the furnished L-shaped room of compare_cycles.py
+// (0.25 m cells, docs/RESULTS.md): the gather's own sampling noise comes
+// first; with 1024 directions the vertices alone level off at 3.7% RMS
+// (p99 10.9%) and points of 2 cuts bring 3.4% (9.6%), but with 128 they make
+// the p99 worse (18% to 30%): a hot spot, once resolved, is met by too few
+// directions. Hence the option, off (1) by default. The points' direct light
+// costs one shadow ray per light each.
+//
 // Choices, and why:
 //  - Directions come from a fixed, stratified sequence (a Fibonacci lattice
 //    shifted per vertex by a hash of its index, mapped to the cosine-weighted
@@ -64,6 +80,7 @@
 
 #include "geometry.h"
 #include "radiance/transport_cache.h"
+#include "target_samples.h"
 
 namespace lightopt {
 
@@ -77,6 +94,7 @@ public:
                     const TransportMatrix *kept = nullptr);
 
     int samples() const { return samples_; }
+    size_t size() const { return size_t(forward_.rows()); }  // rows (= columns)
     // Whether every flagged row (every row, for an empty set) is traced.
     bool holds(const RowSet &rows) const;
     const RowSet &rows() const { return rows_; }
@@ -130,9 +148,10 @@ private:
 
 struct Transport {
     // The gather for gather_rows, the bounce for every row. bounce_samples >=
-    // gather_samples: one estimate, of every row, serves both.
+    // gather_samples and gather_cuts 1: one estimate, of every row, serves
+    // both. gather_cuts > 1: the gather reads points() (see above).
     Transport(const Geometry &geometry, int gather_samples, int bounce_samples, const RowSet &gather_rows = {},
-              const BuildProgress &progress = {});
+              const BuildProgress &progress = {}, int gather_cuts = 1);
     // kept's operator with the gather extended to gather_rows as well: kept's
     // bounce is shared, its gather rows copied, only the new rows traced.
     Transport(const Transport &kept, const Geometry &geometry, const RowSet &gather_rows,
@@ -140,10 +159,19 @@ struct Transport {
 
     const TransportMatrix &gather() const { return gather_; }
     const TransportMatrix &bounce() const { return bounce_ ? *bounce_ : gather_; }
+    // The points the gather reads, the mesh's vertices first (null: the
+    // vertices alone, and the gather is a matrix of the vertices).
+    const TargetSampling *points() const { return points_.get(); }
+    int gatherCuts() const { return gather_cuts_; }
+    // Whether the gather holds these rows of the mesh (empty: every vertex).
+    bool gathers(const RowSet &rows) const;
     size_t memoryBytes() const;
     uint64_t raysTraced() const;
 
 private:
+    size_t vertices_;  // of the mesh
+    int gather_cuts_;
+    std::shared_ptr<const TargetSampling> points_;
     TransportMatrix gather_;
     std::shared_ptr<const TransportMatrix> bounce_;  // null: the gather serves
 };

@@ -10,32 +10,34 @@ namespace {
 
 // Transport serves the gather's directions to the bounces where they are no
 // more than these (Transport's constructor).
-bool hasSamples(const Transport &transport, int gather_samples, int bounce_samples) {
-    return transport.gather().samples() == gather_samples &&
+bool hasSamples(const Transport &transport, int gather_samples, int bounce_samples, int gather_cuts) {
+    return transport.gather().samples() == gather_samples && transport.gatherCuts() == gather_cuts &&
            transport.bounce().samples() == std::min(gather_samples, bounce_samples);
 }
 
 }  // namespace
 
 std::shared_ptr<const Transport> TransportCache::get(const Geometry &geometry, int gather_samples,
-                                                     int bounce_samples, const RowSet &gather_rows,
-                                                     const BuildProgress &progress) {
+                                                     int bounce_samples, int gather_cuts,
+                                                     const RowSet &gather_rows, const BuildProgress &progress) {
     // Held through the build: a second caller waits for it rather than
     // tracing the same operator twice.
     std::lock_guard<std::mutex> lock(mutex_);
-    if (kept_ && hasSamples(*kept_, gather_samples, bounce_samples)) {
-        if (!kept_->gather().holds(gather_rows))
+    if (kept_ && hasSamples(*kept_, gather_samples, bounce_samples, gather_cuts)) {
+        if (!kept_->gathers(gather_rows))
             kept_ = std::make_shared<const Transport>(*kept_, geometry, gather_rows, progress);
         return kept_;
     }
     kept_.reset();  // before the build: the old operator's memory is free for the new one
-    kept_ = std::make_shared<const Transport>(geometry, gather_samples, bounce_samples, gather_rows, progress);
+    kept_ = std::make_shared<const Transport>(geometry, gather_samples, bounce_samples, gather_rows, progress,
+                                              gather_cuts);
     return kept_;
 }
 
-std::shared_ptr<const Transport> TransportCache::find(int gather_samples, int bounce_samples) const {
+std::shared_ptr<const Transport> TransportCache::find(int gather_samples, int bounce_samples,
+                                                      int gather_cuts) const {
     std::lock_guard<std::mutex> lock(mutex_);
-    return kept_ && hasSamples(*kept_, gather_samples, bounce_samples) ? kept_ : nullptr;
+    return kept_ && hasSamples(*kept_, gather_samples, bounce_samples, gather_cuts) ? kept_ : nullptr;
 }
 
 }  // namespace lightopt
