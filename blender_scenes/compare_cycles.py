@@ -193,7 +193,53 @@ def build_partition(scene) -> None:
     add_lamp(scene, "Lamp.Right", (2.2, 1.5, 2.2), 50.0, (0.7, 0.8, 1.0))
 
 
-SCENES = {"box": build_box, "small_office": build_office, "partition": build_partition}
+# The furnished L-shaped room (issue 16): 6 x 5 m less a 3 x 2.5 m corner, 2.7 m
+# high, a pillar and a table on four legs; one lamp 0.1 m under the ceiling,
+# whose hot spot the gather into the rest of the room must integrate.
+L_ROOM_HEIGHT = 2.7
+
+
+def l_shaped_room(builder: MeshBuilder, cell: float, floor: int, ceiling: int, wall: int) -> None:
+    """Inward faces of the L: x in [-3, 3], y in [-2.5, 0], and x in [-3, 0], y
+    in [0, 2.5]; floor and ceiling as two rectangles each."""
+    z = L_ROOM_HEIGHT
+    for x0, y0, sx, sy in ((-3.0, -2.5, 6.0, 2.5), (-3.0, 0.0, 3.0, 2.5)):
+        builder.add((x0, y0, 0), (sx, 0, 0), (0, sy, 0), cell, floor)
+        builder.add((x0, y0, z), (0, sy, 0), (sx, 0, 0), cell, ceiling)
+    up = (0, 0, z)
+    builder.add((-3.0, -2.5, 0), up, (6.0, 0, 0), cell, wall)  # y = -2.5, facing +y
+    builder.add((-3.0, 2.5, 0), (3.0, 0, 0), up, cell, wall)  # y = 2.5, facing -y
+    builder.add((-3.0, -2.5, 0), (0, 5.0, 0), up, cell, wall)  # x = -3, facing +x
+    builder.add((3.0, -2.5, 0), up, (0, 2.5, 0), cell, wall)  # x = 3, facing -x
+    builder.add((0.0, 0.0, 0), (3.0, 0, 0), up, cell, wall)  # the notch, y = 0, facing -y
+    builder.add((0.0, 0.0, 0), up, (0, 2.5, 0), cell, wall)  # the notch, x = 0, facing -x
+
+
+def build_furnished(scene) -> None:
+    """The L-shaped room with a pillar, a table (top 1.4 x 0.8 m at 0.75 m,
+    0.05 m legs) and three lamps, one just under the ceiling."""
+    room = MeshBuilder()
+    l_shaped_room(room, ROOM_CELL, floor=0, ceiling=1, wall=2)
+    add_mesh(scene, "LRoom", room, [material("Floor", (0.45, 0.4, 0.35)), material("Ceiling", 0.8),
+                                    material("Wall", 0.7)])
+    pillar = MeshBuilder()
+    outward_box(pillar, (1.13, -1.37, 0.0), (1.43, -1.07, L_ROOM_HEIGHT), OBJECT_CELL, 0)
+    add_mesh(scene, "Pillar", pillar, [material("Pillar", (0.6, 0.6, 0.65))])
+    table = MeshBuilder()
+    top, thickness, leg = 0.75, 0.04, 0.05
+    (x0, y0), (x1, y1) = (-2.23, -1.67), (-0.83, -0.87)
+    outward_box(table, (x0, y0, top - thickness), (x1, y1, top), OBJECT_CELL, 0)
+    for lx, ly in ((x0 + 0.05, y0 + 0.05), (x1 - 0.1, y0 + 0.05), (x0 + 0.05, y1 - 0.1),
+                   (x1 - 0.1, y1 - 0.1)):
+        outward_box(table, (lx, ly, 0.0), (lx + leg, ly + leg, top - thickness), OBJECT_CELL, 0)
+    add_mesh(scene, "Table", table, [material("Table", (0.6, 0.45, 0.3))])
+    add_lamp(scene, "Lamp.Ceiling", (-1.6, 1.3, L_ROOM_HEIGHT - 0.1), 60.0)
+    add_lamp(scene, "Lamp.Table", (-1.2, -1.0, 2.2), 120.0, (1.0, 0.85, 0.7))
+    add_lamp(scene, "Lamp.Far", (2.1, -1.6, 2.0), 80.0, (0.8, 0.85, 1.0))
+
+
+SCENES = {"box": build_box, "small_office": build_office, "partition": build_partition,
+          "furnished": build_furnished}
 
 # The light types (issue 14), one lamp each in the box, turned so that the
 # block shadows part of its light and its direction matters.
@@ -476,10 +522,17 @@ def vertex_errors(value: np.ndarray, reference: np.ndarray, area: np.ndarray) ->
     return np.abs(value[lit].astype(np.float64) - reference[lit]).sum(axis=1) / total[lit]
 
 
-def error_statistics(errors: np.ndarray) -> tuple[float, float, float]:
-    """Mean, RMS and 95th percentile of per-vertex relative errors."""
+def error_statistics(errors: np.ndarray) -> tuple[float, float, float, float]:
+    """Mean, RMS, 95th and 99th percentile of per-vertex relative errors."""
     return (float(errors.mean()), float(np.sqrt((errors ** 2).mean())),
-            float(np.percentile(errors, 95)))
+            float(np.percentile(errors, 95)), float(np.percentile(errors, 99)))
+
+
+def without_noise(ours: tuple, noise: tuple) -> tuple:
+    """Each statistic with the reference's noise taken out in quadrature,
+    sqrt(max(0, x^2 - n^2)): exact for the RMS of independent errors, an
+    approximation (normal errors) for the mean and the percentiles."""
+    return tuple(math.sqrt(max(0.0, a * a - b * b)) for a, b in zip(ours, noise))
 
 
 def typed_row(row: Comparison) -> str:
@@ -512,13 +565,138 @@ def typed_section(rows: list[str]) -> str:
         "on 3.x the spot row compares lightopt's radiance times that cosine "
         "(`legacy_factor`).", "",
         "- error, noise, face error: as above (area-weighted, over every vertex);",
-        "- mean, RMS, p95: of the per-vertex relative error |L_v - C_v|_1 / |C_v|_1 over "
+        "- mean, RMS, p95, p99: of the per-vertex relative error |L_v - C_v|_1 / |C_v|_1 over "
         f"the vertices Cycles lights with more than {LIT_FRACTION:g} of the mean radiance; "
         "in brackets the same of one bake against the mean of two, times sqrt(2) (the "
         "noise of one bake: what the mean of two adds is that over sqrt(2)).", "",
         "| light | vertices | samples | bake s | error | noise | face error | mean (noise) "
-        "| RMS (noise) | p95 (noise) |",
-        "|---|---|---|---|---|---|---|---|---|---|"] + rows + [TYPES_END]
+        "| RMS (noise) | p95 (noise) | p99 (noise) |",
+        "|---|---|---|---|---|---|---|---|---|---|---|"] + rows + [TYPES_END]
+    return "\n".join(lines) + "\n"
+
+
+# ---- indirect light alone (issue 16) ----------------------------------------------
+
+INDIRECT_BEGIN, INDIRECT_END = "<!-- cycles_indirect:begin -->", "<!-- cycles_indirect:end -->"
+# lightopt's indirect light at the defaults before issue 16 (128 gather
+# samples), at today's, and with gather points (radiance/transport.h).
+BEFORE_ISSUE_16 = "defaults before issue 16 (indirect.samples 128)"
+INDIRECT_MODELS = {BEFORE_ISSUE_16: {"indirect.samples": "128"},
+                   "default": {},
+                   "gather points (indirect.gather_cuts 2, indirect.samples 1024)":
+                       {"indirect.gather_cuts": "2", "indirect.samples": "1024"}}
+
+
+@dataclass
+class IndirectComparison:
+    scene: str
+    vertices: int
+    samples: int
+    bake_seconds: float
+    reference: np.ndarray  # Cycles' indirect light, the mean of two bakes
+    noise: np.ndarray  # per vertex: sum_k (first bake - second) / 2, the mean's own noise
+    lit: np.ndarray  # the vertices the relative errors count
+    models: dict  # label -> lightopt's indirect light (all light less direct)
+    owner: np.ndarray  # per vertex, its object's name
+    normal_z: np.ndarray  # per vertex, the z of its normal
+
+    def errors(self, label: str) -> np.ndarray:
+        """Per-vertex relative error of the labelled model's indirect light."""
+        return np.abs(signed_errors(self.models[label], self.reference, self.lit))
+
+    def statistics(self, label: str) -> tuple[tuple, tuple, tuple]:
+        """(ours, the reference's noise, ours without the noise): mean, RMS,
+        p95, p99."""
+        ours = error_statistics(self.errors(label))
+        noise = error_statistics(np.abs(self.noise[self.lit]) / self.reference[self.lit].sum(axis=1))
+        return ours, noise, without_noise(ours, noise)
+
+
+def signed_errors(value: np.ndarray, reference: np.ndarray, lit: np.ndarray) -> np.ndarray:
+    """sum_k (value - reference) / sum_k reference at the flagged vertices:
+    the relative error of the light summed over the channels, signed, so that
+    a reference's independent noise adds to its square exactly."""
+    total = reference[lit].astype(np.float64).sum(axis=1)
+    return (value[lit].astype(np.float64) - reference[lit]).sum(axis=1) / total
+
+
+def compare_indirect(name: str, samples: int, bounces: int, models=INDIRECT_MODELS,
+                     seeds=(1, 2)) -> IndirectComparison:
+    """Cycles' indirect light alone against lightopt's (all light less direct
+    light, for both) under each option set of models, at the vertices whose
+    indirect light is above LIT_FRACTION of the area-weighted mean (in a
+    closed room: nearly all). Cycles 3.4 bakes nothing with pass_filter
+    INDIRECT+COLOR, so its indirect light is the mean of two all-light bakes
+    less a direct-light bake (whose noise, 0.1% of the direct light, is small
+    beside the indirect light's)."""
+    scene = load_scene(name)
+    gathered = gather.gather_scene(bpy.context.evaluated_depsgraph_get(), 1.0, "RADIANCE")
+    arrays = gathered.arrays
+    first, second = (bake_meshes(scene, gathered.sources, ALL_LIGHT, samples, seed, bounces)
+                     for seed in seeds)
+    cycles_direct = bake_meshes(scene, gathered.sources, DIRECT, samples, seeds[0], 0).radiance
+    reference = 0.5 * (first.radiance + second.radiance).astype(np.float64) - cycles_direct
+    area = vertex_areas(arrays.positions, arrays.triangles)
+    total = reference.sum(axis=1)
+    lit = total > LIT_FRACTION * (area @ total) / area.sum()
+    direct = lightopt_radiance(arrays, scene, direct_only_options()).astype(np.float64)
+    models = {label: lightopt_radiance(arrays, scene, values).astype(np.float64) - direct
+              for label, values in models.items()}
+    return IndirectComparison(name, arrays.vertex_count, samples,
+                              0.5 * (first.seconds + second.seconds), reference,
+                              0.5 * (first.radiance - second.radiance).astype(np.float64).sum(axis=1), lit,
+                              models,
+                              np.repeat([s.name for s in gathered.sources],
+                                        [s.count for s in gathered.sources]),
+                              arrays.normals[:, 2].astype(np.float64))
+
+
+def where_indirect_errs(row: IndirectComparison, label: str) -> list[str]:
+    """Per object and facing (up, down, side): the lit vertices, their mean
+    signed relative error and the 99th percentile of its size."""
+    owner = row.owner[row.lit]
+    normal_z = row.normal_z[row.lit]
+    facing = np.where(normal_z > 0.5, "up", np.where(normal_z < -0.5, "down", "side"))
+    signed = signed_errors(row.models[label], row.reference, row.lit)
+    lines = []
+    for key in sorted(set(zip(owner, facing))):
+        mask = (owner == key[0]) & (facing == key[1])
+        lines.append(f"{key[0]} {key[1]}: {mask.sum()} vertices, mean {100 * signed[mask].mean():+.2f}%, "
+                     f"p99 |e| {100 * np.percentile(np.abs(signed[mask]), 99):.2f}%")
+    return lines
+
+
+def indirect_row(row: IndirectComparison, label: str) -> str:
+    ours, noise, clean = row.statistics(label)
+    cells = " | ".join(f"{100 * c:.2f}% ({100 * a:.2f}%; {100 * b:.2f}%)"
+                       for c, a, b in zip(clean, ours, noise))
+    return (f"| {row.scene} | {label} | {row.vertices} | {int(row.lit.sum())} | {row.samples} "
+            f"| {row.bake_seconds:.1f} | {cells} |")
+
+
+def indirect_section(rows: list[str], bounces: int) -> str:
+    lines = [
+        INDIRECT_BEGIN, "## lightopt's indirect light against Cycles (issue 16)", "",
+        f"Written by `blender_scenes/compare_cycles.py --indirect` (Blender "
+        f"{bpy.app.version_string}, Cycles on the CPU of a shared {os.cpu_count()}-core "
+        f"machine, load average {os.getloadavg()[0]:.1f} at the end; seeds 1 and 2). Indirect "
+        "light alone: the mean of two of Cycles' DIFFUSE bakes with pass_filter "
+        f"DIRECT+INDIRECT+COLOR ({bounces} diffuse bounces) less one with DIRECT+COLOR, against "
+        "lightopt's radiance less its direct light (`indirect off`), for each "
+        "model in one run against the same bakes. Scenes: `furnished`, an L-shaped room (6 x 5 m "
+        "less a 3 x 2.5 m corner, 2.7 m high, 0.25 m cells) with a pillar and a table on four "
+        "legs (0.1 m cells) and three point lamps, one 0.1 m under the ceiling.", "",
+        "- per-vertex relative error |sum_k (L_vk - C_vk)| / sum_k C_vk of the indirect light "
+        "(RGB summed) over the "
+        f"vertices whose indirect light is above {LIT_FRACTION:g} of the area-weighted mean "
+        "(lit);",
+        "- each cell: the statistic with Cycles' noise taken out in quadrature, "
+        "sqrt(x^2 - n^2) (exact for the RMS, an approximation for the mean and percentiles); "
+        "in brackets x, the error against the mean of the two bakes, and n, the mean's own "
+        "noise (|sum_k (first bake - second) / 2| / sum_k C_vk per vertex: the mean of two "
+        "bakes is that far off).", "",
+        "| scene | lightopt | vertices | lit | samples | bake s | mean | RMS | p95 | p99 |",
+        "|---|---|---|---|---|---|---|---|---|---|"] + rows + [INDIRECT_END]
     return "\n".join(lines) + "\n"
 
 
@@ -558,6 +736,11 @@ def main(argv: list[str]) -> None:
     parser.add_argument("--samples-refined", type=int, default=256,
                         help="Cycles samples per vertex for the refined scenes (their face "
                              "error converges sooner than the per-vertex one)")
+    parser.add_argument("--indirect", nargs="*", default=[], choices=list(SCENES),
+                        help="scenes whose indirect light alone is compared, old model and "
+                             "default, into their own section")
+    parser.add_argument("--samples-indirect", type=int, default=256,
+                        help="Cycles samples per vertex for the indirect-light comparison")
     parser.add_argument("--results", type=Path, help="write the figures into this file")
     args = parser.parse_args(argv)
     rows = []
@@ -581,8 +764,19 @@ def main(argv: list[str]) -> None:
         row = compare(name, DIRECT, args.samples_types, 0, direct_only_options())
         print(f"compare_cycles: light type: {describe(row)}; {typed_row(row)}", flush=True)
         typed.append(typed_row(row))
+    indirect = []
+    for name in args.indirect:
+        row = compare_indirect(name, args.samples_indirect, args.bounces)
+        for label in row.models:
+            print(f"compare_cycles: indirect light: {indirect_row(row, label)}", flush=True)
+            for line in where_indirect_errs(row, label):
+                print(f"compare_cycles:   {label}: {line}", flush=True)
+            indirect.append(indirect_row(row, label))
     if args.results:
         text = args.results.read_text() if args.results.exists() else ""
+        if indirect:
+            text = replace_section(text, indirect_section(indirect, args.bounces), INDIRECT_BEGIN,
+                                   INDIRECT_END)
         if rows:
             text = replace_section(text, results_section(rows, args.bounces))
         if typed:

@@ -17,6 +17,13 @@ tolerance. The model tolerances:
 Each test also shows that it resolves a small error: lightopt's radiance
 scaled by a few per cent fails the measures that the noise leaves sharp
 (per face always, per vertex for direct light).
+
+Indirect light alone on the furnished L-shaped room (issue 16): the RMS of
+the per-vertex relative error with Cycles' noise taken out (exact for an RMS:
+the bakes' noise adds to its square), at most INDIRECT_RMS. The documented
+run (compare_cycles.py --indirect, 2048 samples) measured 5.8% with the
+defaults before issue 16 (128 gather samples) and 3.9% with today's (512);
+the test checks the old defaults fail the same limit in the same run.
 """
 import math
 
@@ -34,6 +41,9 @@ ALL_LIGHT_ERROR, ALL_LIGHT_FACE_ERROR = 0.05, 0.02
 # Samples for a CI run of a few seconds per bake; the documented run
 # (compare_cycles.py) uses more.
 DIRECT_SAMPLES, ALL_LIGHT_SAMPLES, ALL_LIGHT_BOUNCES = 256, 128, 64
+# The furnished room's indirect light: its bakes' noise must stay well below
+# the error told apart (about 7% per vertex at 512 samples).
+INDIRECT_SAMPLES, INDIRECT_RMS = 512, 0.048
 
 
 def allowance(model_tolerance: float, noise: float) -> float:
@@ -113,3 +123,13 @@ def test_all_light_matches_cycles_at_default_settings():
     comparison = cc.compare("box", cc.ALL_LIGHT, ALL_LIGHT_SAMPLES, ALL_LIGHT_BOUNCES, {})
     check(comparison, ALL_LIGHT_ERROR, ALL_LIGHT_FACE_ERROR, power_error=0.05,
           per_vertex_resolves=False)
+
+
+@pytest.mark.skipif(not cc.has_indirect_light(), reason="this liblightopt has no indirect light")
+def test_indirect_light_of_the_furnished_room_matches_cycles():
+    models = {"default": {}, cc.BEFORE_ISSUE_16: cc.INDIRECT_MODELS[cc.BEFORE_ISSUE_16]}
+    comparison = cc.compare_indirect("furnished", INDIRECT_SAMPLES, ALL_LIGHT_BOUNCES, models)
+    rms = {label: comparison.statistics(label)[2][1] for label in models}
+    print(f"furnished: indirect light, RMS without noise {rms} (limit {INDIRECT_RMS})")
+    assert rms["default"] <= INDIRECT_RMS, rms
+    assert rms[cc.BEFORE_ISSUE_16] > INDIRECT_RMS, rms  # the limit tells the old defaults apart
