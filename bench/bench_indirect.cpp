@@ -74,6 +74,21 @@ void benchTransport(Report &report, const Scene &scene, int runs) {
     report.line("| evaluation with gradient, 8 lights, plan (", objective.plan().bounces,
                 " bounces) | ", fixed(1e3 * evaluation, 1), " ms | ", fixed(1e6 * evaluation / v, 2),
                 " us per vertex | direct light only: ", fixed(1e3 * direct, 1), " ms |");
+    // More gather samples and the gather points (radiance/transport.h), the
+    // settings issue 16 measured against Cycles, each traced first, then
+    // timed in turns with the default.
+    for (const auto &[what, options] :
+         {std::pair{"indirect.samples 512", with({{"indirect.samples", "512"}})},
+          std::pair{"gather points, indirect.gather_cuts 2 with indirect.samples 1024",
+                    with({{"indirect.gather_cuts", "2"}, {"indirect.samples", "1024"}})}}) {
+        Objective other(scene, options);
+        other.evaluate(lights, true);
+        const double time = medianSeconds(runs, [&] { other.evaluate(lights, true); });
+        const double now = medianSeconds(runs, [&] { objective.evaluate(lights, true); });
+        report.line("| evaluation with gradient, ", what, " | ", fixed(1e3 * time, 1), " ms | ",
+                    fixed(1e6 * time / v, 2), " us per vertex | the default again: ", fixed(1e3 * now, 1),
+                    " ms, ", fixed(now / time, 2), "x this |");
+    }
 }
 
 // Mean over the weighted vertices of |L - L_ref| / L_ref (RGB summed), and

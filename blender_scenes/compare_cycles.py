@@ -578,12 +578,12 @@ def typed_section(rows: list[str]) -> str:
 # ---- indirect light alone (issue 16) ----------------------------------------------
 
 INDIRECT_BEGIN, INDIRECT_END = "<!-- cycles_indirect:begin -->", "<!-- cycles_indirect:end -->"
-# lightopt's indirect light at the defaults before issue 16 (128 gather
-# samples), at today's, and with gather points (radiance/transport.h).
-BEFORE_ISSUE_16 = "defaults before issue 16 (indirect.samples 128)"
-INDIRECT_MODELS = {BEFORE_ISSUE_16: {"indirect.samples": "128"},
-                   "default": {},
-                   "gather points (indirect.gather_cuts 2, indirect.samples 1024)":
+# lightopt's indirect light at the defaults (128 gather samples), with 512,
+# and with gather points (radiance/transport.h), each named by its options.
+DEFAULTS, MORE_SAMPLES = "defaults (indirect.samples 128)", "indirect.samples 512"
+INDIRECT_MODELS = {DEFAULTS: {},
+                   MORE_SAMPLES: {"indirect.samples": "512"},
+                   "indirect.gather_cuts 2, indirect.samples 1024":
                        {"indirect.gather_cuts": "2", "indirect.samples": "1024"}}
 
 

@@ -135,7 +135,7 @@ struct Settings {
     Toggle shadows = Toggle::Auto;
     Toggle indirect = Toggle::Auto;
     int indirect_bounces = 64;         // the most; exactly this many when forced on
-    int indirect_samples = 512;        // directions per vertex of the last gather
+    int indirect_samples = 128;        // directions per vertex of the last gather
     int indirect_bounce_samples = 16;  // of the bounces before it (radiance/indirect.h)
     int indirect_gather_cuts = 1;      // the last gather's points: each triangle cut n times per edge
     double effects_tolerance = 1e-2;

@@ -20,10 +20,11 @@ scaled by a few per cent fails the measures that the noise leaves sharp
 
 Indirect light alone on the furnished L-shaped room (issue 16): the RMS of
 the per-vertex relative error with Cycles' noise taken out (exact for an RMS:
-the bakes' noise adds to its square), at most INDIRECT_RMS. The documented
-run (compare_cycles.py --indirect, 2048 samples) measured 5.8% with the
-defaults before issue 16 (128 gather samples) and 3.9% with today's (512);
-the test checks the old defaults fail the same limit in the same run.
+the bakes' noise adds to its square). The documented run (compare_cycles.py
+--indirect, 2048 samples) measured 5.8% at the defaults (128 gather samples)
+and 3.9% with 512; the test holds 512 to INDIRECT_RMS and checks that the
+defaults fail the same limit in the same run (the defaults stay at 128:
+docs/RESULTS.md says why).
 """
 import math
 
@@ -127,9 +128,9 @@ def test_all_light_matches_cycles_at_default_settings():
 
 @pytest.mark.skipif(not cc.has_indirect_light(), reason="this liblightopt has no indirect light")
 def test_indirect_light_of_the_furnished_room_matches_cycles():
-    models = {"default": {}, cc.BEFORE_ISSUE_16: cc.INDIRECT_MODELS[cc.BEFORE_ISSUE_16]}
+    models = {label: cc.INDIRECT_MODELS[label] for label in (cc.DEFAULTS, cc.MORE_SAMPLES)}
     comparison = cc.compare_indirect("furnished", INDIRECT_SAMPLES, ALL_LIGHT_BOUNCES, models)
     rms = {label: comparison.statistics(label)[2][1] for label in models}
     print(f"furnished: indirect light, RMS without noise {rms} (limit {INDIRECT_RMS})")
-    assert rms["default"] <= INDIRECT_RMS, rms
-    assert rms[cc.BEFORE_ISSUE_16] > INDIRECT_RMS, rms  # the limit tells the old defaults apart
+    assert rms[cc.MORE_SAMPLES] <= INDIRECT_RMS, rms
+    assert rms[cc.DEFAULTS] > INDIRECT_RMS, rms  # the limit tells the defaults' error apart
