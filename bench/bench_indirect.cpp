@@ -159,11 +159,11 @@ void benchDecision(Report &report, const char *what, const Scene &scene,
     Measured planned, on;
     planned.setup = secondsOf([&] {
         planned.objective = std::make_unique<Objective>(planned_scene, Settings{});
-        planned.objective->completePlan();
+        planned.objective->completePlan(lights);
     });
     on.setup = secondsOf([&] {
         on.objective = std::make_unique<Objective>(on_scene, with(forced));
-        on.objective->completePlan();
+        on.objective->completePlan(lights);
     });
     for (int run = 0; run < runs; ++run)
         for (Measured *m : {&planned, &on})
@@ -198,7 +198,7 @@ int run(const std::string &results, bool quick) {
     const test::Mesh small = furnishedRoom(40, 12, 8);
     const Scene small_scene = small.scene();
     const int reference = quick ? 512 : 4096;
-    const int small_bounces = planEffects(small_scene, Settings{}).bounces;
+    const int small_bounces = planEffects(small_scene, Settings{}, ceilingLights()).bounces;
     report.line("\n### Sampling error against ", reference, " samples per vertex, furnished room of ",
                 small_scene.vertexCount(), " vertices\n");
     report.line("Mean relative error, over the weighted vertices that receive light, of the total radiance "

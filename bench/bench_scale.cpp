@@ -70,7 +70,7 @@ void evaluations(Output &out, const Scene &scene, bool indirect, bool every_row,
     Objective objective(scene, settings);
     out.field("plan_seconds", secondsOf([&] {
         if (every_row) transportFor(scene, settings, {}, true);
-        objective.completePlan();
+        objective.completePlan({});  // point lights only (bench::floorLights)
     }));
     if (const auto transport = transportFor(scene, settings)) {
         out.field("transport_bytes", transport->memoryBytes());

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "constraints.h"
+#include "dynamic/light_types.h"
 #include "radiance/indirect.h"
 
 namespace lightopt {
@@ -160,12 +161,32 @@ void decideShadows(const Scene &scene, const Settings &settings, EffectsPlan &pl
     plan.shadows = {!plan.clear_region, reason.str()};
 }
 
-// After decideShadows: how finely area lights are sampled.
-void decideSoftShadows(const Settings &settings, EffectsPlan &plan) {
+// Whether a light of the run can be an area light, the only type with a
+// penumbra: one of those it starts from, or one ADAM Dynamic may insert.
+bool mayHaveAreaLight(const Settings &settings, const LightSet &lights) {
+    for (const Light &light : lights)
+        if (light.type == LightType::Area) return true;
+    return settings.method == Method::Dynamic && allowsType(settings.light_types, LightType::Area);
+}
+
+std::string withoutAreaLight(const Settings &settings, size_t light_count) {
     std::ostringstream reason;
-    reason.precision(3);
+    reason << "no light of the run can be an area light (none of the " << light_count << " it starts from";
+    if (settings.method == Method::Dynamic) reason << ", and light.types inserts no area light";
+    reason << "): point and spot lights cast hard shadows";
+    return reason.str();
+}
+
+// After decideShadows: how finely area lights are sampled, if any can be.
+void decideSoftShadows(const Settings &settings, const LightSet &lights, EffectsPlan &plan) {
     plan.area_solid_angle = settings.area_solid_angle;
     plan.area_points_per_axis = settings.area_points_per_axis;
+    if (!mayHaveAreaLight(settings, lights)) {
+        plan.soft_shadows = {false, withoutAreaLight(settings, lights.size())};
+        return;
+    }
+    std::ostringstream reason;
+    reason.precision(3);
     const bool traced = plan.shadows.on || plan.clear_region;
     reason << "an area light shines from one fixed point per " << plan.area_solid_angle
            << " sr it spans at its nearest target, at most " << plan.area_points_per_axis << " x "
@@ -245,16 +266,17 @@ EffectsPlan planWithoutLight(const Scene &scene, const Settings &settings) {
 }
 
 void completePlan(const Scene &scene, const Settings &settings, const Transport *transport,
-                  EffectsPlan &plan) {
+                  const LightSet &lights, EffectsPlan &plan) {
     decideIndirect(scene, settings, transport, plan);
     decideShadows(scene, settings, plan);
-    decideSoftShadows(settings, plan);
+    decideSoftShadows(settings, lights, plan);
     plan.complete = true;
 }
 
-EffectsPlan planEffects(const Scene &scene, const Settings &settings, const Transport *transport) {
+EffectsPlan planEffects(const Scene &scene, const Settings &settings, const LightSet &lights,
+                        const Transport *transport) {
     EffectsPlan plan = planWithoutLight(scene, settings);
-    completePlan(scene, settings, transport, plan);
+    completePlan(scene, settings, transport, lights, plan);
     return plan;
 }
 

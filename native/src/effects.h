@@ -19,6 +19,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "light.h"
 #include "radiance/convex_interior.h"
 #include "radiance/transport.h"
 #include "scene.h"
@@ -59,7 +60,8 @@ struct EffectsPlan {
     // Soft shadows of area lights: each is traced from n x n fixed points
     // on it (radiance/lights/area.h), n = ceil(sqrt(omega / area_solid_angle))
     // up to area_points_per_axis, omega the solid angle it spans at its
-    // nearest target; one point (a hard shadow) where shadows are off.
+    // nearest target; one point (a hard shadow) where shadows are off. Off,
+    // with that reason, for a run none of whose lights can be an area light.
     EffectDecision soft_shadows;
     double area_solid_angle = 0.0;
     int area_points_per_axis = 1;
@@ -108,10 +110,12 @@ std::shared_ptr<const Transport> transportFor(const Scene &scene, const Settings
 EffectsPlan planWithoutLight(const Scene &scene, const Settings &settings);
 // Decides indirect light and shadows. transport: from transportFor; when it
 // is null and mayNeedTransport, the geometry's is used (traced if need be).
+// lights: those the run starts from; soft shadows are on only where one of
+// them, or a light the method may insert, is an area light.
 void completePlan(const Scene &scene, const Settings &settings, const Transport *transport,
-                  EffectsPlan &plan);
+                  const LightSet &lights, EffectsPlan &plan);
 // Both at once.
-EffectsPlan planEffects(const Scene &scene, const Settings &settings,
+EffectsPlan planEffects(const Scene &scene, const Settings &settings, const LightSet &lights,
                         const Transport *transport = nullptr);
 
 // The plan for people (one line per effect) and for programs; the JSON holds

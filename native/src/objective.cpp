@@ -43,10 +43,10 @@ Objective::Objective(const Scene &scene, const Settings &settings)
     phi0_ = lightopt::darkObjective(scene_);
 }
 
-void Objective::completePlan() {
+void Objective::completePlan(const LightSet &lights) {
     if (plan_.complete) return;
     const auto transport = transportFor(scene_, settings_, build_progress_);
-    lightopt::completePlan(scene_, settings_, transport.get(), plan_);
+    lightopt::completePlan(scene_, settings_, transport.get(), lights, plan_);
     // Shadows off with a clear region: still traced for lights outside it.
     direct_.setShadowRays({plan_.shadows.on || plan_.clear_region != nullptr, plan_.clear_region,
                            plan_.negligible_radiance, plan_.area_solid_angle, plan_.area_points_per_axis});
@@ -64,7 +64,7 @@ void Objective::gatherEveryVertex() {
 }
 
 Evaluation Objective::evaluate(const LightSet &lights, bool with_gradient, bool all_vertices) {
-    if (!lights.empty()) completePlan();
+    if (!lights.empty()) completePlan(lights);
     if (all_vertices) gatherEveryVertex();
     Evaluation result;
     result.phi0 = phi0_;

@@ -65,8 +65,10 @@ public:
     // Complete once a light has been evaluated or completePlan was called.
     const EffectsPlan &plan() const { return plan_; }
     // Decides indirect light and shadows now (tracing the transport when the
-    // plan may need it); nothing when they are decided already.
-    void completePlan();
+    // plan may need it) for a run that starts from lights (effects.h);
+    // nothing when they are decided already. The first evaluation of a light
+    // decides them for the lights it evaluates.
+    void completePlan(const LightSet &lights);
     const DirectLighting &direct() const { return direct_; }
 
 private:

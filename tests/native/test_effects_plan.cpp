@@ -64,7 +64,7 @@ double objectiveChangeBound(const Scene &scene, const std::vector<glm::dvec3> &r
 TEST(EffectsPlan, ABareConvexRoomNeedsNoShadowRay) {
     const Scene scene = bareRoom().scene();
     Objective objective(scene, Settings{});
-    objective.completePlan();
+    objective.completePlan(kTwoLights);
     ASSERT_FALSE(objective.plan().shadows.on) << objective.plan().shadows.reason;
     ASSERT_NE(objective.plan().clear_region, nullptr);
     EXPECT_EQ(objective.plan().clear_region->planeCount(), 6u);
@@ -98,7 +98,7 @@ TEST(EffectsPlan, FurnitureMakesShadowsNecessary) {
     mesh.addBox({1.5f, 1.0f, 0.0f}, {2.5f, 2.0f, 0.7f}, 2, false);
     const Scene scene = mesh.scene();
     Objective objective(scene, Settings{});
-    objective.completePlan();
+    objective.completePlan(kTwoLights);
     EXPECT_TRUE(objective.plan().shadows.on);
     EXPECT_EQ(objective.plan().clear_region, nullptr);
     EXPECT_NE(objective.plan().shadows.reason.find("behind the plane of triangle"), std::string::npos)
@@ -117,7 +117,7 @@ TEST(EffectsPlan, UntracedNegligibleShadowRaysStayWithinTheTolerance) {
     const LightSet lights = {Light{{1.0, 2.0, 2.5}, 60.0, {1, 1, 1}}};
     const Settings coarse = with({{"effects.tolerance", "0.2"}});
     Objective objective(scene, coarse);
-    objective.completePlan();
+    objective.completePlan(kTwoLights);
     const double epsilon = 0.2 * double(0.02f);  // the tolerance times the largest target
     EXPECT_NEAR(objective.plan().negligible_radiance * objective.plan().bounce_gain, epsilon, 1e-12);
     uint64_t planned_rays = 0, forced_rays = 0;
@@ -133,7 +133,7 @@ TEST(EffectsPlan, UntracedNegligibleShadowRaysStayWithinTheTolerance) {
 TEST(EffectsPlan, ADarkRoomSkipsTheBouncesWithinTheTolerance) {
     const Scene scene = bareRoom(0.005f).scene();
     Objective objective(scene, Settings{});
-    objective.completePlan();
+    objective.completePlan(kTwoLights);
     EXPECT_FALSE(objective.plan().indirect.on) << objective.plan().indirect.reason;
     EXPECT_EQ(objective.plan().bounces, 0);
     EXPECT_LE(objective.plan().bounce_tail, objective.plan().tolerance);
@@ -148,7 +148,7 @@ TEST(EffectsPlan, ADarkRoomSkipsTheBouncesWithinTheTolerance) {
 TEST(EffectsPlan, AGreyRoomGetsBouncesUntilTheRestIsWithinTheTolerance) {
     const Scene scene = bareRoom(0.5f).scene();
     Objective objective(scene, Settings{});
-    objective.completePlan();
+    objective.completePlan(kTwoLights);
     const EffectsPlan &plan = objective.plan();
     ASSERT_TRUE(plan.indirect.on) << plan.indirect.reason;
     // The closed room's norms are 0.5^b: the fewest bounces with
@@ -165,19 +165,19 @@ TEST(EffectsPlan, AGreyRoomGetsBouncesUntilTheRestIsWithinTheTolerance) {
 TEST(EffectsPlan, BlackWallsGetNoBounce) {
     const Scene scene = bareRoom(0.0f).scene();
     EXPECT_FALSE(mayNeedTransport(scene, Settings{}));
-    const EffectsPlan plan = planEffects(scene, Settings{});
+    const EffectsPlan plan = planEffects(scene, Settings{}, kTwoLights);
     EXPECT_FALSE(plan.indirect.on);
     EXPECT_EQ(plan.bounces, 0);
     EXPECT_EQ(plan.indirect.reason, "every albedo is black: surfaces reflect nothing");
     // Even forced on: there is nothing to reflect.
-    EXPECT_FALSE(planEffects(scene, with({{"indirect", "on"}})).indirect.on);
+    EXPECT_FALSE(planEffects(scene, with({{"indirect", "on"}}), kTwoLights).indirect.on);
 }
 
 TEST(EffectsPlan, AFloorAloneReflectsNothingOntoItself) {
     test::Mesh mesh;
     mesh.addGrid({0, 0, 0}, {4, 0, 0}, {0, 4, 0}, 8, 8, glm::vec3(0.8f));
     const Scene scene = mesh.scene();
-    const EffectsPlan plan = planEffects(scene, Settings{});
+    const EffectsPlan plan = planEffects(scene, Settings{}, kTwoLights);
     EXPECT_FALSE(plan.indirect.on);
     EXPECT_EQ(plan.bounce_norms.at(1), 0.0);
     EXPECT_NE(plan.indirect.reason.find("no sample ray"), std::string::npos) << plan.indirect.reason;
@@ -188,18 +188,19 @@ TEST(EffectsPlan, EveryEffectCanBeForced) {
     test::Mesh mesh = bareRoom();
     mesh.addBox({1.5f, 1.0f, 0.0f}, {2.5f, 2.0f, 0.7f}, 2, false);
     const Scene scene = mesh.scene();
-    const EffectsPlan off = planEffects(scene, with({{"shadows", "off"}, {"indirect", "off"}, {"color", "off"}}));
+    const EffectsPlan off = planEffects(scene, with({{"shadows", "off"}, {"indirect", "off"}, {"color", "off"}}), kTwoLights);
     EXPECT_FALSE(off.shadows.on);
     EXPECT_FALSE(off.indirect.on);
     EXPECT_FALSE(off.color.on);
     EXPECT_EQ(off.shadows.reason, "forced off: nothing casts a shadow");
     const EffectsPlan on = planEffects(scene, with({{"shadows", "on"}, {"indirect", "on"},
-                                                    {"indirect.bounces", "5"}, {"color", "on"}}));
+                                                    {"indirect.bounces", "5"}, {"color", "on"}}),
+                                        kTwoLights);
     EXPECT_TRUE(on.shadows.on);
     EXPECT_TRUE(on.indirect.on);
     EXPECT_EQ(on.bounces, 5);
     EXPECT_TRUE(on.color.on);
-    EXPECT_FALSE(planEffects(scene, with({{"indirect.bounces", "0"}})).indirect.on);
+    EXPECT_FALSE(planEffects(scene, with({{"indirect.bounces", "0"}}), kTwoLights).indirect.on);
 
     // Shadows off: the floor under the box is lit as if the box were not there.
     uint64_t rays = 0;
@@ -213,7 +214,7 @@ TEST(EffectsPlan, EveryEffectCanBeForced) {
 
 TEST(EffectsPlan, RendersAsLinesAndAsJson) {
     const Scene scene = bareRoom().scene();
-    const EffectsPlan plan = planEffects(scene, Settings{});
+    const EffectsPlan plan = planEffects(scene, with({{"light.types", "point+area"}}), kTwoLights);
     const std::vector<std::string> lines = planLines(plan);
     ASSERT_EQ(lines.size(), 6u);
     EXPECT_EQ(lines[0].rfind("color: off - ", 0), 0u) << lines[0];
@@ -233,6 +234,34 @@ TEST(EffectsPlan, RendersAsLinesAndAsJson) {
     EXPECT_EQ(json["shadows"]["clear_region_planes"], 6);
     EXPECT_EQ(json["tolerance"], plan.tolerance);
     EXPECT_EQ(json["indirect"]["bounce_norms"].size(), plan.bounce_norms.size());
+}
+
+// Only an area light has a penumbra: a run that can hold none says soft
+// shadows are off, and why, whatever the shadows.
+TEST(EffectsPlan, SoftShadowsOnlyWhereAnAreaLightCanBe) {
+    test::Mesh mesh = bareRoom();
+    mesh.addBox({1.5f, 1.0f, 0.0f}, {2.5f, 2.0f, 0.7f}, 2, false);
+    const Scene scene = mesh.scene();
+    const EffectsPlan points = planEffects(scene, Settings{}, kTwoLights);
+    EXPECT_TRUE(points.shadows.on);
+    EXPECT_FALSE(points.soft_shadows.on);
+    EXPECT_EQ(points.soft_shadows.reason,
+              "no light of the run can be an area light (none of the 2 it starts from, and light.types "
+              "inserts no area light): point and spot lights cast hard shadows");
+    // ADAM inserts nothing: the area lights light.types allows do not come.
+    const EffectsPlan adam = planEffects(scene, with({{"method", "adam"}, {"light.types", "area"}}), kTwoLights);
+    EXPECT_FALSE(adam.soft_shadows.on);
+    EXPECT_EQ(adam.soft_shadows.reason,
+              "no light of the run can be an area light (none of the 2 it starts from): point and spot "
+              "lights cast hard shadows");
+    LightSet with_panel = kTwoLights;
+    with_panel.push_back(defaultLight(LightType::Area));
+    EXPECT_TRUE(planEffects(scene, with({{"method", "adam"}}), with_panel).soft_shadows.on);
+    EXPECT_TRUE(planEffects(scene, with({{"light.types", "point+area"}}), kTwoLights).soft_shadows.on);
+    // A run's own plan follows the lights it starts from.
+    Objective objective(scene, with({{"method", "adam"}}));
+    objective.evaluate(kTwoLights, false);
+    EXPECT_FALSE(objective.plan().soft_shadows.on);
 }
 
 TEST(EffectsPlan, OptionsNameWhatIsWrong) {
