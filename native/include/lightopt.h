@@ -399,7 +399,9 @@ LO_API lo_status lo_scene_grid_lights(const lo_scene *scene, const lo_options *o
  * order, as many doubles as lo_light_parameter_count gives for its type,
  * laid out as it says (10 for a point light). options may be NULL for the
  * defaults.
- * Radiance is direct light plus the indirect light the plan asks for. */
+ * Radiance is direct light plus the indirect light the plan asks for. phi and
+ * phi_0 weigh the targets a run weighs: not those no light can reach
+ * (lo_scene_unlit_targets) unless the option targets.keep_unlit is on. */
 LO_API lo_status lo_scene_evaluate(lo_scene *scene, const lo_options *options,
                                    size_t light_count, const lo_light *lights, float *radiance,
                                    lo_evaluation *evaluation, double *gradient);
@@ -410,7 +412,10 @@ LO_API lo_status lo_scene_evaluate(lo_scene *scene, const lo_options *options,
  * "lines": [one line of text per effect]}. *needed receives its size with the
  * terminating NUL; a NULL buffer only asks for it, a smaller buffer is an
  * error. Planning indirect light traces the geometry's transport operator
- * once; the geometry keeps it for every later call. options may be NULL. */
+ * once; the geometry keeps it for every later call. options may be NULL.
+ * Soft shadows are planned on only where an area light can be: one of the
+ * scene's file lights, or one the options' method and light.types insert (a
+ * run's report holds the plan for the lights it was given). */
 LO_API lo_status lo_scene_plan(lo_scene *scene, const lo_options *options, char *buffer,
                                size_t size, size_t *needed);
 
@@ -419,8 +424,10 @@ LO_API lo_status lo_scene_plan(lo_scene *scene, const lo_options *options, char 
  * targets.keep_unlit is on). Per vertex (vertex_count entries each; either
  * may be NULL): reason 0 = lightable or unweighted, 1 = faces a surface `gap`
  * scene units (metres) away, too close for any light (a sofa's bottom on the
- * floor: 0), 2 = inside a closed mesh: sees no free space; gap is 0 unless
- * reason is 1. options may be NULL. */
+ * floor: 0; a face in a slot narrower than twice the option
+ * lights.clearance, the least distance of a light from any surface), 2 =
+ * inside a closed mesh: sees no free space; gap is 0 unless reason is 1.
+ * options may be NULL. */
 LO_API lo_status lo_scene_unlit_targets(lo_scene *scene, const lo_options *options, uint8_t *reason,
                                         float *gap);
 

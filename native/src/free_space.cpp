@@ -7,6 +7,8 @@
 #include <glm/geometric.hpp>
 #include <tbb/parallel_for.h>
 
+#include "setting_units.h"
+
 namespace lightopt {
 
 namespace {
@@ -40,7 +42,18 @@ std::vector<glm::dvec3> hemisphere(const glm::dvec3 &n) {
     return out;
 }
 
+// Nearer than this a light's light on a surface is a matter of float
+// rounding (of the scene's size, or of the ray offset).
+double leastClearance(const Scene &scene) {
+    return std::max(1e-3 * scene.lengthScale(), 4.0 * scene.rayOffset());
+}
+
 }  // namespace
+
+FreeSpace::FreeSpace(const Scene &scene) : scene_(scene), clearance_(leastClearance(scene)) {}
+
+FreeSpace::FreeSpace(const Scene &scene, const Settings &settings)
+    : scene_(scene), clearance_(std::max(leastClearance(scene), resolveUnits(scene, settings).light_clearance)) {}
 
 size_t UnlitTargets::count() const {
     return size_t(std::count_if(reason.begin(), reason.end(), [](Unlit r) { return r != Unlit::Lightable; }));
@@ -67,6 +80,12 @@ std::unique_ptr<Scene> withoutTargets(const Scene &scene, const UnlitTargets &un
     auto out = std::make_unique<Scene>(scene.sharedGeometry(), &scene.target()[0].x, weight.data());
     out->setMounting(scene.mounting());
     return out;
+}
+
+std::unique_ptr<Scene> reachableGoal(const Scene &scene, const Settings &settings) {
+    if (settings.keep_unlit_targets) return nullptr;
+    const UnlitTargets unlit = FreeSpace(scene, settings).unlitTargets();
+    return unlit.count() == 0 ? nullptr : withoutTargets(scene, unlit);
 }
 
 bool FreeSpace::insideEnclosure(const glm::dvec3 &p) const {
@@ -122,9 +141,37 @@ glm::dvec3 FreeSpace::stopAtSurface(const glm::dvec3 &from, const glm::dvec3 &to
     const glm::dvec3 direction = step / length;
     const double inside = leaveEnclosure(from, direction, length);
     const Hit hit = scene_.rays().intersect(glm::vec3(from), glm::vec3(direction), 0.0f, float(length));
-    if (!hit.found && inside >= length) return to;
-    const double stop = hit.found ? std::min(inside, double(hit.distance)) : inside;
-    return from + direction * std::max(0.0, stop - scene_.rayOffset());
+    if (!hit.found && inside >= length && clear(to)) return to;
+    double stop = inside - scene_.rayOffset();
+    if (hit.found && hit.distance <= inside) {
+        // The clearance from the surface's plane, not along the step: a step
+        // that grazes the floor stops as high above it as one straight down.
+        const double facing = std::abs(glm::dot(glm::dvec3(scene_.rays().faceNormal(hit.triangle)), direction));
+        const double margin = std::max(clearance_, scene_.rayOffset());
+        stop = facing > 0.0 ? double(hit.distance) - margin / facing : 0.0;
+    }
+    return keepClear(from, from + direction * std::max(0.0, std::min(stop, length)));
+}
+
+glm::dvec3 FreeSpace::keepClear(const glm::dvec3 &from, const glm::dvec3 &to) const {
+    // A step that passes beside a surface (a table leg) may end nearer it
+    // than the clearance: the farthest clear point of the step, by halving.
+    constexpr int kHalvings = 8;
+    if (clear(to) || !clear(from)) return to;
+    glm::dvec3 good = from, bad = to;
+    for (int k = 0; k < kHalvings; ++k) {
+        const glm::dvec3 middle = 0.5 * (good + bad);
+        (clear(middle) ? good : bad) = middle;
+    }
+    return good;
+}
+
+bool FreeSpace::clear(const glm::dvec3 &p) const {
+    // Less one ray offset: a point the clearance from a plane is clear.
+    const float reach = float(clearance_ - scene_.rayOffset());
+    for (const glm::vec3 &direction : probeDirections())
+        if (scene_.rays().intersect(glm::vec3(p), direction, 0.0f, reach).found) return false;
+    return true;
 }
 
 bool FreeSpace::lights(const glm::dvec3 &p, uint32_t v) const {
@@ -143,10 +190,6 @@ bool FreeSpace::lightsAnyTarget(const glm::dvec3 &p) const {
     for (size_t v = 0; v < scene_.vertexCount(); ++v)
         if (scene_.weight()[v] > 0.0f && lights(p, uint32_t(v))) return true;
     return false;
-}
-
-double FreeSpace::clearance() const {
-    return std::max(1e-3 * scene_.lengthScale(), 4.0 * scene_.rayOffset());
 }
 
 double FreeSpace::faceGap(uint32_t v) const {
@@ -169,10 +212,11 @@ Unlit FreeSpace::judgeVertex(uint32_t v, float &gap) const {
     for (const glm::dvec3 &direction : hemisphere(n)) {
         const Hit hit = scene_.rays().intersect(glm::vec3(origin), glm::vec3(direction), 0.0f, float(reach));
         const double open = hit.found ? double(hit.distance) : reach;
-        if (0.5 * open >= clearance() && contains(origin + 0.5 * open * direction)) return Unlit::Lightable;
+        const glm::dvec3 light = origin + 0.5 * open * direction;
+        if (0.5 * open >= clearance_ && contains(light) && clear(light)) return Unlit::Lightable;
     }
     gap = float(faceGap(v));
-    return gap < 2.0 * clearance() ? Unlit::TooClose : Unlit::Enclosed;
+    return gap < 2.0 * clearance_ ? Unlit::TooClose : Unlit::Enclosed;
 }
 
 UnlitTargets FreeSpace::unlitTargets() const {

@@ -22,6 +22,7 @@
 #include <glm/vec3.hpp>
 
 #include "scene.h"
+#include "settings.h"
 
 namespace lightopt {
 
@@ -45,27 +46,44 @@ class FreeSpace;
 // optimises when unlit targets are left out (targets.keep_unlit).
 std::unique_ptr<Scene> withoutTargets(const Scene &scene, const UnlitTargets &unlit);
 
+// The goal a run optimises for these settings: the scene's targets without
+// those no light can reach (unless targets.keep_unlit), so that the run, an
+// evaluation and a plan weigh the same vertices; null when that is the scene.
+std::unique_ptr<Scene> reachableGoal(const Scene &scene, const Settings &settings);
+
 class FreeSpace {
 public:
-    explicit FreeSpace(const Scene &scene) : scene_(scene) {}
+    // Free space with the least clearance (float rounding's); with settings,
+    // lights.clearance's, resolved on the scene's length unit.
+    explicit FreeSpace(const Scene &scene);
+    FreeSpace(const Scene &scene, const Settings &settings);
 
     bool contains(const glm::dvec3 &p) const;
+    // Whether p is at least the clearance from every surface, as far as the
+    // 26 probe directions see (they measure a plane's distance to within
+    // 13%): a light nearer than that lights a slot or the back of a sofa.
+    bool clear(const glm::dvec3 &p) const;
     // The point where a light moving from `from` to `to` stops: `to` when
-    // the segment crosses no surface and stays in the enclosure, else one ray
-    // offset before the first surface it meets or where it leaves.
+    // the segment crosses no surface, stays in the enclosure and ends clear,
+    // else the clearance (at least one ray offset) from the plane of the
+    // first surface it meets, one ray offset before where it leaves, or the
+    // farthest clear point of the step (from a clear start).
     glm::dvec3 stopAtSurface(const glm::dvec3 &from, const glm::dvec3 &to) const;
     // p is in front of vertex v and nothing lies between them.
     bool lights(const glm::dvec3 &p, uint32_t v) const;
     // p lights some vertex of non-zero weight.
     bool lightsAnyTarget(const glm::dvec3 &p) const;
-    // The closest a light may come to a surface: nearer, its light on the
-    // surface is a matter of float rounding (and candidates keep this far).
-    double clearance() const;
-    // For every weighted vertex, whether any point of free space lights it:
-    // tried along its normal and 16 further directions of its hemisphere, at
-    // half the distance to the first surface each meets (as eq. 3.6 places a
-    // candidate). One that none lights is TooClose when the surface its face
-    // looks at is nearer than twice the clearance (the gap), else Enclosed.
+    // The closest a light may come to a surface (and candidates keep this
+    // far): at least where its light on the surface becomes a matter of float
+    // rounding; with settings, lights.clearance, so that no lamp goes into a
+    // slot an artist would never put one in.
+    double clearance() const { return clearance_; }
+    // For every weighted vertex, whether any point of free space with the
+    // clearance lights it: tried along its normal and 16 further directions
+    // of its hemisphere, at half the distance to the first surface each meets
+    // (as eq. 3.6 places a candidate). One that none lights is TooClose when
+    // the surface its face looks at is nearer than twice the clearance (the
+    // gap: a face in a slot narrower than that), else Enclosed.
     UnlitTargets unlitTargets() const;
 
 private:
@@ -73,6 +91,7 @@ private:
 
     enum class Ray { Escapes, Free, Solid };
     Ray walk(const glm::dvec3 &p, const glm::vec3 &direction) const;
+    glm::dvec3 keepClear(const glm::dvec3 &from, const glm::dvec3 &to) const;
     Bounds enclosure() const;
     bool insideEnclosure(const glm::dvec3 &p) const;
     // How far from `from` along the unit direction the enclosure reaches,
@@ -83,6 +102,7 @@ private:
     double faceGap(uint32_t v) const;
 
     const Scene &scene_;
+    double clearance_;
 };
 
 }  // namespace lightopt

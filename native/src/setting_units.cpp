@@ -45,6 +45,7 @@ Settings resolveUnits(const Scene &scene, const Settings &settings) {
     out.merge_threshold *= out.units.power;
     out.merge_range *= out.units.length;
     out.area_size *= out.units.length;
+    out.light_clearance *= out.units.length;
     out.insert_separation *= out.units.length;
     out.penalty_falloff *= out.units.length;
     out.grid_power *= out.units.power;

@@ -246,6 +246,11 @@ const std::vector<Option> &registry() {
                "soft edge of a new spot's cone (Blender's spot_blend)"),
         number("light.area_size", &Settings::area_size, 1e-9, inf, {"Area Light Size", "Insertion", "fraction"},
                "side of a new (square) area light, in length units (thesis preset: m)"),
+        number("lights.clearance", &Settings::light_clearance, 0.0, inf,
+               {"Clearance", "Insertion", "fraction"},
+               "least distance from a light to any surface, in length units (thesis preset: m): no "
+               "light is placed or moved nearer, and a target face in a slot narrower than twice "
+               "this counts as one no light can reach"),
         flag("targets.keep_unlit", &Settings::keep_unlit_targets, {"Keep Unlightable Targets", "Targets"},
              "keep target vertices that no light can reach (faces lying on another surface, faces "
              "inside closed objects) in the objective; by default they are left out"),

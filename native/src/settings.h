@@ -125,6 +125,11 @@ struct Settings {
     double spot_size = 0.7853981633974483;  // rad, the full cone (Blender's default 45 degrees)
     double spot_blend = 0.15;
     double area_size = 0.25;  // length: a new area light's side
+    // Length: the least distance from a light (a candidate, an optimiser's
+    // step, a merge) to any surface, and so the narrowest slot a lit face may
+    // lie in (free_space.h). A twentieth of the length unit: 4 cm in a 5 x 4 m
+    // room, whose 5 cm slot behind a sofa then gets no lamp.
+    double light_clearance = 0.05;
 
     // Effects the objective simulates (effects.h), and the accuracy asked for.
     // The defaults keep indirect light within about 1% of converged, many-

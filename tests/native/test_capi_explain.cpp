@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "abi_lights.h"
 #include "capi_fixture.h"
 #include "scenes.h"
 
@@ -83,6 +84,33 @@ TEST_F(CapiExplain, NamesTheTargetsNoLightCanReach) {
     EXPECT_GT(bottom, 0u);
     EXPECT_GT(table, 0u);
     EXPECT_EQ(lo_scene_unlit_targets(scene, options, nullptr, nullptr), LO_OK);
+}
+
+// An evaluation weighs what a run weighs: the sofa's bottom, which no light
+// can reach and a run leaves out, counts in neither phi nor phi_0 (the
+// dark scene's objective that normalises it); targets.keep_unlit keeps it.
+TEST_F(CapiExplain, EvaluationLeavesOutTheTargetsARunLeavesOut) {
+    std::vector<uint8_t> reason(mesh.vertexCount());
+    ASSERT_EQ(lo_scene_unlit_targets(scene, options, reason.data(), nullptr), LO_OK);
+    test::Mesh reachable = mesh;
+    for (size_t v = 0; v < mesh.vertexCount(); ++v)
+        if (reason[v] != 0) reachable.weight[v] = 0.0f;
+    lo_scene *without = nullptr;
+    ASSERT_EQ(lo_scene_create(ctx, reachable.vertexCount(), reachable.positions.data(), reachable.normals.data(),
+                              reachable.albedo.data(), reachable.target.data(), reachable.weight.data(),
+                              reachable.triangles.size() / 3, reachable.triangles.data(), &without),
+              LO_OK);
+    const lo_light lamp = test::pointLight({1.5, 1.5, 2.0}, 5.0);
+    lo_evaluation all{}, left_out{}, kept{};
+    ASSERT_EQ(lo_scene_evaluate(scene, options, 1, &lamp, nullptr, &all, nullptr), LO_OK) << lo_last_error(ctx);
+    ASSERT_EQ(lo_scene_evaluate(without, options, 1, &lamp, nullptr, &left_out, nullptr), LO_OK);
+    EXPECT_NEAR(all.dark_objective, left_out.dark_objective, 1e-12 * left_out.dark_objective);
+    EXPECT_NEAR(all.objective, left_out.objective, 1e-9 * left_out.objective);
+    EXPECT_NEAR(all.normalized_objective, left_out.normalized_objective, 1e-9);
+    set("targets.keep_unlit", "true");
+    ASSERT_EQ(lo_scene_evaluate(scene, options, 1, &lamp, nullptr, &kept, nullptr), LO_OK);
+    EXPECT_GT(kept.dark_objective, 1.01 * all.dark_objective);
+    lo_scene_destroy(without);
 }
 
 // The living room in small: a table to be lit to 0.05 W/(m² sr), a

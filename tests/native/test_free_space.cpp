@@ -1,8 +1,11 @@
 // Free space (free_space.h): which points a light may occupy, segments that
 // stop at surfaces, and the target vertices no light can reach, on real
 // Embree rays through closed and open meshes.
+#include <cmath>
+
 #include <gtest/gtest.h>
 
+#include "dynamic/candidates.h"
 #include "free_space.h"
 #include "light_grid.h"
 #include "scenes.h"
@@ -39,11 +42,73 @@ TEST(FreeSpace, AStepThroughASurfaceStopsBeforeIt) {
     const Scene scene = furnishedRoom().scene();
     const FreeSpace space(scene);
     const glm::dvec3 stop = space.stopAtSurface({3.0, 2.0, 2.0}, {3.0, 2.0, 4.0});  // through the ceiling
-    EXPECT_LT(stop.z, 3.0);
-    EXPECT_GT(stop.z, 3.0 - 10.0 * scene.rayOffset());
+    EXPECT_NEAR(stop.z, 3.0 - space.clearance(), 2.0 * scene.rayOffset());
     EXPECT_TRUE(space.contains(stop));
     const glm::dvec3 free_step{3.5, 2.0, 2.2};
     EXPECT_EQ(space.stopAtSurface({3.0, 2.0, 2.0}, free_step), free_step);
+    // A run's steps keep lights.clearance, in length units: a twentieth of
+    // an eighth of the room's diagonal.
+    const FreeSpace run_space(scene, Settings{});
+    const double clearance = 0.05 * std::sqrt(6.0 * 6.0 + 4.0 * 4.0 + 3.0 * 3.0) / 8.0;
+    EXPECT_NEAR(run_space.clearance(), clearance, 1e-3 * clearance);
+    EXPECT_NEAR(run_space.stopAtSurface({3.0, 2.0, 2.0}, {3.0, 2.0, 4.0}).z, 3.0 - clearance,
+                2.0 * scene.rayOffset());
+}
+
+// A cabinet standing 5 cm from the wall, painted whole: its back faces a
+// slot no lamp belongs in. At the default clearance (4.9 cm here) the back
+// is reported TooClose with the slot's width, at any scale; with a clearance
+// of 1 cm it is lit through the slot. No candidate goes into the slot.
+test::Mesh cabinetBeforeAWall(float scale = 1.0f) {
+    test::Mesh mesh = test::roomWithOneTable();
+    mesh.addBox({4.5f, 3.55f, 0.0f}, {5.5f, 3.95f, 0.8f}, 4, false, glm::vec3(0.5f));
+    mesh.paintTarget({4.49f, 3.54f, -0.01f}, {5.51f, 3.96f, 0.81f}, glm::vec3(0.1f));
+    mesh.scale(scale);
+    return mesh;
+}
+
+bool facesTheWall(const Scene &scene, size_t v) {
+    return scene.weight()[v] > 0.0f && scene.normals()[v].y > 0.9f;
+}
+
+TEST(FreeSpace, AFaceInASlotNarrowerThanTwiceTheClearanceCannotBeLit) {
+    const Scene scene = cabinetBeforeAWall().scene();
+    const UnlitTargets unlit = FreeSpace(scene, Settings{}).unlitTargets();
+    size_t back = 0;
+    for (size_t v = 0; v < scene.vertexCount(); ++v) {
+        if (!facesTheWall(scene, v)) continue;
+        EXPECT_EQ(unlit.reason[v], Unlit::TooClose) << "vertex " << v;
+        EXPECT_NEAR(unlit.gap[v], 0.05f, 1e-3f) << "vertex " << v;
+        ++back;
+    }
+    EXPECT_GT(back, 10u);
+    Settings narrow;
+    setOption(narrow, "lights.clearance", "0.01");
+    const UnlitTargets through = FreeSpace(scene, narrow).unlitTargets();
+    for (size_t v = 0; v < scene.vertexCount(); ++v)
+        if (facesTheWall(scene, v)) EXPECT_EQ(through.reason[v], Unlit::Lightable) << "vertex " << v;
+    for (const float scale : {1e-4f, 1e5f}) {
+        const Scene scaled = cabinetBeforeAWall(scale).scene();
+        EXPECT_EQ(FreeSpace(scaled, Settings{}).unlitTargets().reason, unlit.reason) << "at scale " << scale;
+    }
+}
+
+TEST(FreeSpace, NoCandidateGoesIntoASlot) {
+    const Scene scene = cabinetBeforeAWall().scene();
+    Settings settings;
+    settings.up = Axis::Z;
+    settings.keep_unlit_targets = true;  // the back's vertices stay candidates
+    Random random(1);
+    const CandidateSearch search =
+        findCandidates(scene, std::vector<glm::dvec3>(scene.vertexCount()), settings, random);
+    ASSERT_FALSE(search.candidates.empty());
+    const FreeSpace space(scene, settings);
+    for (const Candidate &c : search.candidates) {
+        const glm::dvec3 p = c.light_position;
+        EXPECT_FALSE(p.y > 3.95 && p.x > 4.4 && p.x < 5.6 && p.z < 0.85) << p.x << " " << p.y << " " << p.z;
+        EXPECT_LE(p.y, 4.0 - space.clearance() + 1e-6);
+        EXPECT_GE(p.z, space.clearance() - 1e-6);
+    }
 }
 
 TEST(FreeSpace, FindsTheTargetsNoLightCanReach) {

@@ -241,7 +241,9 @@ lo_status lo_scene_evaluate(lo_scene *scene, const lo_options *options, size_t l
         const LightSet set = capi::toLights(light_count, lights);
         const Settings &settings = capi::settingsOf(options);
         const Receivers receivers = capi::receiversOf(*scene, settings);
-        Objective objective(*receivers.scene, settings);
+        // The targets a run leaves out count in neither phi nor phi_0.
+        const std::unique_ptr<Scene> goal = reachableGoal(*receivers.scene, settings);
+        Objective objective(goal ? *goal : *receivers.scene, settings);
         const Evaluation result = objective.evaluate(set, gradient != nullptr, radiance != nullptr);
         // The input vertices are the first samples (target_samples.h).
         if (radiance)
@@ -263,17 +265,20 @@ lo_status lo_scene_plan(lo_scene *scene, const lo_options *options, char *buffer
         requirePointer(needed, "needed");
         const Settings &settings = capi::settingsOf(options);
         const Receivers receivers = capi::receiversOf(*scene, settings);
-        const auto transport = transportFor(*receivers.scene, settings);
-        capi::copyText(planJson(planEffects(*receivers.scene, settings, transport.get())).dump(), buffer,
-                       size, needed, "the plan");
+        // The run's goal (its weighted rows, so its transport) and the lights
+        // a run may start from that the scene knows: its file's.
+        const std::unique_ptr<Scene> goal = reachableGoal(*receivers.scene, settings);
+        const Scene &planned = goal ? *goal : *receivers.scene;
+        const auto transport = transportFor(planned, settings);
+        const EffectsPlan plan = planEffects(planned, settings, scene->file_lights, transport.get());
+        capi::copyText(planJson(plan).dump(), buffer, size, needed, "the plan");
     });
 }
 
-lo_status lo_scene_unlit_targets(lo_scene *scene, const lo_options * /*options: none decides it yet*/,
-                                 uint8_t *reason, float *gap) {
+lo_status lo_scene_unlit_targets(lo_scene *scene, const lo_options *options, uint8_t *reason, float *gap) {
     if (!scene) return refuseNull(__func__);
     return guarded(scene->context, [&] {
-        const UnlitTargets unlit = FreeSpace(*scene->scene).unlitTargets();
+        const UnlitTargets unlit = FreeSpace(*scene->scene, capi::settingsOf(options)).unlitTargets();
         for (size_t v = 0; v < unlit.reason.size(); ++v) {
             if (reason) reason[v] = uint8_t(unlit.reason[v]);
             if (gap) gap[v] = unlit.gap[v];

@@ -84,7 +84,9 @@ std::optional<Placement> placeAlongNormal(const Scene &scene, const FreeSpace &s
     const Placement placement{position, settings.preset == Preset::Thesis
                                              ? settings.insert_power
                                              : missing * r * r / (mean_albedo * factor)};
-    if (!space.contains(placement.position) || !space.lights(placement.position, v)) return std::nullopt;
+    if (!space.contains(placement.position) || !space.clear(placement.position) ||
+        !space.lights(placement.position, v))
+        return std::nullopt;
     return placement;
 }
 
@@ -159,7 +161,7 @@ CandidateSearch findCandidates(const Scene &scene, const std::vector<glm::dvec3>
                                const Settings &options, Random &random) {
     const Settings settings = resolveUnits(scene, options);
     CandidateSearch search;
-    const FreeSpace space(scene);
+    const FreeSpace space(scene, settings);
     const Mounting mounting = mountingFor(scene, settings);
     for (const Ranked &ranked : topDifferences(scene, radiance, settings.insert_threshold,
                                                size_t(settings.candidate_count))) {

@@ -79,7 +79,7 @@ bool allowsType(LightTypes types, LightType type) {
 LightSet typedPlacements(const Candidate &candidate, const Scene &scene, const Settings &settings, uint64_t id) {
     LightSet out;
     if (allowsType(settings.light_types, LightType::Point)) out.push_back(lightFromCandidate(candidate, id));
-    const FreeSpace space(scene);
+    const FreeSpace space(scene, settings);
     const glm::dvec3 up(settings.up == Axis::X, settings.up == Axis::Y, settings.up == Axis::Z);
     const std::optional<double> ceiling = ceilingAbove(scene, space, candidate.vertex, up);
     for (const LightType type : {LightType::Spot, LightType::Area}) {

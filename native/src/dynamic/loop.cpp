@@ -43,11 +43,8 @@ LightOptimization::LightOptimization(const Scene &scene, const Settings &setting
 }
 
 const Scene &LightOptimization::goalFor(const Scene &scene, const Settings &settings) {
-    if (settings.keep_unlit_targets) return scene;
-    const UnlitTargets unlit = FreeSpace(scene).unlitTargets();
-    if (unlit.count() == 0) return scene;
-    goal_ = withoutTargets(scene, unlit);
-    return *goal_;
+    goal_ = reachableGoal(scene, settings);
+    return goal_ ? *goal_ : scene;
 }
 
 RunResult LightOptimization::run(ProgressFunction progress) {

@@ -50,7 +50,7 @@ void absorb(Light &bright, const Light &dim, const FreeSpace &space, const Mount
 }  // namespace
 
 size_t mergeDimLights(LightSet &lights, const Scene &scene, const Settings &settings) {
-    const FreeSpace space(scene);
+    const FreeSpace space(scene, settings);
     const Mounting mounting = mountingFor(scene, settings);
     size_t merged = 0;
     for (size_t i = 0; i < lights.size();) {

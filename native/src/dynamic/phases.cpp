@@ -64,7 +64,7 @@ std::string optimizeNewLightPowers(RunContext &context, LightSet &lights, size_t
 
 void optimizeAllLights(RunContext &context, LightSet &lights, const Settings &settings,
                        const EffectsPlan &plan, Adam &adam, int iterations) {
-    const FreeSpace free_space(context.objective().scene());
+    const FreeSpace free_space(context.objective().scene(), settings);
     const Mounting mounting = mountingFor(context.objective().scene(), settings);
     const ParameterSpace space(lights, freeFlags(lights, phaseTwoMask(plan)), settings, &free_space,
                                &mounting);
@@ -75,7 +75,7 @@ void optimizeAllLights(RunContext &context, LightSet &lights, const Settings &se
 
 std::string optimizeAllLightsLbfgs(RunContext &context, LightSet &lights, const Settings &settings,
                                    const EffectsPlan &plan, int iterations) {
-    const FreeSpace free_space(context.objective().scene());
+    const FreeSpace free_space(context.objective().scene(), settings);
     const Mounting mounting = mountingFor(context.objective().scene(), settings);
     const ParameterSpace space(lights, freeFlags(lights, phaseTwoMask(plan)), settings, &free_space,
                                &mounting);
