@@ -271,8 +271,9 @@ const std::vector<Option> &registry() {
         choice("level", &Settings::level, {{"mean", "Mean on Target"}, {"off", "Least Squares"}},
                {"Level", "Targets"},
                "the last step of a run: mean: every lamp the run may change dimmed or brightened by one "
-               "factor, so that the targets get on average what was painted (area-weighted mean of "
-               "achieved / target 1, as lighting designers specify a maintained average); off: the "
+               "factor, so that the targets get in all the light that was painted on them (achieved "
+               "over target, summed by area: a table painted 300 lx counts three times a sofa painted "
+               "100 lx; as lighting designers specify a maintained average); off: the "
                "powers least squares found, which leave a surface that cannot be lit evenly below "
                "its target on average"),
         choice("color", &Settings::color, kAutoOnOff, {"Color", "Effects"},

@@ -83,8 +83,12 @@ struct Settings {
     int iterations = 160;
     double grid_power = 0.5;
 
-    // ADAM Dynamic (thesis 3.1-3.4)
-    int effective_iterations = 10;
+    // ADAM Dynamic (thesis 3.1-3.4). 30, not 10: a run's clean-up merges and
+    // removes many of the lights it tries (dim ones beside a table merge into
+    // the lamp above it), so 10 iterations left a third of the living room's
+    // runs at 4 lamps that lit the sofa more than the table (24% under); by
+    // 30 the lamp set has settled (docs/RESULTS.md, the living room).
+    int effective_iterations = 30;
     // Run phase 2 once more when the clean-up merged or removed lights, so each
     // checkpoint is optimised for its light count.
     bool settle = false;

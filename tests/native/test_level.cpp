@@ -81,6 +81,37 @@ TEST(Level, TheLastProgressReportHoldsTheLeveledResult) {
     EXPECT_DOUBLE_EQ(last.normalized_objective, leveled.best.normalized);
 }
 
+// Targets painted to two levels, as a table at 300 lx beside a sofa at 100
+// lx: the level gives them in all the light painted (sum of weight x area x
+// radiance), so the brighter target weighs three times per square metre;
+// the mean of shares, which weighs them alike, ends elsewhere.
+TEST(Level, TargetsPaintedToTwoLevelsGetTheLightPaintedInAll) {
+    test::Mesh mesh = test::roomWithOneTable();
+    const glm::vec3 bright(test::kTableTarget), dim = bright / 3.0f;
+    mesh.paintTarget({0.0f, 0.0f, -1e-4f}, {3.0f, 4.0f, 1e-4f}, bright, {0, 0, 1});
+    mesh.paintTarget({3.0f, 0.0f, -1e-4f}, {6.0f, 4.0f, 1e-4f}, dim, {0, 0, 1});
+    const Scene scene = mesh.scene();
+    Settings settings = powerFit(Level::Mean);
+    settings.iterations = 0;  // the lamp as given, then leveled
+    const LightSet lamp = {lampAt({4.5, 2.0, 2.5}, LO_LIGHT_FREE_POWER)};  // over the dim half
+    const RunResult result = LightOptimization(scene, settings, lamp).run({});
+    ASSERT_TRUE(result.level);
+    Objective objective(scene, settings);
+    const std::vector<glm::dvec3> radiance = objective.evaluate(result.best.lights, false).radiance;
+    double delivered = 0.0, painted = 0.0;
+    for (size_t v = 0; v < scene.vertexCount(); ++v) {
+        const double m = double(scene.weight()[v]) * scene.area()[v];
+        delivered += m * (radiance[v].x + radiance[v].y + radiance[v].z);
+        const glm::vec3 &t = scene.target()[v];
+        painted += m * (double(t.x) + t.y + t.z);
+    }
+    EXPECT_NEAR(delivered / painted, 1.0, 1e-6);
+    EXPECT_NEAR(result.level->mean_after, 1.0, 1e-6);
+    // The lamp over the dim half lights it more than its share: by the mean
+    // of shares it would be dimmed further.
+    EXPECT_GT(meanShare(scene, radiance), 1.05);
+}
+
 TEST(Level, ALampWhosePowerIsLockedKeepsItAndTheOthersMakeUpTheMean) {
     const test::Mesh mesh = roomWithItsFloorPainted();
     const Scene scene = mesh.scene();

@@ -59,7 +59,7 @@ std::vector<std::string> iterationLines(const RunResult &result) {
         std::ostringstream line;
         line.precision(3);
         line << "level: every lamp's power x" << result.level->factor << ", so that the targets get "
-             << 100.0 * result.level->mean_after << "% of what was painted on average (least squares left "
+             << 100.0 * result.level->mean_after << "% of the light painted on them in all (least squares left "
              << 100.0 * result.level->mean_before << "%; normalized objective " << 100.0 * result.level->normalized_before
              << "% -> " << 100.0 * result.best.normalized << "%)";
         lines.push_back(line.str());

@@ -3,7 +3,6 @@
 #include <cmath>
 
 #include "lamp_limits.h"
-#include "uniformity.h"
 
 namespace lightopt {
 
@@ -14,6 +13,26 @@ LightSet freePower(const LightSet &lights) {
     for (const Light &light : lights)
         if (light.has(LO_LIGHT_FREE_POWER)) free.push_back(light);
     return free;
+}
+
+// Sum over the weighted targets with a target of weight x area x achieved, over the same of
+// the target: 1 when the targets get in all the light that was painted.
+// Weighted by the target, unlike uniformity.h's mean of shares, so that a
+// table painted 300 lx counts three times a sofa painted 100 lx, as in the
+// least squares it follows (where a table's error weighs T^2): with one
+// factor for both, an area-weighted mean let the sofa's larger, evenly lit
+// area hold the table 20% under its target.
+double deliveredShare(const Scene &scene, const std::vector<glm::dvec3> &radiance) {
+    double delivered = 0.0, painted = 0.0;
+    for (size_t v = 0; v < scene.vertexCount(); ++v) {
+        const glm::vec3 &t = scene.target()[v];
+        const double target = double(t.x) + t.y + t.z;
+        if (!(target > 0.0)) continue;  // a region to keep dark asks for no light
+        const double m = double(scene.weight()[v]) * scene.area()[v];
+        delivered += m * (radiance[v].x + radiance[v].y + radiance[v].z);
+        painted += m * target;
+    }
+    return painted > 0.0 ? delivered / painted : 0.0;
 }
 
 }  // namespace
@@ -28,9 +47,9 @@ std::optional<LevelStep> levelPowers(Objective &objective, LightSet &lights, con
     if (freePower(lights).empty()) return std::nullopt;
     const Scene &scene = objective.scene();
     std::optional<LevelStep> step;
-    double all = meanShare(scene, objective.evaluate(lights, false).radiance);
+    double all = deliveredShare(scene, objective.evaluate(lights, false).radiance);
     for (int pass = 0; pass < kPasses && std::abs(all - 1.0) > kMeanTolerance; ++pass) {
-        const double from_free = meanShare(scene, objective.evaluate(freePower(lights), false).radiance);
+        const double from_free = deliveredShare(scene, objective.evaluate(freePower(lights), false).radiance);
         const double held = all - from_free;
         if (from_free <= 0.0 || held >= 1.0) break;
         const double factor = (1.0 - held) / from_free;
@@ -39,7 +58,7 @@ std::optional<LevelStep> levelPowers(Objective &objective, LightSet &lights, con
         for (Light &light : lights)
             if (light.has(LO_LIGHT_FREE_POWER)) light.power *= factor;
         clampPowers(lights, settings);
-        all = meanShare(scene, objective.evaluate(lights, false).radiance);
+        all = deliveredShare(scene, objective.evaluate(lights, false).radiance);
         step->mean_after = all;
     }
     return step;
