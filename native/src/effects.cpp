@@ -169,12 +169,10 @@ bool mayHaveAreaLight(const Settings &settings, const LightSet &lights) {
     return settings.method == Method::Dynamic && allowsType(settings.light_types, LightType::Area);
 }
 
-std::string withoutAreaLight(const Settings &settings, size_t light_count) {
-    std::ostringstream reason;
-    reason << "no light of the run can be an area light (none of the " << light_count << " it starts from";
-    if (settings.method == Method::Dynamic) reason << ", and light.types inserts no area light";
-    reason << "): point and spot lights cast hard shadows";
-    return reason.str();
+std::string withoutAreaLight(const Settings &settings) {
+    std::string reason = "no light of the run can be an area light (none it starts from is one";
+    if (settings.method == Method::Dynamic) reason += ", and light.types inserts none";
+    return reason + "): point and spot lights cast hard shadows";
 }
 
 // After decideShadows: how finely area lights are sampled, if any can be.
@@ -182,7 +180,7 @@ void decideSoftShadows(const Settings &settings, const LightSet &lights, Effects
     plan.area_solid_angle = settings.area_solid_angle;
     plan.area_points_per_axis = settings.area_points_per_axis;
     if (!mayHaveAreaLight(settings, lights)) {
-        plan.soft_shadows = {false, withoutAreaLight(settings, lights.size())};
+        plan.soft_shadows = {false, withoutAreaLight(settings)};
         return;
     }
     std::ostringstream reason;

@@ -246,13 +246,13 @@ TEST(EffectsPlan, SoftShadowsOnlyWhereAnAreaLightCanBe) {
     EXPECT_TRUE(points.shadows.on);
     EXPECT_FALSE(points.soft_shadows.on);
     EXPECT_EQ(points.soft_shadows.reason,
-              "no light of the run can be an area light (none of the 2 it starts from, and light.types "
-              "inserts no area light): point and spot lights cast hard shadows");
+              "no light of the run can be an area light (none it starts from is one, and light.types "
+              "inserts none): point and spot lights cast hard shadows");
     // ADAM inserts nothing: the area lights light.types allows do not come.
     const EffectsPlan adam = planEffects(scene, with({{"method", "adam"}, {"light.types", "area"}}), kTwoLights);
     EXPECT_FALSE(adam.soft_shadows.on);
     EXPECT_EQ(adam.soft_shadows.reason,
-              "no light of the run can be an area light (none of the 2 it starts from): point and spot "
+              "no light of the run can be an area light (none it starts from is one): point and spot "
               "lights cast hard shadows");
     LightSet with_panel = kTwoLights;
     with_panel.push_back(defaultLight(LightType::Area));

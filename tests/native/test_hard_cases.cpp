@@ -136,8 +136,10 @@ Outcome expectHealthyRun(const Scene &scene, const Settings &settings, const Lig
             EXPECT_TRUE(std::isfinite(row.objective) && std::isfinite(row.normalized))
                 << "evaluation " << row.evaluation << " phase " << int(row.phase);
 
-    // The result evaluated afresh, every vertex, with its gradient.
-    Objective objective(scene, settings);
+    // The result evaluated afresh, every vertex, with its gradient, on the
+    // targets the run weighs (free_space.h, reachableGoal).
+    const std::unique_ptr<Scene> goal = reachableGoal(scene, settings);
+    Objective objective(goal ? *goal : scene, settings);
     const Evaluation fresh = objective.evaluate(r.best.lights, true, true);
     for (size_t v = 0; v < fresh.radiance.size(); ++v)
         if (!finite(fresh.radiance[v])) {
@@ -336,6 +338,7 @@ TEST(HardCases, ScaledRoomsGiveTheSameNormalisedResult) {
         settings.merge_range *= s;
         settings.insert_power *= s * s;
         settings.merge_threshold *= s * s;
+        settings.light_clearance *= s;
         // Not at y = 1: with the floor vertices there, its shadow rays would
         // run inside the plane of the table's side, where a ray tracer's
         // answer is rounding and changes with the scale (indirect light
