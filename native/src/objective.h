@@ -65,10 +65,12 @@ public:
     // Complete once a light has been evaluated or completePlan was called.
     const EffectsPlan &plan() const { return plan_; }
     // Decides indirect light and shadows now (tracing the transport when the
-    // plan may need it); nothing when they are decided already.
-    void completePlan();
+    // plan may need it) for a run that starts from lights (effects.h);
+    // nothing when they are decided already. The first evaluation of a light
+    // decides them for the lights it evaluates.
+    void completePlan(const LightSet &lights);
     // What an evaluation of lights traces on first need, traced now: the
-    // plan completed and, for all_vertices, the gather into every vertex.
+    // transport and, for all_vertices, the gather into every vertex.
     void prepare(bool all_vertices);
     const DirectLighting &direct() const { return direct_; }
 

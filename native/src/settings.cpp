@@ -246,6 +246,11 @@ const std::vector<Option> &registry() {
                "soft edge of a new spot's cone (Blender's spot_blend)"),
         number("light.area_size", &Settings::area_size, 1e-9, inf, {"Area Light Size", "Insertion", "fraction"},
                "side of a new (square) area light, in length units (thesis preset: m)"),
+        number("lights.clearance", &Settings::light_clearance, 0.0, inf,
+               {"Clearance", "Insertion", "fraction"},
+               "least distance from a light to any surface, in length units (thesis preset: m): no "
+               "light is placed or moved nearer, and a target face in a slot narrower than twice "
+               "this counts as one no light can reach"),
         flag("targets.keep_unlit", &Settings::keep_unlit_targets, {"Keep Unlightable Targets", "Targets"},
              "keep target vertices that no light can reach (faces lying on another surface, faces "
              "inside closed objects) in the objective; by default they are left out"),
@@ -266,8 +271,9 @@ const std::vector<Option> &registry() {
         choice("level", &Settings::level, {{"mean", "Mean on Target"}, {"off", "Least Squares"}},
                {"Level", "Targets"},
                "the last step of a run: mean: every lamp the run may change dimmed or brightened by one "
-               "factor, so that the targets get on average what was painted (area-weighted mean of "
-               "achieved / target 1, as lighting designers specify a maintained average); off: the "
+               "factor, so that the targets get in all the light that was painted on them (achieved "
+               "over target, summed by area: a table painted 300 lx counts three times a sofa painted "
+               "100 lx; as lighting designers specify a maintained average); off: the "
                "powers least squares found, which leave a surface that cannot be lit evenly below "
                "its target on average"),
         choice("color", &Settings::color, kAutoOnOff, {"Color", "Effects"},

@@ -83,8 +83,12 @@ struct Settings {
     int iterations = 160;
     double grid_power = 0.5;
 
-    // ADAM Dynamic (thesis 3.1-3.4)
-    int effective_iterations = 10;
+    // ADAM Dynamic (thesis 3.1-3.4). 30, not 10: a run's clean-up merges and
+    // removes many of the lights it tries (dim ones beside a table merge into
+    // the lamp above it), so 10 iterations left a third of the living room's
+    // runs at 4 lamps that lit the sofa more than the table (24% under); by
+    // 30 the lamp set has settled (docs/RESULTS.md, the living room).
+    int effective_iterations = 30;
     // Run phase 2 once more when the clean-up merged or removed lights, so each
     // checkpoint is optimised for its light count.
     bool settle = false;
@@ -125,6 +129,11 @@ struct Settings {
     double spot_size = 0.7853981633974483;  // rad, the full cone (Blender's default 45 degrees)
     double spot_blend = 0.15;
     double area_size = 0.25;  // length: a new area light's side
+    // Length: the least distance from a light (a candidate, an optimiser's
+    // step, a merge) to any surface, and so the narrowest slot a lit face may
+    // lie in (free_space.h). A twentieth of the length unit: 4 cm in a 5 x 4 m
+    // room, whose 5 cm slot behind a sofa then gets no lamp.
+    double light_clearance = 0.05;
 
     // Effects the objective simulates (effects.h), and the accuracy asked for.
     // The defaults keep indirect light within about 1% of converged, many-
