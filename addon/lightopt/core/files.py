@@ -41,6 +41,10 @@ def replace_whole(path: Path, write: Callable[[Path], object],
     handle, name = tempfile.mkstemp(prefix=target.name + ".partial-", suffix=target.suffix, dir=target.parent)
     os.close(handle)
     temporary = Path(name)
+    # The name is reserved, the file left to the writer: a writer that keeps
+    # a backup of what it overwrites (Blender's .blend1) would otherwise
+    # leave an empty one beside the result.
+    temporary.unlink()
     try:
         write(temporary)
         if not complete(temporary):

@@ -25,6 +25,20 @@ def test_a_good_write_replaces_the_file(tmp_path):
     assert stat.S_IMODE(out.stat().st_mode) == 0o644
 
 
+def test_a_writer_that_backs_up_what_it_overwrites_leaves_no_backup(tmp_path):
+    """As Blender's save_as_mainfile keeps FILE.blend1 of a file it replaces."""
+    out = tmp_path / "lit.blend"
+    out.write_bytes(b"previous")
+
+    def save_with_backup(path):
+        if path.exists():
+            path.rename(path.with_name(path.name + "1"))
+        path.write_bytes(b"BLENDER")
+    files.replace_whole(out, save_with_backup)
+    assert out.read_bytes() == b"BLENDER"
+    assert listing(tmp_path) == ["lit.blend"]
+
+
 @pytest.mark.parametrize("failure", ["raises", "incomplete", "empty"])
 def test_a_failed_write_keeps_the_previous_file(tmp_path, failure):
     out = tmp_path / "render.png"
