@@ -31,6 +31,8 @@ def test_batch_writes_the_lit_scene_report_and_log(repo, tmp_path):
                    "--out", out, "--report", report, "--log", log)
     assert result.returncode == 0, result.stdout + result.stderr
     assert "lightopt-batch: wrote the report" in result.stdout
+    # What was asked for and nothing else (no temporary file, no backup of one).
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["lit.blend", "log.csv", "office.blend", "report.json"]
     data = json.loads(report.read_text())
     assert [line.split("effects: ", 1)[1] for line in result.stdout.splitlines()
             if line.startswith("lightopt-batch: effects: ")] == data["effects_plan"]["lines"]
