@@ -3,7 +3,7 @@
 // series, writes the table to docs/RESULTS.md and the plot to docs/img.
 //
 //   bench_scale VERTICES direct|indirect|every_row LIGHTS[,LIGHTS...] [REPETITIONS]
-//   bench_scale VERTICES run LIGHTS ITERATIONS ADAM_ITERATIONS
+//   bench_scale VERTICES run|run_direct MAX_LIGHTS [ITERATIONS [ADAM_ITERATIONS]]
 //
 // Prints one JSON object. The scene is bench::officeFloor(VERTICES); memory
 // is the solver's (scene, BVH, transport, evaluations): the peak resident
@@ -93,13 +93,17 @@ void evaluations(Output &out, const Scene &scene, bool indirect, bool every_row,
     out.field("evaluations", "[" + per_light.str() + "]");
 }
 
-// A full ADAM Dynamic run from no light, its iterations limited.
-void fullRun(Output &out, const Scene &scene, size_t max_lights, const std::string &iterations,
-             const std::string &adam_iterations) {
-    const Settings settings = bench::with({{"method", "dynamic"},
-                                           {"max_lights", std::to_string(max_lights).c_str()},
-                                           {"dynamic.iterations", iterations.c_str()},
-                                           {"adam.iterations", adam_iterations.c_str()}});
+// A full ADAM Dynamic run from no light at the defaults but max_lights and,
+// where given, the iterations (with indirect light at 1M vertices an
+// evaluation takes tens of seconds, a default run most of a day);
+// run_direct: indirect light off.
+void fullRun(Output &out, const Scene &scene, bool indirect, const std::string &max_lights,
+             const std::vector<std::string> &iterations) {
+    Settings settings = bench::with({{"method", "dynamic"}});
+    if (!indirect) setOption(settings, "indirect", "off");
+    setOption(settings, "max_lights", max_lights);
+    if (iterations.size() > 0) setOption(settings, "dynamic.iterations", iterations[0]);
+    if (iterations.size() > 1) setOption(settings, "adam.iterations", iterations[1]);
     LightOptimization run(scene, settings, {});
     RunResult result;
     out.field("run_seconds", secondsOf([&] { result = run.run({}); }));
@@ -114,8 +118,9 @@ void fullRun(Output &out, const Scene &scene, size_t max_lights, const std::stri
 
 int run(int argc, char **argv) {
     if (argc < 4) {
-        std::fprintf(stderr, "usage: %s VERTICES direct|indirect|run LIGHTS[,...] [REPETITIONS | ITERATIONS ADAM]\n",
-                     argv[0]);
+        std::fprintf(stderr, "usage: %s VERTICES direct|indirect|every_row LIGHTS[,...] [REPETITIONS]\n"
+                     "       %s VERTICES run|run_direct MAX_LIGHTS [ITERATIONS [ADAM_ITERATIONS]]\n",
+                     argv[0], argv[0]);
         return 2;
     }
     const std::string mode = argv[2];
@@ -132,8 +137,8 @@ int run(int argc, char **argv) {
     out.field("weighted", weighted);
     std::unique_ptr<Scene> scene;
     out.field("scene_seconds", secondsOf([&] { scene = std::make_unique<Scene>(arrays); }));
-    if (mode == "run")
-        fullRun(out, *scene, std::stoul(argv[3]), argc > 4 ? argv[4] : "2", argc > 5 ? argv[5] : "20");
+    if (mode == "run" || mode == "run_direct")
+        fullRun(out, *scene, mode == "run", argv[3], std::vector<std::string>(argv + 4, argv + argc));
     else
         evaluations(out, *scene, mode != "direct", mode == "every_row", counts(argv[3]),
                     argc > 4 ? std::atoi(argv[4]) : 3);
