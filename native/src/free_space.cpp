@@ -48,12 +48,21 @@ double leastClearance(const Scene &scene) {
     return std::max(1e-3 * scene.lengthScale(), 4.0 * scene.rayOffset());
 }
 
+// lights.clearance, but no more than the hang distance where lights hang off
+// marked ceilings and walls: a luminaire hangs where the artist said.
+double runClearance(const Scene &scene, const Settings &settings) {
+    const Settings resolved = resolveUnits(scene, settings);
+    const bool hanging = scene.mounting().surfaceCount() > 0;
+    return std::max(leastClearance(scene), hanging ? std::min(resolved.light_clearance, resolved.mounting_hang)
+                                                   : resolved.light_clearance);
+}
+
 }  // namespace
 
 FreeSpace::FreeSpace(const Scene &scene) : scene_(scene), clearance_(leastClearance(scene)) {}
 
 FreeSpace::FreeSpace(const Scene &scene, const Settings &settings)
-    : scene_(scene), clearance_(std::max(leastClearance(scene), resolveUnits(scene, settings).light_clearance)) {}
+    : scene_(scene), clearance_(runClearance(scene, settings)) {}
 
 size_t UnlitTargets::count() const {
     return size_t(std::count_if(reason.begin(), reason.end(), [](Unlit r) { return r != Unlit::Lightable; }));

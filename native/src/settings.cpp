@@ -249,8 +249,9 @@ const std::vector<Option> &registry() {
         number("lights.clearance", &Settings::light_clearance, 0.0, inf,
                {"Clearance", "Insertion", "fraction"},
                "least distance from a light to any surface, in length units (thesis preset: m): no "
-               "light is placed or moved nearer, and a target face in a slot narrower than twice "
-               "this counts as one no light can reach"),
+               "light is placed or moved nearer (lights hung off marked ceilings and walls: at most "
+               "mounting.hang), and a target face in a slot narrower than twice this counts as one "
+               "no light can reach"),
         flag("targets.keep_unlit", &Settings::keep_unlit_targets, {"Keep Unlightable Targets", "Targets"},
              "keep target vertices that no light can reach (faces lying on another surface, faces "
              "inside closed objects) in the objective; by default they are left out"),

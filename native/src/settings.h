@@ -131,9 +131,12 @@ struct Settings {
     double area_size = 0.25;  // length: a new area light's side
     // Length: the least distance from a light (a candidate, an optimiser's
     // step, a merge) to any surface, and so the narrowest slot a lit face may
-    // lie in (free_space.h). A twentieth of the length unit: 4 cm in a 5 x 4 m
-    // room, whose 5 cm slot behind a sofa then gets no lamp.
-    double light_clearance = 0.05;
+    // lie in (free_space.h). 0.15 length units, 13 cm in a 5 x 4 m room: a
+    // lamp nearer a surface than its vertices are apart makes a hot spot the
+    // vertex model cannot see, and its bounce is then misjudged (a lamp 4 cm
+    // above a floor of 0.5 m cells: the coffee table 10-20% darker in Cycles
+    // than in the model; at 13 cm within 2%, docs/RESULTS.md).
+    double light_clearance = 0.15;
 
     // Effects the objective simulates (effects.h), and the accuracy asked for.
     // The defaults keep indirect light within about 1% of converged, many-

@@ -46,10 +46,10 @@ TEST(FreeSpace, AStepThroughASurfaceStopsBeforeIt) {
     EXPECT_TRUE(space.contains(stop));
     const glm::dvec3 free_step{3.5, 2.0, 2.2};
     EXPECT_EQ(space.stopAtSurface({3.0, 2.0, 2.0}, free_step), free_step);
-    // A run's steps keep lights.clearance, in length units: a twentieth of
-    // an eighth of the room's diagonal.
+    // A run's steps keep lights.clearance, in length units (an eighth of
+    // the room's diagonal).
     const FreeSpace run_space(scene, Settings{});
-    const double clearance = 0.05 * std::sqrt(6.0 * 6.0 + 4.0 * 4.0 + 3.0 * 3.0) / 8.0;
+    const double clearance = Settings{}.light_clearance * std::sqrt(6.0 * 6.0 + 4.0 * 4.0 + 3.0 * 3.0) / 8.0;
     EXPECT_NEAR(run_space.clearance(), clearance, 1e-3 * clearance);
     EXPECT_NEAR(run_space.stopAtSurface({3.0, 2.0, 2.0}, {3.0, 2.0, 4.0}).z, 3.0 - clearance,
                 2.0 * scene.rayOffset());
@@ -108,6 +108,30 @@ TEST(FreeSpace, NoCandidateGoesIntoASlot) {
         EXPECT_FALSE(p.y > 3.95 && p.x > 4.4 && p.x < 5.6 && p.z < 0.85) << p.x << " " << p.y << " " << p.z;
         EXPECT_LE(p.y, 4.0 - space.clearance() + 1e-6);
         EXPECT_GE(p.z, space.clearance() - 1e-6);
+    }
+}
+
+// Rooms of 4 x 4 m, their ceilings from 0.3 to 1.5 m high, the floor painted:
+// where the ceiling lies just past the distance eq. 3.4 gives (0.5-0.6 m
+// here), the candidate keeps
+// the clearance below it rather than being dropped (a furnished floor of
+// 100k vertices had no candidate at all: every desk top's came within the
+// clearance of the ceiling).
+TEST(FreeSpace, ACandidateKeepsTheClearanceFromTheSurfaceItFaces) {
+    Settings settings;
+    settings.up = Axis::Z;
+    for (int k = 0; k <= 120; ++k) {
+        const float height = 0.3f + 0.01f * float(k);
+        test::Mesh mesh;
+        mesh.addBox({0.0f, 0.0f, 0.0f}, {4.0f, 4.0f, height}, 4, true, glm::vec3(0.5f));
+        mesh.paintTarget({0.0f, 0.0f, -0.01f}, {4.0f, 4.0f, 0.01f}, glm::vec3(0.2f));
+        const Scene scene = mesh.scene();
+        Random random(1);
+        const CandidateSearch search =
+            findCandidates(scene, std::vector<glm::dvec3>(scene.vertexCount()), settings, random);
+        ASSERT_FALSE(search.candidates.empty()) << "ceiling at " << height << " m";
+        const FreeSpace space(scene, settings);
+        for (const Candidate &c : search.candidates) ASSERT_TRUE(space.clear(c.light_position)) << height;
     }
 }
 

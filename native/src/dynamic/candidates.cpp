@@ -55,7 +55,8 @@ struct Placement {
 };
 
 // Eq. 3.4 and 3.6: r from the insertion power and what the vertex misses,
-// or half the distance to the surface the normal meets if that is nearer.
+// or half the distance to the surface the normal meets if that is nearer;
+// and at least the clearance short of that surface.
 // The thesis preset inserts every light at the insertion power; the relative
 // one at the power eq. 3.4 asks for at the distance the light was placed (so
 // a light placed nearer than r is dimmer, giving the vertex the same
@@ -73,11 +74,17 @@ std::optional<Placement> placeAlongNormal(const Scene &scene, const FreeSpace &s
     const double factor = settings.candidate_distance_factor / (4.0 * kPi * kPi);
     double r = std::sqrt(mean_albedo * settings.insert_power * factor / missing);
     // A nearly met vertex would put the light at infinity: keep r within the scene.
-    r = std::clamp(r, space.clearance(), scene.lengthScale());
-    const double offset = scene.rayOffset();
-    const Hit hit = scene.rays().intersect(glm::vec3(x + offset * n), glm::vec3(n), 0.0f, float(r));
-    if (hit.found && hit.distance < r) r = 0.5 * (offset + hit.distance);
-    if (r < space.clearance()) return std::nullopt;  // it faces a surface too close for any light
+    const double offset = scene.rayOffset(), clearance = space.clearance();
+    r = std::clamp(r, clearance, scene.lengthScale());
+    const Hit hit = scene.rays().intersect(glm::vec3(x + offset * n), glm::vec3(n), 0.0f, float(r + clearance));
+    if (hit.found) {
+        const double surface = offset + hit.distance;  // from the vertex
+        if (surface < r) r = 0.5 * surface;
+        // A surface just past r (a ceiling above a desk) would leave the
+        // light nearer it than the clearance, outside free space.
+        r = std::min(r, surface - clearance);
+    }
+    if (r < clearance) return std::nullopt;  // it faces a surface too close for any light
     // On a mounting, the point of it nearest the placement, at its distance.
     const glm::dvec3 position = mounting.project(x + n * r);
     r = glm::distance(position, x);

@@ -5,17 +5,12 @@ free space and each at least lights.clearance from every surface (none in
 the 5 cm slot behind the sofa), and Cycles (a DIFFUSE bake of all light, 16
 bounces) gives the coffee table as painted (legs and underside too, every
 vertex by its area: what the artist asked for, and the measure the run's
-level step meets) its 300 lx within 20%: the default run (no --seed), and
-the median of it and seeds 2 and 3, for the spread of the roulette. Not
-each seed: on the 4.5 and 5.0 wheels seed 3 puts three lamps on the floor
-at the clearance, under and beside the table, and the model, whose
-vertices carry the floor's light, overrates the bounce of such a hot spot
-(issue 16): 261 lx in the model, 204 lx in Cycles. docs/RESULTS.md, "The
-living room at the default settings", has seeds 1-5. The top, EN 12464-1's
-task area, is printed beside it."""
+level step meets) its 300 lx within 20%: the default run (no --seed) and,
+for the spread of the roulette, seeds 2 and 3, each on its own
+(docs/RESULTS.md, "The living room at the default settings", has seeds
+1-5). The top, EN 12464-1's task area, is printed beside it."""
 import json
 import math
-import statistics
 
 import bpy
 import numpy as np
@@ -131,6 +126,5 @@ def test_default_settings_light_the_living_room(repo, tmp_path):
     painted, task = zip(*(lit_table(repo, tmp_path, seed) for seed in SEEDS))
     print(f"coffee table, seeds {SEEDS}: as painted {[round(p, 1) for p in painted]} lx, top "
           f"{[round(t, 1) for t in task]} lx; target {lr.TABLE_LUX} lx")
-    assert math.isclose(painted[0], lr.TABLE_LUX, rel_tol=TOLERANCE), f"the default run: {painted[0]:.1f} lx"
-    median = statistics.median(painted)
-    assert math.isclose(median, lr.TABLE_LUX, rel_tol=TOLERANCE), f"the median of {SEEDS}: {median:.1f} lx"
+    for seed, lux in zip(SEEDS, painted):
+        assert math.isclose(lux, lr.TABLE_LUX, rel_tol=TOLERANCE), f"seed {seed or 'default'}: {lux:.1f} lx"
