@@ -134,8 +134,8 @@ struct Settings {
     // lie in (free_space.h). 0.15 length units, 13 cm in a 5 x 4 m room: a
     // lamp nearer a surface than its vertices are apart makes a hot spot the
     // vertex model cannot see, and its bounce is then misjudged (a lamp 4 cm
-    // above a floor of 0.5 m cells: the coffee table 10-20% darker in Cycles
-    // than in the model; at 13 cm within 2%, docs/RESULTS.md).
+    // above a floor of 0.5 m cells: the coffee table 5-20% darker in Cycles
+    // than in the model; at 13 cm within 2.2%, docs/RESULTS.md).
     double light_clearance = 0.15;
 
     // Effects the objective simulates (effects.h), and the accuracy asked for.

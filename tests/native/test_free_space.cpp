@@ -112,11 +112,10 @@ TEST(FreeSpace, NoCandidateGoesIntoASlot) {
 }
 
 // Rooms of 4 x 4 m, their ceilings from 0.3 to 1.5 m high, the floor painted:
-// where the ceiling lies just past the distance eq. 3.4 gives (0.5-0.6 m
-// here), the candidate keeps
-// the clearance below it rather than being dropped (a furnished floor of
-// 100k vertices had no candidate at all: every desk top's came within the
-// clearance of the ceiling).
+// where the ceiling lies just past the distance eq. 3.4 gives (about 0.5 m
+// here), the candidate keeps the clearance below it rather than being
+// dropped (a furnished floor of 100k vertices had no candidate at all: every
+// desk top's came within the clearance of the ceiling).
 TEST(FreeSpace, ACandidateKeepsTheClearanceFromTheSurfaceItFaces) {
     Settings settings;
     settings.up = Axis::Z;
