@@ -43,8 +43,8 @@ std::vector<glm::vec3> orientedFaceNormals(const std::vector<glm::vec3> &positio
 // from several build threads at once and cannot take an exception through
 // its C frames, so: one report at a time (a thread that finds another one
 // reporting skips its own, as progress is only a hint), at most one per
-// percent, 0 and 1 told by commitScene itself, and a throw from the caller is kept, turned into "stop", and
-// rethrown once the commit has returned.
+// percent, 0 and 1 told by commitScene itself; a throw from the caller is
+// kept, turned into "stop", and rethrown once the commit has returned.
 class BuildMonitor {
 public:
     explicit BuildMonitor(const BuildProgress &progress) : progress_(progress) {}

@@ -15,13 +15,10 @@ LightSet freePower(const LightSet &lights) {
     return free;
 }
 
-// Sum over the weighted targets with a target of weight x area x achieved, over the same of
-// the target: 1 when the targets get in all the light that was painted.
-// Weighted by the target, unlike uniformity.h's mean of shares, so that a
-// table painted 300 lx counts three times a sofa painted 100 lx, as in the
-// least squares it follows (where a table's error weighs T^2): with one
-// factor for both, an area-weighted mean let the sofa's larger, evenly lit
-// area hold the table 20% under its target.
+// The light delivered to the targets over the light painted on them,
+// sum m achieved / sum m target with m a vertex's weight times its area: 1
+// when the targets get in all what was painted (level.h says why this and
+// not a mean of shares).
 double deliveredShare(const Scene &scene, const std::vector<glm::dvec3> &radiance) {
     double delivered = 0.0, painted = 0.0;
     for (size_t v = 0; v < scene.vertexCount(); ++v) {
