@@ -75,7 +75,7 @@ protected:
     RemovalCounts remove(LightSet &lights) {
         Objective objective(*scene, settings);
         const Evaluation at = objective.evaluate(lights, true);
-        return removeLights(lights, at, *scene, settings);
+        return removeLights(lights, at, *scene, settings, objective);
     }
 
     test::Mesh mesh;
@@ -83,7 +83,9 @@ protected:
     Settings settings;
 };
 
+// Direct light only: the lamp under the table lights no target at all.
 TEST_F(Removal, TakesOutDimDeadAndOutsideLights) {
+    settings.indirect = Toggle::Off;
     LightSet lights = {Light{{3.0, 2.0, 2.5}, 40.0, {1, 1, 1}},    // useful
                        Light{{2.0, 2.0, 2.5}, 3.14, {1, 1, 1}},    // never got going
                        Light{{0.75, 0.75, 0.25}, 30.0, {1, 1, 1}},  // inside the crate
@@ -96,6 +98,24 @@ TEST_F(Removal, TakesOutDimDeadAndOutsideLights) {
     EXPECT_EQ(counts.stuck, 0u);
     ASSERT_EQ(lights.size(), 1u);
     EXPECT_EQ(lights[0].position, glm::dvec3(3.0, 2.0, 2.5));
+}
+
+// With indirect light the lamp under the table lights the table top after
+// a bounce off the floor and walls: no direct light reaches a target, the
+// model's light does, so it is kept (dead only with indirect light off).
+TEST_F(Removal, KeepsALampThatLightsTheTargetsOnlyThroughBounces) {
+    settings.indirect = Toggle::On;
+    const Light under_table{{3.0, 2.0, 0.3}, 30.0, {1, 1, 1}};
+    Objective objective(*scene, settings);
+    EXPECT_EQ(largestContribution(under_table, *scene), 0.0);
+    EXPECT_GT(modelledContribution(under_table, objective, *scene), 1e-6 * settings.units.radiance);
+    LightSet lights = {under_table};
+    EXPECT_EQ(remove(lights).total(), 0u);
+    ASSERT_EQ(lights.size(), 1u);
+
+    settings.indirect = Toggle::Off;
+    EXPECT_EQ(remove(lights).dead, 1u);
+    EXPECT_TRUE(lights.empty());
 }
 
 TEST_F(Removal, NeverTouchesKeptLights) {
@@ -111,7 +131,7 @@ TEST_F(Removal, ADerivativeThatIsNotANumberDoesNotMakeALightStuck) {
     Evaluation at = objective.evaluate(lights, true);
     at.gradient[0].power = std::numeric_limits<double>::quiet_NaN();
     at.gradient[0].position = glm::dvec3(std::numeric_limits<double>::quiet_NaN());
-    EXPECT_EQ(removeLights(lights, at, *scene, settings).total(), 0u);
+    EXPECT_EQ(removeLights(lights, at, *scene, settings, objective).total(), 0u);
     EXPECT_EQ(lights.size(), 1u);
 }
 

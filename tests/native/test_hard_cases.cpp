@@ -8,7 +8,8 @@
 // radiance, the objective or the gradient of the result; the best objective
 // is no worse than any checkpoint; the run stays within its iteration caps and
 // its light budget; every light of the result and the checkpoints is in free
-// space and lights a target; and the same seed gives bit-identical lights.
+// space and lights a target (directly or through bounces, as the model
+// sees it); and the same seed gives bit-identical lights.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -20,11 +21,13 @@
 
 #include "dynamic/candidates.h"
 #include "dynamic/loop.h"
+#include "dynamic/removal.h"
 #include "error.h"
 #include "free_space.h"
 #include "light_grid.h"
 #include "objective.h"
 #include "scenes.h"
+#include "setting_units.h"
 
 namespace lightopt {
 namespace {
@@ -95,9 +98,12 @@ void expectValidLights(const Scene &scene, const LightSet &lights, const Setting
     else
         EXPECT_LE(lights.size(), start_count) << where << ": a baseline adds no light";
     const FreeSpace space(scene);
+    const Settings resolved = resolveUnits(scene, settings);
+    Objective objective(scene, resolved);
     for (const Light &light : lights) {
         EXPECT_TRUE(space.contains(light.position)) << where << ": a light outside free space";
-        EXPECT_TRUE(space.lightsAnyTarget(light.position)) << where << ": a light that lights nothing";
+        EXPECT_GE(modelledContribution(light, objective, scene), 1e-6 * resolved.units.radiance)
+            << where << ": a light that lights nothing";
     }
 }
 

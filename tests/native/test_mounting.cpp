@@ -187,7 +187,7 @@ TEST(LampLimits, ALockedDimLampIsNeitherMergedNorRemoved) {
     EXPECT_EQ(mergeDimLights(lights, scene, settings), 0u);
     Objective objective(scene, resolveUnits(scene, settings));
     const Evaluation evaluation = objective.evaluate(lights, true);
-    removeLights(lights, evaluation, scene, resolveUnits(scene, settings));
+    removeLights(lights, evaluation, scene, resolveUnits(scene, settings), objective);
     ASSERT_EQ(lights.size(), 2u);
     EXPECT_EQ(lights[1].position, locked.position);
     EXPECT_EQ(lights[1].power, locked.power);

@@ -186,7 +186,7 @@ bool LightOptimization::cleanUp(Evaluation &current, IterationEvents &events) {
         current = context_.evaluate(lights_, LO_PHASE_MERGE);
         changed = true;
     }
-    const RemovalCounts removed = removeLights(lights_, current, scene_, settings_);
+    const RemovalCounts removed = removeLights(lights_, current, scene_, settings_, objective_);
     if (removed.total() > 0) {
         events.removed += removed;
         current = context_.evaluate(lights_, LO_PHASE_REMOVE);
@@ -202,7 +202,7 @@ void LightOptimization::checkpoint(RunResult &result, const Evaluation &evaluati
 }
 
 Snapshot LightOptimization::checkedResult(Snapshot best) {
-    if (removeUnusable(best.lights, scene_, settings_).total() == 0) return best;
+    if (removeUnusable(best.lights, scene_, settings_, objective_).total() == 0) return best;
     const Evaluation checked = objective_.evaluate(best.lights, false);
     best.phi = checked.phi;
     best.penalty = checked.penalty;

@@ -118,28 +118,53 @@ double largestContribution(const Light &light, const Scene &scene) {
     return 0.0;
 }
 
+double modelledContribution(const Light &light, Objective &objective, const Scene &scene) {
+    const Evaluation alone = objective.evaluate({light}, false);
+    double largest = 0.0;
+    for (size_t v = 0; v < scene.vertexCount(); ++v) {
+        const double w = scene.weight()[v];
+        if (!(w > 0.0)) continue;
+        const glm::dvec3 &l = alone.radiance[v];
+        largest = std::max(largest, w * (l.x + l.y + l.z) / 3.0);
+    }
+    return largest;
+}
+
 RemovalCounts removeLights(LightSet &lights, const Evaluation &evaluation, const Scene &scene,
-                           const Settings &settings) {
+                           const Settings &settings, Objective &objective) {
     const std::vector<LightGradient> gradient = objectiveGradient(lights, evaluation, settings);
     const double phi_scale = evaluation.phi0 > 0.0 ? evaluation.phi0 : 1.0;
     const FreeSpace space(scene);
-    double dim_largest = 0.0, dim_limit = 0.0;
-    RemovalCounts counts = removeWhere(lights, [&](size_t l) {
-        const Light &light = lights[l];
-        const double contribution = largestContribution(light, scene);
+    auto judge = [&](const Light &light, double contribution) {
         if (settings.remove_out_of_bounds) {
             const Verdict usable = judgeUsable(light, space, settings, contribution);
             if (usable != Verdict::Keep) return usable;
         }
-        if (settings.remove_dim && dim(light, settings, contribution)) {
+        return settings.remove_dim && dim(light, settings, contribution) ? Verdict::Dim : Verdict::Keep;
+    };
+    // The relative preset's dim rule weighs the contribution; the thesis
+    // preset's weighs the power, which the model cannot change.
+    auto byContribution = [&](Verdict verdict) {
+        return verdict == Verdict::Dead || (verdict == Verdict::Dim && settings.preset != Preset::Thesis);
+    };
+    double dim_largest = 0.0, dim_limit = 0.0;
+    RemovalCounts counts = removeWhere(lights, [&](size_t l) {
+        const Light &light = lights[l];
+        double contribution = largestContribution(light, scene);
+        Verdict verdict = judge(light, contribution);
+        if (byContribution(verdict)) {
+            contribution = std::max(contribution, modelledContribution(light, objective, scene));
+            verdict = judge(light, contribution);
+        }
+        if (verdict == Verdict::Dim) {
             const auto [value, limit] = dimMeasure(light, settings, contribution);
             dim_largest = std::max(dim_largest, value);
             dim_limit = limit;
-            return Verdict::Dim;
         }
-        if (settings.remove_stuck && stuck(light, gradient[l], phi_scale, scene.lengthScale(), settings))
+        if (verdict == Verdict::Keep && settings.remove_stuck &&
+            stuck(light, gradient[l], phi_scale, scene.lengthScale(), settings))
             return Verdict::Stuck;
-        return Verdict::Keep;
+        return verdict;
     });
     counts.dim_largest = dim_largest;
     counts.dim_limit = dim_limit;
@@ -153,10 +178,13 @@ RemovalCounts removeOutside(LightSet &lights, const Scene &scene) {
     });
 }
 
-RemovalCounts removeUnusable(LightSet &lights, const Scene &scene, const Settings &settings) {
+RemovalCounts removeUnusable(LightSet &lights, const Scene &scene, const Settings &settings,
+                             Objective &objective) {
     const FreeSpace space(scene);
     return removeWhere(lights, [&](size_t l) {
-        return judgeUsable(lights[l], space, settings, largestContribution(lights[l], scene));
+        const Verdict verdict = judgeUsable(lights[l], space, settings, largestContribution(lights[l], scene));
+        if (verdict != Verdict::Dead) return verdict;
+        return judgeUsable(lights[l], space, settings, modelledContribution(lights[l], objective, scene));
     });
 }
 

@@ -2,8 +2,8 @@
 // LO_LIGHT_KEEP or lock (lamp_limits.h) is removed when
 //  - it has left free space (free_space.h: inside solid, outside the
 //    scene's enclosure): "outside";
-//  - it lights nothing: no weighted vertex sees it, or what it gives the one
-//    it lights best is below a millionth of the radiance unit
+//  - it lights nothing: what it gives the weighted vertex it lights best,
+//    directly or after bounces, is below a millionth of the radiance unit
 //    (setting_units.h; a light at 0 W): "dead";
 //  - it is dim (remove.dim): at or below the insertion power (thesis
 //    preset), or giving no weighted vertex as much as the insertion
@@ -35,11 +35,19 @@ struct RemovalCounts {
     RemovalCounts &operator+=(const RemovalCounts &other);
 };
 
+// What a light gives is first measured by its direct light
+// (largestContribution); a light that measure would remove as dead, or as
+// dim by its contribution, is measured again by the objective's model of it
+// alone (modelledContribution): a lamp under a table or an uplight reaches
+// the targets only after a bounce, and lights them all the same.
+//
 // evaluation: of exactly these lights, with gradient. settings: resolved.
+// objective: the run's, for the second measure.
 RemovalCounts removeLights(LightSet &lights, const Evaluation &evaluation, const Scene &scene,
-                           const Settings &settings);
+                           const Settings &settings, Objective &objective);
 
-RemovalCounts removeUnusable(LightSet &lights, const Scene &scene, const Settings &settings);
+RemovalCounts removeUnusable(LightSet &lights, const Scene &scene, const Settings &settings,
+                             Objective &objective);
 // Only the lights outside free space (a start may hold a light at 0 W that
 // the run is to brighten, never one in solid).
 RemovalCounts removeOutside(LightSet &lights, const Scene &scene);
@@ -47,5 +55,8 @@ RemovalCounts removeOutside(LightSet &lights, const Scene &scene);
 // What the light gives the weighted vertex it lights best: weight times the
 // mean over channels of its direct radiance there (shadows included).
 double largestContribution(const Light &light, const Scene &scene);
+// The same of the radiance the objective's model gives from the light alone
+// (indirect light included, as the run's plan has it): one evaluation.
+double modelledContribution(const Light &light, Objective &objective, const Scene &scene);
 
 }  // namespace lightopt
