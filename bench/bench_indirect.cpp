@@ -74,11 +74,11 @@ void benchTransport(Report &report, const Scene &scene, int runs) {
     report.line("| evaluation with gradient, 8 lights, plan (", objective.plan().bounces,
                 " bounces) | ", fixed(1e3 * evaluation, 1), " ms | ", fixed(1e6 * evaluation / v, 2),
                 " us per vertex | direct light only: ", fixed(1e3 * direct, 1), " ms |");
-    // More gather samples and the gather points (radiance/transport.h), the
-    // settings issue 16 measured against Cycles, each traced first, then
-    // timed in turns with the default.
+    // The 128 gather samples of the defaults before issue 16 and the gather
+    // points (radiance/transport.h), settings issue 16 measured against
+    // Cycles, each traced first, then timed in turns with the default.
     for (const auto &[what, options] :
-         {std::pair{"indirect.samples 512", with({{"indirect.samples", "512"}})},
+         {std::pair{"indirect.samples 128", with({{"indirect.samples", "128"}})},
           std::pair{"gather points, indirect.gather_cuts 2 with indirect.samples 1024",
                     with({{"indirect.gather_cuts", "2"}, {"indirect.samples", "1024"}})}}) {
         Objective other(scene, options);

@@ -67,12 +67,13 @@ def vertex_weights(arrays, unlit):
 
 
 def lights_array(positions, powers, colors):
-    lights = np.zeros(len(positions), native.LIGHT_DTYPE)
+    """Point lights with lo_light_init's defaults (the library reads each
+    light's size field) at the given positions, powers and colours."""
+    lights = native.new_lights(len(positions))
     for i, (p, w, c) in enumerate(zip(positions, powers, colors)):
         lights[i]["position"] = p
         lights[i]["power"] = w
         lights[i]["color"] = c
-        lights[i]["flags"] = 0xF
     return lights
 
 

@@ -173,9 +173,13 @@ class Runner:
         folder.mkdir(parents=True, exist_ok=True)
         out, report, log = folder / "result.glb", folder / "report.json", folder / "log.csv"
         # The study measures the thesis's method with the thesis's absolute
-        # numbers (and the thresholds chosen for them above).
+        # numbers (and the thresholds chosen for them above), ending, as the
+        # thesis does, at the best checkpoint: without the product's last
+        # step (level: one factor on every lamp so that the targets get their
+        # painted light in all), which can take a Quake map's least-squares
+        # optimum above the dark scene's objective.
         command = [str(self.cli), "optimize", str(scene_path), "--out", str(out), "--report", str(report),
-                   "--log", str(log), "--seed", str(seed), "--preset", "thesis"] + args
+                   "--log", str(log), "--seed", str(seed), "--preset", "thesis", "--level", "off"] + args
         stamp = folder / "command.json"
         key = {"command": command, "scene_mtime": Path(scene_path).stat().st_mtime,
                "cli_mtime": self.cli.stat().st_mtime}

@@ -197,6 +197,9 @@ def build_partition(scene) -> None:
 # high, a pillar and a table on four legs; one lamp 0.1 m under the ceiling,
 # whose hot spot the gather into the rest of the room must integrate.
 L_ROOM_HEIGHT = 2.7
+# How far under the furnished room's ceiling its ceiling lamp hangs (m): the
+# nearer, the sharper the hot spot it puts on the ceiling.
+CEILING_LAMP_DROP = 0.1
 
 
 def l_shaped_room(builder: MeshBuilder, cell: float, floor: int, ceiling: int, wall: int) -> None:
@@ -217,7 +220,7 @@ def l_shaped_room(builder: MeshBuilder, cell: float, floor: int, ceiling: int, w
 
 def build_furnished(scene) -> None:
     """The L-shaped room with a pillar, a table (top 1.4 x 0.8 m at 0.75 m,
-    0.05 m legs) and three lamps, one just under the ceiling."""
+    0.05 m legs) and three lamps, one CEILING_LAMP_DROP under the ceiling."""
     room = MeshBuilder()
     l_shaped_room(room, ROOM_CELL, floor=0, ceiling=1, wall=2)
     add_mesh(scene, "LRoom", room, [material("Floor", (0.45, 0.4, 0.35)), material("Ceiling", 0.8),
@@ -233,7 +236,7 @@ def build_furnished(scene) -> None:
                    (x1 - 0.1, y1 - 0.1)):
         outward_box(table, (lx, ly, 0.0), (lx + leg, ly + leg, top - thickness), OBJECT_CELL, 0)
     add_mesh(scene, "Table", table, [material("Table", (0.6, 0.45, 0.3))])
-    add_lamp(scene, "Lamp.Ceiling", (-1.6, 1.3, L_ROOM_HEIGHT - 0.1), 60.0)
+    add_lamp(scene, "Lamp.Ceiling", (-1.6, 1.3, L_ROOM_HEIGHT - CEILING_LAMP_DROP), 60.0)
     add_lamp(scene, "Lamp.Table", (-1.2, -1.0, 2.2), 120.0, (1.0, 0.85, 0.7))
     add_lamp(scene, "Lamp.Far", (2.1, -1.6, 2.0), 80.0, (0.8, 0.85, 1.0))
 
@@ -578,13 +581,16 @@ def typed_section(rows: list[str]) -> str:
 # ---- indirect light alone (issue 16) ----------------------------------------------
 
 INDIRECT_BEGIN, INDIRECT_END = "<!-- cycles_indirect:begin -->", "<!-- cycles_indirect:end -->"
-# lightopt's indirect light at the defaults (128 gather samples), with 512,
-# and with gather points (radiance/transport.h), each named by its options.
-DEFAULTS, MORE_SAMPLES = "defaults (indirect.samples 128)", "indirect.samples 512"
+# lightopt's indirect light at the defaults (512 gather samples), with the
+# 128 of the defaults before issue 16, with gather points
+# (radiance/transport.h) and on a refined mesh (target_samples.h: the
+# transport on points 0.125 m apart), each named by its options.
+DEFAULTS, FEWER_SAMPLES = "defaults (indirect.samples 512)", "indirect.samples 128"
 INDIRECT_MODELS = {DEFAULTS: {},
-                   MORE_SAMPLES: {"indirect.samples": "512"},
+                   FEWER_SAMPLES: {"indirect.samples": "128"},
                    "indirect.gather_cuts 2, indirect.samples 1024":
-                       {"indirect.gather_cuts": "2", "indirect.samples": "1024"}}
+                       {"indirect.gather_cuts": "2", "indirect.samples": "1024"},
+                   "targets.spacing 0.125": {"targets.spacing": "0.125"}}
 
 
 @dataclass
@@ -642,7 +648,8 @@ def compare_indirect(name: str, samples: int, bounces: int, models=INDIRECT_MODE
     direct = lightopt_radiance(arrays, scene, direct_only_options()).astype(np.float64)
     models = {label: lightopt_radiance(arrays, scene, values).astype(np.float64) - direct
               for label, values in models.items()}
-    return IndirectComparison(name, arrays.vertex_count, samples,
+    label = f"{name}, ceiling lamp {CEILING_LAMP_DROP:g} m under" if name == "furnished" else name
+    return IndirectComparison(label, arrays.vertex_count, samples,
                               0.5 * (first.seconds + second.seconds), reference,
                               0.5 * (first.radiance - second.radiance).astype(np.float64).sum(axis=1), lit,
                               models,
@@ -685,7 +692,8 @@ def indirect_section(rows: list[str], bounces: int) -> str:
         "lightopt's radiance less its direct light (`indirect off`), for each "
         "model in one run against the same bakes. Scenes: `furnished`, an L-shaped room (6 x 5 m "
         "less a 3 x 2.5 m corner, 2.7 m high, 0.25 m cells) with a pillar and a table on four "
-        "legs (0.1 m cells) and three point lamps, one 0.1 m under the ceiling.", "",
+        "legs (0.1 m cells) and three point lamps, one under the ceiling (the scene column "
+        "says how far).", "",
         "- per-vertex relative error |sum_k (L_vk - C_vk)| / sum_k C_vk of the indirect light "
         "(RGB summed) over the "
         f"vertices whose indirect light is above {LIT_FRACTION:g} of the area-weighted mean "
@@ -717,6 +725,7 @@ def describe(row: Comparison) -> str:
 
 
 def main(argv: list[str]) -> None:
+    global ROOM_CELL, CEILING_LAMP_DROP
     parser = argparse.ArgumentParser(prog="compare_cycles.py",
                                      description=__doc__.split("\n")[0])
     parser.add_argument("--samples", type=int, default=1024,
@@ -741,6 +750,9 @@ def main(argv: list[str]) -> None:
                              "default, into their own section")
     parser.add_argument("--samples-indirect", type=int, default=256,
                         help="Cycles samples per vertex for the indirect-light comparison")
+    parser.add_argument("--ceiling-lamp-drops", type=float, nargs="+", default=[CEILING_LAMP_DROP],
+                        help="the furnished room's indirect light compared with its ceiling lamp "
+                             "this far under the ceiling (m), one comparison each")
     parser.add_argument("--results", type=Path, help="write the figures into this file")
     args = parser.parse_args(argv)
     rows = []
@@ -752,7 +764,6 @@ def main(argv: list[str]) -> None:
             everything = compare(name, ALL_LIGHT, args.samples_all, args.bounces, {})
             print(f"compare_cycles: all light: {describe(everything)}", flush=True)
         rows.append((name, direct.vertices, direct, everything))
-    global ROOM_CELL
     ROOM_CELL /= 2.0
     for name in args.refined if has_indirect_light() and args.scenes else []:
         everything = compare(name, ALL_LIGHT, args.samples_refined, args.bounces, {})
@@ -766,12 +777,14 @@ def main(argv: list[str]) -> None:
         typed.append(typed_row(row))
     indirect = []
     for name in args.indirect:
-        row = compare_indirect(name, args.samples_indirect, args.bounces)
-        for label in row.models:
-            print(f"compare_cycles: indirect light: {indirect_row(row, label)}", flush=True)
-            for line in where_indirect_errs(row, label):
-                print(f"compare_cycles:   {label}: {line}", flush=True)
-            indirect.append(indirect_row(row, label))
+        # build_furnished reads the global.
+        for CEILING_LAMP_DROP in args.ceiling_lamp_drops if name == "furnished" else [CEILING_LAMP_DROP]:
+            row = compare_indirect(name, args.samples_indirect, args.bounces)
+            for label in row.models:
+                print(f"compare_cycles: indirect light: {indirect_row(row, label)}", flush=True)
+                for line in where_indirect_errs(row, label):
+                    print(f"compare_cycles:   {label}: {line}", flush=True)
+                indirect.append(indirect_row(row, label))
     if args.results:
         text = args.results.read_text() if args.results.exists() else ""
         if indirect:

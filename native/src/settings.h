@@ -139,15 +139,17 @@ struct Settings {
     double light_clearance = 0.15;
 
     // Effects the objective simulates (effects.h), and the accuracy asked for.
-    // The defaults keep indirect light within about 1% of converged, many-
-    // bounce path tracing on a furnished room (docs/RESULTS.md: sampling
-    // error 1%, bounces past the plan's below 1% of the brightest direct
-    // light), well inside a 5% comparison with Cycles, at the cost of one
-    // sparse product with 128 entries per vertex and ~15 with 16.
+    // The defaults keep the bounces past the plan's below 1% of the brightest
+    // direct light. 512 gather directions, not 128: against Cycles on the
+    // furnished L-shaped room (docs/RESULTS.md) they take the per-vertex RMS
+    // error of the indirect light from 5.8% to 3.9% (a lamp 0.1 m under the
+    // ceiling) and 3.1% to 2.7% (0.5 m), at about the same time per
+    // evaluation (the bounce products with 16 directions dominate it) and
+    // three times the rays of the transport's one-off build.
     Toggle shadows = Toggle::Auto;
     Toggle indirect = Toggle::Auto;
     int indirect_bounces = 64;         // the most; exactly this many when forced on
-    int indirect_samples = 128;        // directions per vertex of the last gather
+    int indirect_samples = 512;        // directions per vertex of the last gather
     int indirect_bounce_samples = 16;  // of the bounces before it (radiance/indirect.h)
     int indirect_gather_cuts = 1;      // the last gather's points: each triangle cut n times per edge
     double effects_tolerance = 1e-2;

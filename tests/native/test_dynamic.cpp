@@ -5,8 +5,10 @@
 #include <gtest/gtest.h>
 
 #include "dynamic/loop.h"
+#include "dynamic/merge.h"
 #include "light_grid.h"
 #include "scenes.h"
+#include "setting_units.h"
 
 namespace lightopt {
 namespace {
@@ -56,6 +58,12 @@ TEST(AdamDynamic, TwoRoomsJoinedByADoorGetALightOverEachTable) {
     EXPECT_LT(result.best.normalized, 0.05);
 }
 
+// Merging takes a dim light into a bright one near it; lights that stay
+// bright are kept, so two lamps' light may end as a few bright lights near
+// each (how many depends on the path: 3 to 6 with the transport's sample
+// count from 128 to 1024). What merging promises is checked: most of the
+// grid goes, no dim light is left next to a bright one, and the result is
+// no worse than ADAM's with all 25.
 TEST(AdamDynamic, MergingShrinksAnOverfullGridWithoutLosingToAdam) {
     const Scene scene = test::roomLitByTwoLamps().scene();
     Settings settings = roomSettings();
@@ -64,7 +72,9 @@ TEST(AdamDynamic, MergingShrinksAnOverfullGridWithoutLosingToAdam) {
     settings.method = Method::Adam;
     const RunResult adam = optimize(scene, settings, grid);
     EXPECT_EQ(adam.best.lights.size(), 25u);
-    EXPECT_LE(dynamic.best.lights.size(), 4u);
+    EXPECT_LT(dynamic.best.lights.size(), grid.size() / 2);
+    LightSet merged = dynamic.best.lights;
+    EXPECT_EQ(mergeDimLights(merged, scene, resolveUnits(scene, roomSettings())), 0u);
     EXPECT_LE(dynamic.best.normalized, adam.best.normalized);
 }
 
