@@ -321,13 +321,21 @@ def figure(maps, done, refs, folder):
     return path
 
 
+def variants_intro(args):
+    changes = ("`fit` = `insert.power_rule fit`, `polish` = `dynamic.polish 200`, `2 per iteration` = "
+               "`insert.count 2, insert.separation 4` (m); `all changes` = all three.")
+    before = (f"\"before\": the build in {args.before}, the solver before issue 16's changes; "
+              if args.before else "")
+    return before + changes + " Cells: median objective (lights, wall time)."
+
+
 def write(args, done, skipped, refs, elapsed):
     maps = args.maps
     image = figure(maps, done, refs, args.figures)
     lines = [BEGIN, "## Many maps, with reference lines (issue 16)", "",
              f"Made by `bench/map_study.py`"
              f"{' (--report-only: the runs read back from its work folder)' if args.report_only else f' in {elapsed / 60:.1f} min'}"
-             f" on {machine()} (shared by 8 sessions: "
+             f" on {machine()} (a shared machine: "
              f"times are upper bounds); seeds {args.seeds}. Set-up: the thesis's Quake runs (20 effective "
              "iterations; ADAM and L-BFGS 1,600 iterations from a 4 x 5 grid; thesis preset, colour on, no "
              "merging, direct light). Cells: median normalised objective (median light count). Floors: the "
@@ -339,11 +347,7 @@ def write(args, done, skipped, refs, elapsed):
              "(q3map2's units have no watts).", ""]
     lines += table(maps, done, refs)
     lines += ["", f"![map study]({os.path.relpath(image, args.results.parent)})", "",
-              "### The optimiser changes, measured: before and after", "",
-              "\"before\": main's build of 14:21 UTC, before issue 16 (L-BFGS mirroring colours, the grid's "
-              "cells tried at their centres only); the others this branch: "
-              "`fit` = `insert.power_rule fit`, `polish` = `dynamic.polish 200`, `2 per iteration` = "
-              "`insert.count 2, insert.separation 4` (m). Cells: median objective (lights, wall time).", ""]
+              "### The optimiser changes, measured", "", variants_intro(args), ""]
     lines += variant_table(maps, done)
     lines += ["", "### With the default effects (indirect light where the plan asks for it)", ""]
     lines += effects_lines(done, refs)

@@ -73,6 +73,7 @@ for folder in ("addon", "blender_scenes"):
         sys.path.insert(0, str(REPO / folder))
 
 import addon_utils  # noqa: E402
+import multi_floor_office  # noqa: E402
 import small_office  # noqa: E402
 from mathutils import Vector  # noqa: E402
 from small_office import MeshBuilder, material  # noqa: E402
@@ -241,8 +242,32 @@ def build_furnished(scene) -> None:
     add_lamp(scene, "Lamp.Far", (2.1, -1.6, 2.0), 80.0, (0.8, 0.85, 1.0))
 
 
+def build_office_floor(scene) -> None:
+    """One floor of blender_scenes/multi_floor_office.py (16 x 10 x 3 m, its
+    first desk layout, its albedos and 0.25 m cells) with a lamp over each
+    desk, CEILING_LAMP_DROP under the ceiling, where its optimised lights
+    hang when they want height. Its floors are closed rooms, so one floor
+    holds what the office's indirect light does near its ceilings."""
+    (sx, sy), height = multi_floor_office.FLOOR_SIZE, multi_floor_office.ROOM_HEIGHT
+    albedo = multi_floor_office.ALBEDO
+    room = MeshBuilder()
+    inward_room(room, (sx, sy, height), ROOM_CELL, floor=0, ceiling=1, walls=(2, 2, 2, 2))
+    add_mesh(scene, "Floor", room, [material("Floor", albedo["floor"]), material("Ceiling", albedo["ceiling"]),
+                                    material("Wall", albedo["wall"])])
+    desks = MeshBuilder()
+    for (cx, cy), (dx, dy) in multi_floor_office.FLOOR_LAYOUTS[0]:
+        x, y = cx - sx / 2, cy - sy / 2
+        outward_box(desks, (x - dx / 2, y - dy / 2, 0.0), (x + dx / 2, y + dy / 2, 0.75), ROOM_CELL, 0)
+        add_lamp(scene, f"Lamp.{cx:g}_{cy:g}", (x, y, height - CEILING_LAMP_DROP), 60.0)
+    add_mesh(scene, "Desks", desks, [material("Desk", albedo["desk"])])
+
+
 SCENES = {"box": build_box, "small_office": build_office, "partition": build_partition,
           "furnished": build_furnished}
+# Scenes compared for their indirect light only (--indirect).
+INDIRECT_ONLY_SCENES = {"office_floor": build_office_floor}
+# The scenes whose lamps hang CEILING_LAMP_DROP under the ceiling.
+CEILING_LAMP_SCENES = ("furnished", "office_floor")
 
 # The light types (issue 14), one lamp each in the box, turned so that the
 # block shadows part of its light and its direction matters.
@@ -283,7 +308,7 @@ def load_scene(name: str):
     if not addon_utils.check("lightopt")[1]:
         addon_utils.enable("lightopt", default_set=True, handle_error=None)
     scene = bpy.context.scene
-    {**SCENES, **TYPED_SCENES}[name](scene)
+    {**SCENES, **INDIRECT_ONLY_SCENES, **TYPED_SCENES}[name](scene)
     small_office.dark_world(scene)  # the office sets its own; the others get this one
     bpy.context.view_layer.update()
     return scene
@@ -648,7 +673,7 @@ def compare_indirect(name: str, samples: int, bounces: int, models=INDIRECT_MODE
     direct = lightopt_radiance(arrays, scene, direct_only_options()).astype(np.float64)
     models = {label: lightopt_radiance(arrays, scene, values).astype(np.float64) - direct
               for label, values in models.items()}
-    label = f"{name}, ceiling lamp {CEILING_LAMP_DROP:g} m under" if name == "furnished" else name
+    label = f"{name}, lamps {CEILING_LAMP_DROP:g} m under the ceiling" if name in CEILING_LAMP_SCENES else name
     return IndirectComparison(label, arrays.vertex_count, samples,
                               0.5 * (first.seconds + second.seconds), reference,
                               0.5 * (first.radiance - second.radiance).astype(np.float64).sum(axis=1), lit,
@@ -692,8 +717,9 @@ def indirect_section(rows: list[str], bounces: int) -> str:
         "lightopt's radiance less its direct light (`indirect off`), for each "
         "model in one run against the same bakes. Scenes: `furnished`, an L-shaped room (6 x 5 m "
         "less a 3 x 2.5 m corner, 2.7 m high, 0.25 m cells) with a pillar and a table on four "
-        "legs (0.1 m cells) and three point lamps, one under the ceiling (the scene column "
-        "says how far).", "",
+        "legs (0.1 m cells) and three point lamps, one under the ceiling; `office_floor`, one "
+        "floor of the multi-floor office (16 x 10 x 3 m, six desks, 0.25 m cells) with a lamp "
+        "over each desk under the ceiling (the scene column says how far).", "",
         "- per-vertex relative error |sum_k (L_vk - C_vk)| / sum_k C_vk of the indirect light "
         "(RGB summed) over the "
         f"vertices whose indirect light is above {LIT_FRACTION:g} of the area-weighted mean "
@@ -706,6 +732,16 @@ def indirect_section(rows: list[str], bounces: int) -> str:
         "| scene | lightopt | vertices | lit | samples | bake s | mean | RMS | p95 | p99 |",
         "|---|---|---|---|---|---|---|---|---|---|"] + rows + [INDIRECT_END]
     return "\n".join(lines) + "\n"
+
+
+def indirect_rows_of_other_scenes(text: str, scenes) -> list[str]:
+    """The rows of the indirect section in text whose scene is not among
+    scenes: a run of some scenes keeps the others' rows."""
+    if INDIRECT_BEGIN not in text or INDIRECT_END not in text:
+        return []
+    section = text.split(INDIRECT_BEGIN, 1)[1].split(INDIRECT_END, 1)[0]
+    rows = [line for line in section.splitlines() if line.startswith("| ") and not line.startswith("| scene ")]
+    return [row for row in rows if row[2:].split(" |")[0].split(",")[0] not in scenes]
 
 
 def replace_section(text: str, section: str, begin: str = MARK_BEGIN,
@@ -745,14 +781,15 @@ def main(argv: list[str]) -> None:
     parser.add_argument("--samples-refined", type=int, default=256,
                         help="Cycles samples per vertex for the refined scenes (their face "
                              "error converges sooner than the per-vertex one)")
-    parser.add_argument("--indirect", nargs="*", default=[], choices=list(SCENES),
+    parser.add_argument("--indirect", nargs="*", default=[], choices=list(SCENES) + list(INDIRECT_ONLY_SCENES),
                         help="scenes whose indirect light alone is compared, old model and "
                              "default, into their own section")
     parser.add_argument("--samples-indirect", type=int, default=256,
                         help="Cycles samples per vertex for the indirect-light comparison")
     parser.add_argument("--ceiling-lamp-drops", type=float, nargs="+", default=[CEILING_LAMP_DROP],
-                        help="the furnished room's indirect light compared with its ceiling lamp "
-                             "this far under the ceiling (m), one comparison each")
+                        help="the indirect light of the scenes with ceiling lamps (furnished, "
+                             "office_floor) compared with the lamps this far under the ceiling (m), "
+                             "one comparison each")
     parser.add_argument("--results", type=Path, help="write the figures into this file")
     args = parser.parse_args(argv)
     rows = []
@@ -778,7 +815,7 @@ def main(argv: list[str]) -> None:
     indirect = []
     for name in args.indirect:
         # build_furnished reads the global.
-        for CEILING_LAMP_DROP in args.ceiling_lamp_drops if name == "furnished" else [CEILING_LAMP_DROP]:
+        for CEILING_LAMP_DROP in args.ceiling_lamp_drops if name in CEILING_LAMP_SCENES else [CEILING_LAMP_DROP]:
             row = compare_indirect(name, args.samples_indirect, args.bounces)
             for label in row.models:
                 print(f"compare_cycles: indirect light: {indirect_row(row, label)}", flush=True)
@@ -788,8 +825,9 @@ def main(argv: list[str]) -> None:
     if args.results:
         text = args.results.read_text() if args.results.exists() else ""
         if indirect:
-            text = replace_section(text, indirect_section(indirect, args.bounces), INDIRECT_BEGIN,
-                                   INDIRECT_END)
+            rows_kept = indirect_rows_of_other_scenes(text, args.indirect)
+            text = replace_section(text, indirect_section(rows_kept + indirect, args.bounces),
+                                   INDIRECT_BEGIN, INDIRECT_END)
         if rows:
             text = replace_section(text, results_section(rows, args.bounces))
         if typed:

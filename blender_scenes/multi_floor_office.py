@@ -181,4 +181,5 @@ def main():
           f"{len(arrays['triangles'])} triangles -> {args.gltf}")
 
 
-main()
+if __name__ == "__main__":  # compare_cycles.py imports the layout
+    main()
