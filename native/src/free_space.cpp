@@ -176,10 +176,19 @@ glm::dvec3 FreeSpace::keepClear(const glm::dvec3 &from, const glm::dvec3 &to) co
 }
 
 bool FreeSpace::clear(const glm::dvec3 &p) const {
-    // Less one ray offset: a point the clearance from a plane is clear.
-    const float reach = float(clearance_ - scene_.rayOffset());
-    for (const glm::vec3 &direction : probeDirections())
-        if (scene_.rays().intersect(glm::vec3(p), direction, 0.0f, reach).found) return false;
+    // Each probe starts a little behind p: the ray tracer passes over the
+    // back of a surface next to a ray's origin (ray_tracer.h), so probes
+    // from a point on the floor or just under it would not see the floor,
+    // and a light there would light the room through it. From behind, a
+    // surface that near p is met like any other. The probe reaches the
+    // clearance past p, less one ray offset: a point the clearance from a
+    // plane is clear.
+    const double behind = 2.0 * scene_.nearDistance();
+    const float reach = float(behind + clearance_ - scene_.rayOffset());
+    for (const glm::vec3 &direction : probeDirections()) {
+        const glm::vec3 origin(p - behind * glm::dvec3(direction));
+        if (scene_.rays().intersect(origin, direction, 0.0f, reach).found) return false;
+    }
     return true;
 }
 

@@ -42,7 +42,7 @@ Geometry::Geometry(const GeometryArrays &arrays, const BuildProgress &progress) 
                          arrays.triangles[3 * t + 2]};
     deriveNormals(arrays.normals);
     deriveAreasAndBounds();
-    rays_ = std::make_unique<RayTracer>(positions_, triangles_, normals_, 2.0 * ray_offset_, progress);
+    rays_ = std::make_unique<RayTracer>(positions_, triangles_, normals_, nearDistance(), progress);
 }
 
 // Input normals are normalised. Where none was given, or one has zero length,

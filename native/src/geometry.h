@@ -64,6 +64,10 @@ public:
     // How far shadow rays start off the surface: scene-relative, and never
     // below what float coordinates this far from the origin can resolve.
     double rayOffset() const { return ray_offset_; }
+    // How near a ray's origin the ray tracer passes over the back of a
+    // surface (ray_tracer.h): two ray offsets, so that a ray leaving a
+    // concave edge is not stopped by the other face.
+    double nearDistance() const { return 2.0 * ray_offset_; }
 
     const RayTracer &rays() const { return *rays_; }
     // The transport operator, traced on first use and kept (thread-safe).

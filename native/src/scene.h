@@ -78,6 +78,7 @@ public:
     const Bounds &bounds() const { return geometry_->bounds(); }
     double lengthScale() const { return geometry_->lengthScale(); }  // see Geometry
     double rayOffset() const { return geometry_->rayOffset(); }
+    double nearDistance() const { return geometry_->nearDistance(); }
     const RayTracer &rays() const { return geometry_->rays(); }
 
     // The IES profiles lights refer to by number (Light::ies, 1-based);

@@ -55,6 +55,28 @@ TEST(FreeSpace, AStepThroughASurfaceStopsBeforeIt) {
                 2.0 * scene.rayOffset());
 }
 
+// No point on a surface or just behind it is clear, although the ray tracer
+// passes over a back face next to a probe's origin; so a step that ends on
+// the ceiling, just short of it or just past it stops clear of it. In the
+// living room an ADAM step one clearance straight down ended on the floor
+// (the trace to the step's end missed the hit at its end), the probes took
+// the floor for clear, the next step halved its way under it, and the lamp
+// lit the room through the floor.
+TEST(FreeSpace, NoPointOnOrJustBehindASurfaceIsClear) {
+    const Scene scene = furnishedRoom().scene();
+    const FreeSpace space(scene, Settings{});
+    const double clearance = space.clearance();
+    for (const double z : {3.0, 3.0 - 0.5 * scene.nearDistance(), 3.0 + 0.5 * scene.nearDistance()})
+        EXPECT_FALSE(space.clear({3.0, 2.0, z})) << "z = " << z << ", the ceiling at 3";
+    EXPECT_TRUE(space.clear({3.0, 2.0, 3.0 - 1.01 * clearance}));
+    EXPECT_FALSE(space.clear({3.0, 2.0, 3.0 - 0.99 * clearance}));
+    for (const double end : {3.0, 3.0 - 0.5 * clearance, 3.0 + 0.5 * scene.nearDistance()}) {
+        const glm::dvec3 stop = space.stopAtSurface({3.0, 2.0, 2.0}, {3.0, 2.0, end});
+        EXPECT_TRUE(space.clear(stop) && stop.z > 2.0 && stop.z <= 3.0 - clearance + scene.rayOffset())
+            << "a step ending at z = " << end << " stopped at z = " << stop.z;
+    }
+}
+
 // A cabinet standing 5 cm from the wall, painted whole: its back faces a
 // slot no lamp belongs in. At the default clearance (4.9 cm here) the back
 // is reported TooClose with the slot's width, at any scale; with a clearance
