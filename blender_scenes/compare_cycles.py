@@ -814,7 +814,7 @@ def main(argv: list[str]) -> None:
         typed.append(typed_row(row))
     indirect = []
     for name in args.indirect:
-        # build_furnished reads the global.
+        # build_furnished and build_office_floor read the global.
         for CEILING_LAMP_DROP in args.ceiling_lamp_drops if name in CEILING_LAMP_SCENES else [CEILING_LAMP_DROP]:
             row = compare_indirect(name, args.samples_indirect, args.bounces)
             for label in row.models:

@@ -143,7 +143,7 @@ struct Settings {
     // direct light. 512 gather directions, not 128: against Cycles on the
     // furnished L-shaped room (docs/RESULTS.md) they take the per-vertex RMS
     // error of the indirect light from 5.8% to 3.9% (a lamp 0.1 m under the
-    // ceiling) and 3.1% to 2.7% (0.5 m), at 8% more time per evaluation
+    // ceiling) and 3.0% to 2.6% (0.5 m), at 8% more time per evaluation
     // (the bounce products with 16 directions dominate it) and three times
     // the rays of the transport's one-off build.
     Toggle shadows = Toggle::Auto;
