@@ -24,6 +24,7 @@
 
 #include "mesh_builder.h"
 #include "objective.h"
+#include "radiance/source_average.h"
 #include "bench_support.h"
 #include "results_file.h"
 
@@ -66,6 +67,12 @@ void benchTransport(Report &report, const Scene &scene, int runs) {
                     fixed(1e9 * adjoint / v, 1), " ns per vertex | |");
     }
 
+    const double average = secondsOf([&] {
+        const SourceAverage built(scene.geometry());
+        (void)built;
+    });
+    report.line("| source average build (its centroids, their BVH, the covered test) | ", fixed(average, 2),
+                " s | ", fixed(1e6 * average / v, 2), " us per vertex | |");
     Objective objective(scene, settings);
     const LightSet lights = ceilingLights();
     const double evaluation = medianSeconds(runs, [&] { objective.evaluate(lights, true); });
@@ -74,11 +81,20 @@ void benchTransport(Report &report, const Scene &scene, int runs) {
     report.line("| evaluation with gradient, 8 lights, plan (", objective.plan().bounces,
                 " bounces) | ", fixed(1e3 * evaluation, 1), " ms | ", fixed(1e6 * evaluation / v, 2),
                 " us per vertex | direct light only: ", fixed(1e3 * direct, 1), " ms |");
-    // The 128 gather samples of the defaults before issue 16 and the gather
-    // points (radiance/transport.h), settings issue 16 measured against
-    // Cycles, each traced first, then timed in turns with the default.
+    // The defaults' settings before issue 16 (128 gather samples, the direct
+    // light at the vertices as the bounces' source, no edge rows), the
+    // defaults without the source average (radiance/source_average.h) or
+    // the edge rows (radiance/transport.h), and the gather points, settings
+    // issue 16 measured against Cycles, each traced first, then timed in
+    // turns with the default.
     for (const auto &[what, options] :
-         {std::pair{"indirect.samples 128", with({{"indirect.samples", "128"}})},
+         {std::pair{"the defaults' settings before issue 16 (indirect.samples 128, indirect.source_average off, "
+                    "indirect.edge_samples 16)",
+                    with({{"indirect.samples", "128"},
+                          {"indirect.source_average", "off"},
+                          {"indirect.edge_samples", "16"}})},
+          std::pair{"indirect.source_average off", with({{"indirect.source_average", "off"}})},
+          std::pair{"indirect.edge_samples 16 (no edge rows)", with({{"indirect.edge_samples", "16"}})},
           std::pair{"gather points, indirect.gather_cuts 2 with indirect.samples 1024",
                     with({{"indirect.gather_cuts", "2"}, {"indirect.samples", "1024"}})}}) {
         Objective other(scene, options);

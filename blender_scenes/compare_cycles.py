@@ -606,13 +606,27 @@ def typed_section(rows: list[str]) -> str:
 # ---- indirect light alone (issue 16) ----------------------------------------------
 
 INDIRECT_BEGIN, INDIRECT_END = "<!-- cycles_indirect:begin -->", "<!-- cycles_indirect:end -->"
-# lightopt's indirect light at the defaults (512 gather samples), with the
-# 128 of the defaults before issue 16, with gather points
-# (radiance/transport.h) and on a refined mesh (target_samples.h: the
-# transport on points 0.125 m apart), each named by its options.
-DEFAULTS, FEWER_SAMPLES = "defaults (indirect.samples 512)", "indirect.samples 128"
+# lightopt's indirect light at the defaults, with the settings of the
+# defaults before issue 16 (128 gather samples, the direct light at the
+# vertices as the bounces' source, 16 directions at concave edges as
+# everywhere), without each of
+# issue 16's changes in turn, with
+# the bounce's directions raised everywhere (what the edge rows buy at the
+# edges only), with gather points (radiance/transport.h) and on a refined
+# mesh (target_samples.h: the transport on points 0.125 m apart), each
+# named by its options.
+DEFAULTS = "defaults (indirect.samples 512, indirect.source_average on, indirect.edge_samples 128)"
+# The old defaults' settings (the covered corners of radiance/transport.h
+# have no setting: they are in every model).
+BEFORE = "the defaults' settings before issue 16 (indirect.samples 128, indirect.source_average off, " \
+         "indirect.edge_samples 16)"
 INDIRECT_MODELS = {DEFAULTS: {},
-                   FEWER_SAMPLES: {"indirect.samples": "128"},
+                   BEFORE: {"indirect.samples": "128", "indirect.source_average": "off",
+                            "indirect.edge_samples": "16"},
+                   "indirect.samples 128": {"indirect.samples": "128"},
+                   "indirect.source_average off": {"indirect.source_average": "off"},
+                   "indirect.edge_samples 16": {"indirect.edge_samples": "16"},
+                   "indirect.bounce_samples 128": {"indirect.bounce_samples": "128"},
                    "indirect.gather_cuts 2, indirect.samples 1024":
                        {"indirect.gather_cuts": "2", "indirect.samples": "1024"},
                    "targets.spacing 0.125": {"targets.spacing": "0.125"}}
@@ -651,8 +665,23 @@ def signed_errors(value: np.ndarray, reference: np.ndarray, lit: np.ndarray) -> 
     return (value[lit].astype(np.float64) - reference[lit]).sum(axis=1) / total
 
 
+def cached_bake(cache: Path | None, key: str, bake) -> Bake:
+    """bake(), or what an earlier run with the same key stored in cache (a
+    folder; None: no cache): the bakes of a scene take minutes, the models
+    compared against them seconds."""
+    path = cache / f"{key}.npz" if cache else None
+    if path and path.exists():
+        kept = np.load(path)
+        return Bake(kept["radiance"], float(kept["seconds"]))
+    result = bake()
+    if path:
+        cache.mkdir(parents=True, exist_ok=True)
+        np.savez(path, radiance=result.radiance, seconds=result.seconds)
+    return result
+
+
 def compare_indirect(name: str, samples: int, bounces: int, models=INDIRECT_MODELS,
-                     seeds=(1, 2)) -> IndirectComparison:
+                     seeds=(1, 2), cache: Path | None = None) -> IndirectComparison:
     """Cycles' indirect light alone against lightopt's (all light less direct
     light, for both) under each option set of models, at the vertices whose
     indirect light is above LIT_FRACTION of the area-weighted mean (in a
@@ -663,9 +692,15 @@ def compare_indirect(name: str, samples: int, bounces: int, models=INDIRECT_MODE
     scene = load_scene(name)
     gathered = gather.gather_scene(bpy.context.evaluated_depsgraph_get(), 1.0, "RADIANCE")
     arrays = gathered.arrays
-    first, second = (bake_meshes(scene, gathered.sources, ALL_LIGHT, samples, seed, bounces)
+    key = f"{name}_{CEILING_LAMP_DROP:g}_{samples}_{bounces}" if name in CEILING_LAMP_SCENES \
+        else f"{name}_{samples}_{bounces}"
+    first, second = (cached_bake(cache, f"{key}_all_{seed}",
+                                 lambda seed=seed: bake_meshes(scene, gathered.sources, ALL_LIGHT, samples,
+                                                               seed, bounces))
                      for seed in seeds)
-    cycles_direct = bake_meshes(scene, gathered.sources, DIRECT, samples, seeds[0], 0).radiance
+    cycles_direct = cached_bake(cache, f"{key}_direct_{seeds[0]}",
+                                lambda: bake_meshes(scene, gathered.sources, DIRECT, samples, seeds[0],
+                                                    0)).radiance
     reference = 0.5 * (first.radiance + second.radiance).astype(np.float64) - cycles_direct
     area = vertex_areas(arrays.positions, arrays.triangles)
     total = reference.sum(axis=1)
@@ -790,6 +825,12 @@ def main(argv: list[str]) -> None:
                         help="the indirect light of the scenes with ceiling lamps (furnished, "
                              "office_floor) compared with the lamps this far under the ceiling (m), "
                              "one comparison each")
+    parser.add_argument("--indirect-models", nargs="*", default=list(INDIRECT_MODELS),
+                        choices=list(INDIRECT_MODELS),
+                        help="lightopt's models compared in the indirect-light section")
+    parser.add_argument("--bake-cache", type=Path,
+                        help="keep the indirect-light comparison's Cycles bakes in this folder and "
+                             "reuse them (same scene, lamp drop, samples and bounces)")
     parser.add_argument("--results", type=Path, help="write the figures into this file")
     args = parser.parse_args(argv)
     rows = []
@@ -816,7 +857,8 @@ def main(argv: list[str]) -> None:
     for name in args.indirect:
         # build_furnished and build_office_floor read the global.
         for CEILING_LAMP_DROP in args.ceiling_lamp_drops if name in CEILING_LAMP_SCENES else [CEILING_LAMP_DROP]:
-            row = compare_indirect(name, args.samples_indirect, args.bounces)
+            models = {label: INDIRECT_MODELS[label] for label in args.indirect_models}
+            row = compare_indirect(name, args.samples_indirect, args.bounces, models, cache=args.bake_cache)
             for label in row.models:
                 print(f"compare_cycles: indirect light: {indirect_row(row, label)}", flush=True)
                 for line in where_indirect_errs(row, label):

@@ -38,6 +38,7 @@ add_library(lightopt_core STATIC
   src/radiance/transport_cache.cpp
   src/radiance/vertex_lanes.cpp
   src/radiance/indirect.cpp
+  src/radiance/source_average.cpp
   src/optim/parameter_space.cpp
   src/optim/adam.cpp
   src/optim/lbfgs.cpp

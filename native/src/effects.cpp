@@ -220,6 +220,7 @@ std::shared_ptr<const Transport> transportFor(const Scene &scene, const Settings
     if (!mayNeedTransport(scene, settings)) return nullptr;
     return scene.geometry().transports().get(scene.geometry(), settings.indirect_samples,
                                              settings.indirect_bounce_samples, settings.indirect_gather_cuts,
+                                             settings.indirect_edge_samples,
                                              every_row ? RowSet{} : gatherRows(scene), progress);
 }
 

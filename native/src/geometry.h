@@ -13,6 +13,7 @@
 
 #include <glm/vec3.hpp>
 
+#include "radiance/source_average.h"
 #include "radiance/transport_cache.h"
 #include "ray_tracer.h"
 #include "target_samples.h"
@@ -74,6 +75,8 @@ public:
     TransportCache &transports() const { return transports_; }
     // Its refinement into target samples, made on first use and kept.
     TargetSamplingCache &samplings() const { return samplings_; }
+    // Its source average for the indirect light, made on first use and kept.
+    SourceAverageCache &sourceAverages() const { return source_averages_; }
 
 private:
     void deriveNormals(const float *normals);
@@ -88,6 +91,7 @@ private:
     std::unique_ptr<RayTracer> rays_;
     mutable TransportCache transports_;
     mutable TargetSamplingCache samplings_;
+    mutable SourceAverageCache source_averages_;
 };
 
 }  // namespace lightopt

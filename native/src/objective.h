@@ -78,6 +78,8 @@ private:
     void gatherEveryVertex();
     // The direct model on the gather's points, when the transport has them.
     void usePoints(const Transport &transport);
+    // The source average, when indirect.source_average asks for one.
+    void useSourceAverage();
 
     const Scene &scene_;
     Settings settings_;
@@ -89,11 +91,19 @@ private:
     // and, with indirect light, those whose light reaches them (the rest only
     // occlude: no shadow ray of theirs is traced).
     std::vector<uint8_t> receivers_;
-    // With gather points (radiance/transport.h): the points as a scene with
-    // no goal, the direct light there and the points it is needed at.
-    std::unique_ptr<Scene> point_scene_;
-    std::optional<DirectLighting> point_direct_;
-    std::vector<uint8_t> point_receivers_;
+    // The direct light at points of a cut mesh, not at its vertices: the
+    // points as a scene with no goal, the direct model there and the points
+    // it is needed at.
+    struct PointLighting {
+        PointLighting(const TargetSampling &points, const Objective &objective);
+        std::unique_ptr<Scene> scene;
+        DirectLighting direct;
+        std::vector<uint8_t> receivers;
+    };
+    // With gather points (radiance/transport.h) and with a source average
+    // (radiance/source_average.h): each reads the direct light at its points.
+    std::optional<PointLighting> gather_points_, source_points_;
+    std::shared_ptr<const SourceAverage> source_;
     double phi0_ = 0.0;
 };
 

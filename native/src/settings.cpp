@@ -294,11 +294,21 @@ const std::vector<Option> &registry() {
                {"Bounce Samples", "Effects", "count"},
                "directions per vertex of the bounces before the last (smooth light needs few); "
                "at or above indirect.samples, the same directions serve both"),
+        number("indirect.edge_samples", &Settings::indirect_edge_samples, 1, 1 << 16,
+               {"Edge Samples", "Effects", "count"},
+               "directions per vertex of the bounces before the last at vertices on a concave edge "
+               "(a wall at the floor, a leg on the floor), which read the face across the edge at "
+               "their own position; at most indirect.samples, at or below indirect.bounce_samples "
+               "none are added"),
         number("indirect.gather_cuts", &Settings::indirect_gather_cuts, 1, 8,
                {"Gather Cuts", "Effects", "count"},
                "the last bounce reads the direct light at the points of every triangle cut this "
                "many times per edge (1: at the mesh's vertices), so that shadow edges and hot "
                "spots between vertices reach it; pays with indirect.samples 1024 and more"),
+        flag("indirect.source_average", &Settings::indirect_source_average, {"Source Average", "Effects"},
+             "the bounces start from each vertex's direct light averaged over its triangles (read at "
+             "their centroids as well), not from the light at the vertex alone, so that the light a "
+             "surface reflects keeps what falls between its vertices"),
         number("effects.tolerance", &Settings::effects_tolerance, 0.0, 1.0,
                {"Effects Tolerance", "Effects", "fraction"},
                "what a skipped effect may change: the bounces not simulated carry at most this "

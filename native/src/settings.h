@@ -140,18 +140,23 @@ struct Settings {
 
     // Effects the objective simulates (effects.h), and the accuracy asked for.
     // The defaults keep the bounces past the plan's below 1% of the brightest
-    // direct light. 512 gather directions, not 128: against Cycles on the
-    // furnished L-shaped room (docs/RESULTS.md) they take the per-vertex RMS
-    // error of the indirect light from 5.8% to 3.9% (a lamp 0.1 m under the
-    // ceiling) and 3.0% to 2.6% (0.5 m), at 8% more time per evaluation
-    // (the bounce products with 16 directions dominate it) and three times
-    // the rays of the transport's one-off build.
+    // direct light. Issue 16's three changes to the indirect light, measured
+    // against Cycles on the furnished L-shaped room and a floor of the
+    // multi-floor office (docs/RESULTS.md): 512 gather directions, not 128;
+    // the source average (radiance/source_average.h), which takes the office
+    // with lamps 0.1 m under its ceiling from 53% to 19% RMS; 128 bounce
+    // directions at concave edges (radiance/transport.h), which take the
+    // room's 99th percentile from 10.9-12.0% to 7.9-10.4%. Together they cost 1.85
+    // times the time per evaluation of the old defaults' settings
+    // (bench_indirect, 100k vertices).
     Toggle shadows = Toggle::Auto;
     Toggle indirect = Toggle::Auto;
     int indirect_bounces = 64;         // the most; exactly this many when forced on
     int indirect_samples = 512;        // directions per vertex of the last gather
     int indirect_bounce_samples = 16;  // of the bounces before it (radiance/indirect.h)
+    int indirect_edge_samples = 128;   // of those at vertices on a concave edge (radiance/transport.h)
     int indirect_gather_cuts = 1;      // the last gather's points: each triangle cut n times per edge
+    bool indirect_source_average = true;  // the bounces start from the direct light averaged over triangles
     double effects_tolerance = 1e-2;
     // Soft shadows of area lights: one point per this solid angle (sr) the
     // light spans at its nearest target, at most area_points_per_axis^2

@@ -17,7 +17,7 @@ const LightSet kLamp = {Light{{3.0, 2.0, 2.5}, 40.0, {1, 1, 1}, LO_LIGHT_FREE_AL
 
 std::shared_ptr<const Transport> keptTransport(const Scene &scene) {
     return scene.geometry().transports().find(kDefaults.indirect_samples, kDefaults.indirect_bounce_samples,
-                                              kDefaults.indirect_gather_cuts);
+                                              kDefaults.indirect_gather_cuts, kDefaults.indirect_edge_samples);
 }
 
 TEST(Geometry, ASceneWithNoLightTracesNoTransport) {

@@ -10,6 +10,7 @@
 #include "finite_differences.h"
 #include "mesh_builder.h"
 #include "objective.h"
+#include "radiance/source_average.h"
 
 namespace lightopt {
 namespace {
@@ -88,6 +89,11 @@ Settings withGatherCuts(Settings settings, int cuts) {
     return settings;
 }
 
+Settings withSourceAverage(Settings settings, bool on) {
+    settings.indirect_source_average = on;
+    return settings;
+}
+
 TEST(Indirect, PullBackIsTheExactTransposeWithGatherPoints) {
     const Scene scene = roomWithABlock().scene();
     const auto transport = std::make_shared<const Transport>(scene.geometry(), 32, 8, RowSet{}, BuildProgress{}, 3);
@@ -114,39 +120,121 @@ TEST(Indirect, GradientMatchesFiniteDifferencesWithGatherPoints) {
     test::expectGradientMatchesFiniteDifferences(scene, withGatherCuts(bounces(3), 3), lights, 1e-5);
 }
 
+// The indirect light of an 8 x 8 floor 2 m square under a ceiling of
+// ceiling_cells x ceiling_cells cells 1 m above it, lit by one lamp, under
+// settings (one bounce), per floor vertex (red channel).
+std::vector<double> floorIndirect(int ceiling_cells, const Settings &settings, const glm::dvec3 &lamp) {
+    test::Mesh mesh;
+    mesh.addGrid({-1, -1, 0}, {2, 0, 0}, {0, 2, 0}, 8, 8, glm::vec3(0.5f), glm::vec3(0.1f), 1.0f);  // up
+    const size_t floor = mesh.vertexCount();
+    mesh.addGrid({-1, -1, 1}, {0, 2, 0}, {2, 0, 0}, ceiling_cells, ceiling_cells, glm::vec3(0.8f),
+                 glm::vec3(0.0f), 0.0f);  // down
+    const Scene scene = mesh.scene();
+    const LightSet lights = {Light{lamp, 20.0, {1, 1, 1}}};
+    Settings direct_only;
+    direct_only.indirect = Toggle::Off;
+    const auto all = Objective(scene, settings).evaluate(lights, false).radiance;
+    const auto direct = Objective(scene, direct_only).evaluate(lights, false).radiance;
+    std::vector<double> out;
+    for (size_t v = 0; v < floor; ++v) out.push_back(all[v].x - direct[v].x);
+    return out;
+}
+
+// sum |test - reference| / sum reference.
+double relativeError(const std::vector<double> &test, const std::vector<double> &reference) {
+    double difference = 0.0, total = 0.0;
+    for (size_t v = 0; v < test.size(); ++v) {
+        difference += std::abs(test[v] - reference[v]);
+        total += reference[v];
+    }
+    return difference / total;
+}
+
 // A lamp 0.3 m under the middle of a 2 m square ceiling of one quad: its hot
 // spot lies between the ceiling's vertices, which see little of it. The floor
 // below gathers it: the gather's points bring it within a third of the old
 // error of the vertices alone, against the same ceiling cut 32 times per side.
+// The bounces start from the vertices' own direct light (no source average).
 TEST(Indirect, GatherPointsSeeAHotSpotBetweenTheVertices) {
-    auto floorIndirect = [](int ceiling_cells, int cuts) {
-        test::Mesh mesh;
-        mesh.addGrid({-1, -1, 0}, {2, 0, 0}, {0, 2, 0}, 8, 8, glm::vec3(0.5f), glm::vec3(0.1f), 1.0f);  // up
-        const size_t floor = mesh.vertexCount();
-        mesh.addGrid({-1, -1, 1}, {0, 2, 0}, {2, 0, 0}, ceiling_cells, ceiling_cells, glm::vec3(0.8f),
-                     glm::vec3(0.0f), 0.0f);  // down
-        const Scene scene = mesh.scene();
-        const LightSet lights = {Light{{0.1, -0.05, 0.7}, 20.0, {1, 1, 1}}};
-        Settings direct_only;
-        direct_only.indirect = Toggle::Off;
-        const auto all = Objective(scene, withGatherCuts(bounces(1), cuts)).evaluate(lights, false).radiance;
-        const auto direct = Objective(scene, direct_only).evaluate(lights, false).radiance;
-        std::vector<double> out;
-        for (size_t v = 0; v < floor; ++v) out.push_back(all[v].x - direct[v].x);
-        return out;
+    const glm::dvec3 lamp(0.1, -0.05, 0.7);
+    auto at = [&](int ceiling_cells, int cuts) {
+        return floorIndirect(ceiling_cells, withSourceAverage(withGatherCuts(bounces(1), cuts), false), lamp);
     };
-    const std::vector<double> reference = floorIndirect(32, 1);
-    auto error = [&](const std::vector<double> &test) {
-        double difference = 0.0, total = 0.0;
-        for (size_t v = 0; v < test.size(); ++v) {
-            difference += std::abs(test[v] - reference[v]);
-            total += reference[v];
-        }
-        return difference / total;
-    };
-    const double vertices = error(floorIndirect(1, 1)), points = error(floorIndirect(1, 4));
+    const std::vector<double> reference = at(32, 1);
+    const double vertices = relativeError(at(1, 1), reference), points = relativeError(at(1, 4), reference);
     EXPECT_GT(vertices, 0.3);
     EXPECT_LT(points, vertices / 3.0) << "vertices alone " << vertices;
+}
+
+TEST(Indirect, PullBackIsTheExactTransposeWithASourceAverage) {
+    const Scene scene = roomWithABlock().scene();
+    const auto transport = std::make_shared<const Transport>(scene.geometry(), 32, 8);
+    const auto source = std::make_shared<const SourceAverage>(scene.geometry());
+    const size_t points = source->points().corners.size();
+    ASSERT_GT(points, scene.vertexCount());
+    const IndirectLighting indirect(scene, transport, 5, RowSet{}, source);
+    // The map (L_direct, E) -> L; its transpose y -> (dphi/dL_direct, dphi/dE).
+    const std::vector<glm::dvec3> x = randomField(scene.vertexCount(), 1);
+    std::vector<glm::dvec3> e = randomField(points, 3);
+    std::fill(e.begin(), e.begin() + std::ptrdiff_t(scene.vertexCount()), glm::dvec3(0.0));  // not read
+    const std::vector<glm::dvec3> y = randomField(scene.vertexCount(), 2);
+    std::vector<glm::dvec3> ax = x, aty = y, ate;
+    indirect.addBounces(ax, {}, e);
+    indirect.pullBack(aty, nullptr, &ate);
+    const double left = dot(y, ax), right = dot(aty, x) + dot(ate, e);
+    EXPECT_NEAR(left, right, 1e-12 * (std::abs(left) + dot(x, x) + dot(e, e)));
+    EXPECT_GT(std::abs(dot(ate, e)), 1e-3 * std::abs(left));  // the points' light counts
+}
+
+// The average is a projection that keeps the surface's power: the vertices'
+// averages weighted by their areas sum to each triangle's light integrated
+// by the corners-and-centroid rule (A/12 per corner, 3A/4 at the centroid).
+TEST(Indirect, ASourceAverageKeepsTheLightTheSurfaceReceives) {
+    const Scene scene = roomWithABlock().scene();
+    const SourceAverage source(scene.geometry());
+    const TargetSampling &points = source.points();
+    const size_t n = scene.vertexCount();
+    ASSERT_EQ(points.corners.size(), n + scene.geometry().triangleCount());
+    std::vector<glm::dvec3> e = randomField(points.corners.size(), 5);
+    for (glm::dvec3 &x : e) x = glm::abs(x);
+    const std::vector<glm::dvec3> vertex_direct(e.begin(), e.begin() + std::ptrdiff_t(n));
+    std::vector<glm::dvec3> s;
+    source.average(vertex_direct, e, s);
+    glm::dvec3 averaged(0.0), received(0.0);
+    for (size_t v = 0; v < n; ++v) averaged += scene.geometry().area()[v] * s[v];
+    for (size_t t = 0; t < scene.geometry().triangleCount(); ++t) {
+        const glm::uvec3 &tri = scene.geometry().triangles()[t];
+        const glm::dvec3 a = scene.positions()[tri.x], b = scene.positions()[tri.y], c = scene.positions()[tri.z];
+        const double area = 0.5 * glm::length(glm::cross(b - a, c - a));
+        received += area / 12.0 * (e[tri.x] + e[tri.y] + e[tri.z]) + 0.75 * area * e[n + t];
+    }
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(averaged[k], received[k], 1e-9 * received[k]);
+    // A constant light averages to itself.
+    source.average(std::vector<glm::dvec3>(n, glm::dvec3(2.0)), std::vector<glm::dvec3>(e.size(), glm::dvec3(2.0)),
+                   s);
+    for (const glm::dvec3 &x : s) ASSERT_NEAR(x.y, 2.0, 1e-12);
+}
+
+TEST(Indirect, GradientMatchesFiniteDifferencesWithASourceAverage) {
+    const Scene scene = roomWithABlock().scene();
+    const LightSet lights = {Light{{0.9, 0.7, 2.1}, 20.0, {1.0, 0.7, 0.4}}};
+    test::expectGradientMatchesFiniteDifferences(scene, withSourceAverage(bounces(3), true), lights, 1e-5);
+}
+
+// A lamp 0.1 m under a vertex of a coarse ceiling (0.5 m cells): read at the
+// vertices, its hot spot is spread over the four cells around, and the floor
+// below gathers several times the light the ceiling reflects; averaged, the
+// source brings the floor's indirect light within a fifth of that error,
+// against a ceiling of 128 x 128 cells.
+TEST(Indirect, ASourceAverageKeepsAHotSpotUnderAVertexToItsPower) {
+    const glm::dvec3 lamp(0.0, 0.0, 0.9);
+    auto at = [&](int ceiling_cells, bool average) {
+        return floorIndirect(ceiling_cells, withSourceAverage(bounces(1), average), lamp);
+    };
+    const std::vector<double> reference = at(128, false);
+    const double vertices = relativeError(at(4, false), reference), averaged = relativeError(at(4, true), reference);
+    EXPECT_GT(vertices, 0.5);
+    EXPECT_LT(averaged, vertices / 5.0) << "vertices alone " << vertices;
 }
 
 // In a closed room seen from inside, every ray hits the lit side of a wall,
@@ -374,6 +462,74 @@ TEST(Indirect, AnEstimateOfSomeRowsIsTheFullOneInThoseRows) {
     extended.applyTransposed(x, from_extended);
     full.applyTransposed(x, from_full);
     for (size_t v = 0; v < x.size(); ++v) ASSERT_EQ(from_extended[v], from_full[v]) << v;
+}
+
+}  // namespace
+}  // namespace lightopt
+
+namespace lightopt {
+namespace {
+
+// A room of 0.5 m cells with a pillar standing on its floor (outward faces,
+// floor to ceiling): the floor and ceiling vertices under the pillar are
+// covered, every other vertex is not, a room's edges and corners included.
+TEST(Indirect, TheVerticesUnderAnObjectRestingOnAFaceAreCovered) {
+    test::Mesh mesh;
+    mesh.addBox({0, 0, 0}, {4, 3, 2.5f}, 8, true, glm::vec3(0.7f));
+    const size_t room = mesh.vertexCount();
+    mesh.addBox({1.2f, 1.2f, 0}, {2.3f, 2.3f, 2.5f}, 4, false, glm::vec3(0.6f));
+    const Scene scene = mesh.scene();
+    const std::vector<uint8_t> covered = coveredVertices(scene.geometry());
+    size_t under = 0;
+    for (size_t v = 0; v < room; ++v) {
+        const glm::vec3 p = scene.positions()[v];
+        const bool flat = p.z < 1e-4f || p.z > 2.5f - 1e-4f;
+        const bool inside = p.x > 1.2f && p.x < 2.3f && p.y > 1.2f && p.y < 2.3f;
+        EXPECT_EQ(bool(covered[v]), flat && inside) << "vertex " << v << " at " << p.x << ", " << p.y << ", " << p.z;
+        under += flat && inside;
+    }
+    EXPECT_EQ(under, 12u);  // x 1.5 and 2, y 1.5, 1.875 and 2.25, on the floor and the ceiling
+    for (size_t v = room; v < scene.vertexCount(); ++v) EXPECT_FALSE(covered[v]) << "pillar vertex " << v;
+}
+
+// The vertices on a room's concave edges read the face across the edge at
+// their own position with half their rays: with the bounce's 16 directions
+// alone their indirect light is off by several times what it is with the
+// edge's 128, against 512 directions everywhere.
+TEST(Indirect, EdgeSamplesTakeTheNoiseOutOfTheVerticesOnAConcaveEdge) {
+    test::Mesh mesh;
+    mesh.addBox({0, 0, 0}, {4, 3, 2.5f}, 8, true, glm::vec3(0.7f));
+    const Scene scene = mesh.scene();
+    const LightSet lights = {Light{{1.2, 1.1, 2.2}, 20.0, {1, 1, 1}}};
+    auto indirect = [&](int bounce_samples, int edge_samples) {
+        const auto transport = std::make_shared<const Transport>(scene.geometry(), 512, bounce_samples, RowSet{},
+                                                                 BuildProgress{}, 1, edge_samples);
+        std::vector<glm::dvec3> radiance = Objective(scene, bounces(0)).evaluate(lights, false, true).radiance;
+        const std::vector<glm::dvec3> direct = radiance;
+        IndirectLighting(scene, transport, 12).addBounces(radiance);
+        for (size_t v = 0; v < radiance.size(); ++v) radiance[v] -= direct[v];
+        return radiance;
+    };
+    const auto reference = indirect(512, 512), few = indirect(16, 16), edges = indirect(16, 128);
+    auto onEdge = [&](size_t v) {
+        const glm::vec3 p = scene.positions()[v];
+        int planes = 0;
+        for (int k = 0; k < 3; ++k) {
+            const float hi = k == 0 ? 4.0f : k == 1 ? 3.0f : 2.5f;
+            planes += std::abs(p[k]) < 1e-4f || std::abs(p[k] - hi) < 1e-4f;
+        }
+        return planes >= 2;
+    };
+    auto edgeError = [&](const std::vector<glm::dvec3> &test) {
+        double error = 0.0, total = 0.0;
+        for (size_t v = 0; v < test.size(); ++v)
+            if (onEdge(v)) {
+                error += std::abs(test[v].x - reference[v].x);
+                total += reference[v].x;
+            }
+        return error / total;
+    };
+    EXPECT_LT(edgeError(edges), edgeError(few) / 2.0) << "16 directions: " << edgeError(few);
 }
 
 }  // namespace

@@ -56,8 +56,12 @@ double channelTail(double g, const std::vector<double> &c) {
 }  // namespace
 
 IndirectLighting::IndirectLighting(const Scene &scene, std::shared_ptr<const Transport> transport,
-                                   int bounces, RowSet gather_rows)
-    : scene_(scene), transport_(std::move(transport)), bounces_(bounces), gather_rows_(std::move(gather_rows)) {}
+                                   int bounces, RowSet gather_rows, std::shared_ptr<const SourceAverage> source)
+    : scene_(scene),
+      transport_(std::move(transport)),
+      source_(std::move(source)),
+      bounces_(bounces),
+      gather_rows_(std::move(gather_rows)) {}
 
 std::vector<glm::dvec3> IndirectLighting::gatherInput(const std::vector<glm::dvec3> &sum,
                                                       const std::vector<glm::dvec3> &direct,
@@ -82,11 +86,13 @@ std::vector<glm::dvec3> IndirectLighting::gatherInput(const std::vector<glm::dve
 // L = L_d + rho G x with w = sum_{b < B} (rho C)^b L_d and x = w, or x_P
 // from w with gather points; each product reflects and adds up its rows in
 // the same pass.
-void IndirectLighting::addBounces(std::vector<glm::dvec3> &radiance,
-                                  const std::vector<glm::dvec3> &point_direct) const {
+void IndirectLighting::addBounces(std::vector<glm::dvec3> &radiance, const std::vector<glm::dvec3> &point_direct,
+                                  const std::vector<glm::dvec3> &source_direct) const {
     if (bounces_ == 0) return;
     const auto &rho = scene_.albedo();
-    std::vector<glm::dvec3> sum = radiance, bounce = radiance, next(radiance.size());
+    std::vector<glm::dvec3> source = radiance;
+    if (source_) source_->average(radiance, source_direct, source);
+    std::vector<glm::dvec3> sum = source, bounce = source, next(radiance.size());
     for (int b = 1; b < bounces_; ++b) {
         transport_->bounce().applyEach(bounce, [&](size_t v, const glm::dvec3 &gathered) {
             next[v] = glm::dvec3(rho[v]) * gathered;
@@ -94,7 +100,7 @@ void IndirectLighting::addBounces(std::vector<glm::dvec3> &radiance,
         });
         bounce.swap(next);
     }
-    const std::vector<glm::dvec3> x = gatherInput(sum, radiance, point_direct);
+    const std::vector<glm::dvec3> x = gatherInput(sum, source, point_direct);
     transport_->gather().applyEach(x, [&](size_t v, const glm::dvec3 &gathered) {
         if (v < radiance.size() && (gather_rows_.empty() || gather_rows_[v]))
             radiance[v] += glm::dvec3(rho[v]) * gathered;
@@ -106,7 +112,8 @@ void IndirectLighting::addBounces(std::vector<glm::dvec3> &radiance,
 // and a_b = C^T rho a_{b-1}, then dphi/dL_d = dphi/dL + sum_{b < B} a_b - s
 // and dphi/dE_p = g_p. Each bounce's product adds its rows up and scales
 // them for the next in the same pass.
-void IndirectLighting::pullBack(std::vector<glm::dvec3> &dphi, std::vector<glm::dvec3> *point_dphi) const {
+void IndirectLighting::pullBack(std::vector<glm::dvec3> &dphi, std::vector<glm::dvec3> *point_dphi,
+                                std::vector<glm::dvec3> *source_dphi) const {
     if (bounces_ == 0) return;
     const auto &rho = scene_.albedo();
     const size_t n = dphi.size();
@@ -125,18 +132,21 @@ void IndirectLighting::pullBack(std::vector<glm::dvec3> &dphi, std::vector<glm::
         }
     }
     scaled.resize(n);
-    std::vector<glm::dvec3> next(n);  // rho a_b
-    for (size_t v = 0; v < n; ++v) {
-        dphi[v] += g[v];  // a_0 less the spread
-        next[v] = glm::dvec3(rho[v]) * a[v];
-    }
+    std::vector<glm::dvec3> ds(g.begin(), g.begin() + std::ptrdiff_t(n)), next(n);  // a_0 less the spread; rho a_b
+    for (size_t v = 0; v < n; ++v) next[v] = glm::dvec3(rho[v]) * a[v];
     auto addAndScale = [&](size_t v, const glm::dvec3 &gathered) {
-        dphi[v] += gathered;
+        ds[v] += gathered;
         next[v] = glm::dvec3(rho[v]) * gathered;
     };
     for (int b = 1; b < bounces_; ++b) {
         scaled.swap(next);
         transport_->bounce().applyTransposedEach(scaled, addAndScale);
+    }
+    if (source_) {
+        std::vector<glm::dvec3> unused;
+        source_->pullBack(ds, dphi, source_dphi ? *source_dphi : unused);
+    } else {
+        for (size_t v = 0; v < n; ++v) dphi[v] += ds[v];
     }
 }
 

@@ -6,7 +6,10 @@
 // G and C two estimates of the transport operator T (radiance/transport.h):
 // G, the gather, with many directions per vertex, C, the bounce, with few;
 // rho the per-vertex albedo (a diagonal, channel by channel). With C = G
-// this is the plain series sum_{b=0..B} (rho T)^b L_direct.
+// this is the plain series sum_{b=0..B} (rho T)^b L_direct. With a source
+// average (radiance/source_average.h) the bounces start from s, the direct
+// light averaged over each vertex's triangles, in place of L_direct:
+// L = L_direct + rho G sum_b (rho C)^b s.
 //
 // Design choice: a precomputed sparse vertex-to-vertex operator rather than
 // photons or paths traced per evaluation, because
@@ -44,6 +47,7 @@
 
 #include <glm/vec3.hpp>
 
+#include "radiance/source_average.h"
 #include "radiance/transport.h"
 #include "scene.h"
 
@@ -54,16 +58,24 @@ public:
     // The last gather goes into gather_rows only (empty: every vertex):
     // whatever other rows the kept operator holds, the same goal gives the
     // same bits.
+    // source: the bounces start from the direct light averaged over each
+    // vertex's share of the surface (radiance/source_average.h); null: from
+    // the direct light at the vertices.
     IndirectLighting(const Scene &scene, std::shared_ptr<const Transport> transport, int bounces,
-                     RowSet gather_rows = {});
+                     RowSet gather_rows = {}, std::shared_ptr<const SourceAverage> source = nullptr);
 
     // radiance: L_direct in, L = L_direct + the B bounces out. point_direct:
     // with gather points, E_p of every point the gather reads (the vertices'
     // entries are not read).
-    void addBounces(std::vector<glm::dvec3> &radiance, const std::vector<glm::dvec3> &point_direct = {}) const;
+    // source_direct, with a source average: the direct light at its points.
+    void addBounces(std::vector<glm::dvec3> &radiance, const std::vector<glm::dvec3> &point_direct = {},
+                    const std::vector<glm::dvec3> &source_direct = {}) const;
     // dphi: dphi/dL in, dphi/dL_direct out: the transpose of addBounces;
     // point_dphi, with gather points: dphi/dE_p out (0 on the vertices).
-    void pullBack(std::vector<glm::dvec3> &dphi, std::vector<glm::dvec3> *point_dphi = nullptr) const;
+    // source_dphi, with a source average: dphi/dE at its points out.
+    void pullBack(std::vector<glm::dvec3> &dphi, std::vector<glm::dvec3> *point_dphi = nullptr,
+                  std::vector<glm::dvec3> *source_dphi = nullptr) const;
+    const SourceAverage *source() const { return source_.get(); }
     // The vertices whose direct light reaches the flagged ones through the
     // bounces (the flagged included): the columns of the last gather's rows,
     // then of the bounces' rows, B - 1 times. The flagged vertices' total
@@ -85,6 +97,7 @@ private:
 
     const Scene &scene_;
     std::shared_ptr<const Transport> transport_;
+    std::shared_ptr<const SourceAverage> source_;
     int bounces_;
     RowSet gather_rows_;
 };

@@ -90,11 +90,33 @@ struct RowBlock {
 
 class RowTracer {
 public:
-    RowTracer(const Geometry &scene, int samples)
-        : scene_(scene), samples_(samples), first_edges_(firstEdges(scene)) {}
+    // covered (per vertex, may be null): the vertices a hit's blend leaves out.
+    RowTracer(const Geometry &scene, int samples, const std::vector<uint8_t> *covered = nullptr)
+        : scene_(scene), samples_(samples), first_edges_(firstEdges(scene)), covered_(covered) {}
 
-    // Appends row v's entries to block.entries and returns how many.
-    int32_t traceRow(size_t v, RowBlock &block) const {
+    // Whether nearly all of v's rays meet the back of a surface: v lies inside
+    // a solid, or under an object resting on its face (the ray offset puts the
+    // rays' origin inside that object).
+    bool covered(size_t v) const {
+        const glm::dvec3 n = scene_.normals()[v];
+        if (n == glm::dvec3(0.0)) return false;
+        glm::dvec3 s, t;
+        tangentFrame(v, n, s, t);
+        const glm::vec3 origin(glm::dvec3(scene_.positions()[v]) + scene_.rayOffset() * n);
+        int back = 0;
+        for (int i = 0; i < samples_; ++i) {
+            const glm::vec3 d(cosineDirection(i, samples_, glm::dvec2(0.5), n, s, t));
+            const Hit hit = scene_.rays().intersect(origin, d, 0.0f, std::numeric_limits<float>::infinity());
+            back += hit.found && glm::dot(scene_.rays().faceNormal(hit.triangle), d) >= 0.0f;
+        }
+        return 8 * back >= 7 * samples_;
+    }
+
+    // Appends row v's entries to block.entries and returns how many;
+    // touching, when given, counts the rays that hit a surface at the
+    // vertex itself (within a few ray offsets: the other face of a concave
+    // edge the vertex lies on).
+    int32_t traceRow(size_t v, RowBlock &block, int *touching = nullptr) const {
         const glm::dvec3 n = scene_.normals()[v];
         if (n == glm::dvec3(0.0) || scene_.albedo()[v] == glm::vec3(0.0f)) return 0;
         glm::dvec3 s, t;
@@ -113,18 +135,37 @@ public:
             // ray tracer already looks past the surface it starts on, see
             // ray_tracer.h).
             if (!hit.found || glm::dot(scene_.rays().faceNormal(hit.triangle), d) >= 0.0f) continue;
+            if (touching && double(hit.distance) <= kTouchingOffsets * scene_.rayOffset()) ++*touching;
             const glm::uvec3 &tri = scene_.triangles()[hit.triangle];
             const double u = std::clamp(double(hit.u), 0.0, 1.0);
             const double w = std::clamp(double(hit.v), 0.0, 1.0 - u);
             const double pick = unitInterval(splitmix64(hash ^ uint64_t(i + 1)));
-            const uint32_t vertex = pick < u ? tri.y : pick < u + w ? tri.z : tri.x;
-            block.entries.push_back({int32_t(vertex), share});
+            block.entries.push_back({int32_t(pickCorner(tri, u, w, pick)), share});
         }
         block.rays += uint64_t(samples_);
         return mergeColumns(block.entries, first);
     }
 
 private:
+    static constexpr double kTouchingOffsets = 4.0;
+
+    // The corner of tri a hit at barycentrics (u, w) of its second and third
+    // corners gives its sample to, picked with probability its weight among
+    // the corners not covered (all three when every one is): a covered
+    // corner's radiance is that of a surface no ray reaches, so the visible
+    // part of the triangle is read from its visible corners.
+    uint32_t pickCorner(const glm::uvec3 &tri, double u, double w, double pick) const {
+        glm::dvec3 weight(1.0 - u - w, u, w);
+        if (covered_) {
+            glm::dvec3 visible = weight;
+            for (int k = 0; k < 3; ++k)
+                if ((*covered_)[tri[k]]) visible[k] = 0.0;
+            const double sum = visible.x + visible.y + visible.z;
+            if (sum > 0.0) weight = visible / sum;
+        }
+        return pick < weight.y ? tri.y : pick < weight.y + weight.z ? tri.z : tri.x;
+    }
+
     // The frame of v's directions: its first edge, projected onto the
     // tangent plane, so that the directions turn with the scene (a z-up
     // model and its y-up glTF see the same rays); Duff's frame where that
@@ -158,7 +199,21 @@ private:
     const Geometry &scene_;
     int samples_;
     std::vector<uint32_t> first_edges_;
+    const std::vector<uint8_t> *covered_;
 };
+
+}  // namespace
+
+std::vector<uint8_t> coveredVertices(const Geometry &geometry, int rays) {
+    const RowTracer tracer(geometry, rays);
+    std::vector<uint8_t> covered(geometry.vertexCount(), 0);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, covered.size(), 1024), [&](const auto &range) {
+        for (size_t v = range.begin(); v != range.end(); ++v) covered[v] = tracer.covered(v);
+    });
+    return covered;
+}
+
+namespace {
 
 // Appends row v of m, already traced, to block.entries; returns how many.
 template <typename Matrix>
@@ -217,13 +272,25 @@ RowSet pointRows(const RowSet &rows, size_t vertices, const TargetSampling *poin
 }  // namespace
 
 TransportMatrix::TransportMatrix(const Geometry &scene, int samples, RowSet rows, const BuildProgress &progress,
-                                 const TransportMatrix *kept)
-    : samples_(samples), rows_(std::move(rows)) {
+                                 const TransportMatrix *kept, int edge_samples, const std::vector<uint8_t> *covered)
+    : samples_(samples), edge_samples_(std::max(samples, edge_samples)), rows_(std::move(rows)) {
     if (samples < 1)
         fail(LO_ERROR_INVALID_ARGUMENT, "a transport estimate needs at least 1 sample, not ", samples);
     if (std::all_of(rows_.begin(), rows_.end(), [](uint8_t row) { return row != 0; })) rows_.clear();  // every row
     const size_t count = scene.vertexCount();
-    const RowTracer tracer(scene, samples);
+    const RowTracer tracer(scene, samples, covered), edge_tracer(scene, edge_samples_, covered);
+    // A vertex on a concave edge: at least an eighth of its rays touch the
+    // other face (half of them, at a right angle).
+    const int touching_rays = std::max(1, samples / 8);
+    auto traceRow = [&](size_t v, RowBlock &block) {
+        if (edge_samples_ == samples_) return tracer.traceRow(v, block);
+        const size_t first = block.entries.size();
+        int touching = 0;
+        const int32_t entries = tracer.traceRow(v, block, &touching);
+        if (touching < touching_rays) return entries;
+        block.entries.resize(first);
+        return edge_tracer.traceRow(v, block);
+    };
     std::vector<RowBlock> blocks((count + kGrainRows - 1) / kGrainRows);
     const size_t step = blocksPerStep(blocks.size());
     for (size_t first = 0; first < blocks.size(); first += step) {
@@ -235,7 +302,7 @@ TransportMatrix::TransportMatrix(const Geometry &scene, int samples, RowSet rows
                 for (size_t v = b * kGrainRows; v < end; ++v)
                     block.counts.push_back(!traced(v)                       ? 0
                                            : kept && kept->traced(v) ? copyRow(kept->forward_, v, block)
-                                                                     : tracer.traceRow(v, block));
+                                                                     : traceRow(v, block));
             }
         });
         if (progress) progress(double(last) / double(blocks.size()));
@@ -318,19 +385,22 @@ void TransportMatrix::applyTransposed(const std::vector<glm::dvec3> &y, std::vec
 
 // The gather's share of the build is its share of the rays.
 Transport::Transport(const Geometry &geometry, int gather_samples, int bounce_samples, const RowSet &gather_rows,
-                     const BuildProgress &progress, int gather_cuts)
+                     const BuildProgress &progress, int gather_cuts, int edge_samples)
     : vertices_(geometry.vertexCount()),
       gather_cuts_(gather_cuts),
       points_(gatherPoints(geometry, gather_cuts)),
+      covered_(std::make_shared<const std::vector<uint8_t>>(coveredVertices(geometry))),
       gather_(points_ ? *points_->geometry : geometry, gather_samples,
               ownBounce(gather_samples, bounce_samples, gather_cuts)
                   ? pointRows(gather_rows, vertices_, points_.get())
                   : RowSet{},
-              partOf(progress, 0.0, gatherShare(gather_samples, bounce_samples, gather_cuts))) {
+              partOf(progress, 0.0, gatherShare(gather_samples, bounce_samples, gather_cuts)), nullptr, 0,
+              gatherCovered()) {
     if (ownBounce(gather_samples, bounce_samples, gather_cuts))
         bounce_ = std::make_shared<const TransportMatrix>(
             geometry, std::min(bounce_samples, gather_samples), RowSet{},
-            partOf(progress, gatherShare(gather_samples, bounce_samples, gather_cuts), 1.0));
+            partOf(progress, gatherShare(gather_samples, bounce_samples, gather_cuts), 1.0), nullptr,
+            std::min(edge_samples, gather_samples), covered_.get());
 }
 
 Transport::Transport(const Transport &kept, const Geometry &geometry, const RowSet &gather_rows,
@@ -338,9 +408,10 @@ Transport::Transport(const Transport &kept, const Geometry &geometry, const RowS
     : vertices_(kept.vertices_),
       gather_cuts_(kept.gather_cuts_),
       points_(kept.points_),
+      covered_(kept.covered_),
       gather_(points_ ? *points_->geometry : geometry, kept.gather().samples(),
               unionOf(kept.gather().rows(), pointRows(gather_rows, vertices_, points_.get())), progress,
-              &kept.gather()),
+              &kept.gather(), 0, gatherCovered()),
       bounce_(kept.bounce_) {}
 
 bool Transport::gathers(const RowSet &rows) const {

@@ -21,7 +21,18 @@
 //
 // Two estimates are kept (radiance/indirect.h says how they are used): the
 // gather, with many directions, for the last bounce into each vertex, and
-// the bounce, with few, for the bounces before it.
+// the bounce, with few, for the bounces before it. The bounce's rows of the
+// vertices on a concave edge (a wall's vertex at the floor, a table leg's at
+// the floor, a room's corner) take more directions (indirect.edge_samples):
+// such a vertex meets the other face at its own position with half its rays,
+// so a hit there reads the vertex across the edge alone, not a blend of many,
+// and the few directions' noise of both rows is not averaged away; the two
+// feed each other bounce after bounce. Measured against Cycles on the
+// furnished room (docs/RESULTS.md): with 16 directions there, a corner
+// vertex came out 54% too bright and such vertices held the 99th percentile
+// at 10.9% to 12.0%; with 128 at the edges alone it falls to 7.9% to 10.4%
+// (lamp heights alike) at 1.07 times the time per evaluation (128
+// everywhere: 7.4% to 9.0%, with eight times the bounce's directions).
 //
 // The gather's points (indirect.gather_cuts = n > 1): the gather is traced
 // on the mesh with every triangle cut n times per edge (target_samples.h's
@@ -88,12 +99,18 @@ namespace lightopt {
 // rows (the others empty). kept, when given, is an estimate with the same
 // samples whose rows are copied rather than traced again. progress is told
 // the fraction of rows traced, on this thread, and may throw to stop.
+// edge_samples, when above samples: the rows of the vertices on a concave
+// edge are traced with that many directions (see Transport).
 class TransportMatrix {
 public:
+    // covered (per vertex, may be null): the corners a hit's blend leaves
+    // out (coveredVertices).
     TransportMatrix(const Geometry &geometry, int samples, RowSet rows = {}, const BuildProgress &progress = {},
-                    const TransportMatrix *kept = nullptr);
+                    const TransportMatrix *kept = nullptr, int edge_samples = 0,
+                    const std::vector<uint8_t> *covered = nullptr);
 
     int samples() const { return samples_; }
+    int edgeSamples() const { return edge_samples_; }
     size_t size() const { return size_t(forward_.rows()); }  // rows (= columns)
     // Whether every flagged row (every row, for an empty set) is traced.
     bool holds(const RowSet &rows) const;
@@ -139,19 +156,33 @@ private:
 
     bool traced(size_t row) const { return rows_.empty() || rows_[row]; }
 
-    int samples_;
+    int samples_, edge_samples_;
     RowSet rows_;
     uint64_t rays_traced_ = 0;
     Matrix forward_;     // T
     Matrix transposed_;  // T^T, stored row-major as well
 };
 
+// Per vertex of geometry: whether it is covered, nearly all of `rays` of its
+// directions (16 for the transport) meeting the back of a surface: it lies inside a solid, or under
+// an object resting on its face (a pillar's top against the ceiling, a leg's
+// top under a table top, a box on the floor), where no light arrives and no
+// ray of another vertex reaches. A hit on a triangle with such a corner reads
+// the triangle's other corners (their visible part is what the ray sees), so
+// that the light around an object standing on a coarse floor is not blended
+// with the dark vertex under it. Measured against Cycles on the furnished room
+// (docs/RESULTS.md): the pillar's sides at the ceiling and the table's
+// underside at its legs came out 15-24% too dark without it.
+std::vector<uint8_t> coveredVertices(const Geometry &geometry, int rays = 16);
+
 struct Transport {
     // The gather for gather_rows, the bounce for every row. bounce_samples >=
     // gather_samples and gather_cuts 1: one estimate, of every row, serves
     // both. gather_cuts > 1: the gather reads points() (see above).
+    // edge_samples: the bounce's directions at the vertices on a concave
+    // edge (at most gather_samples; none above bounce_samples: none).
     Transport(const Geometry &geometry, int gather_samples, int bounce_samples, const RowSet &gather_rows = {},
-              const BuildProgress &progress = {}, int gather_cuts = 1);
+              const BuildProgress &progress = {}, int gather_cuts = 1, int edge_samples = 0);
     // kept's operator with the gather extended to gather_rows as well: kept's
     // bounce is shared, its gather rows copied, only the new rows traced.
     Transport(const Transport &kept, const Geometry &geometry, const RowSet &gather_rows,
@@ -169,9 +200,14 @@ struct Transport {
     uint64_t raysTraced() const;
 
 private:
+    // The covered flags the gather's picks read: the mesh's (none with gather
+    // points, whose gather traces the cut mesh).
+    const std::vector<uint8_t> *gatherCovered() const { return points_ ? nullptr : covered_.get(); }
+
     size_t vertices_;  // of the mesh
     int gather_cuts_;
     std::shared_ptr<const TargetSampling> points_;
+    std::shared_ptr<const std::vector<uint8_t>> covered_;  // coveredVertices of the mesh
     TransportMatrix gather_;
     std::shared_ptr<const TransportMatrix> bounce_;  // null: the gather serves
 };

@@ -25,11 +25,12 @@ public:
     // rows: the kept one, the kept one extended to the rows, or one traced
     // now (and kept). Callers on other threads wait for a build in progress.
     std::shared_ptr<const Transport> get(const Geometry &geometry, int gather_samples, int bounce_samples,
-                                         int gather_cuts, const RowSet &gather_rows = {},
+                                         int gather_cuts, int edge_samples, const RowSet &gather_rows = {},
                                          const BuildProgress &progress = {});
     // The kept operator when it has these samples and cuts, else null;
     // traces nothing.
-    std::shared_ptr<const Transport> find(int gather_samples, int bounce_samples, int gather_cuts) const;
+    std::shared_ptr<const Transport> find(int gather_samples, int bounce_samples, int gather_cuts,
+                                          int edge_samples) const;
 
 private:
     mutable std::mutex mutex_;

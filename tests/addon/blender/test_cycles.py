@@ -21,9 +21,11 @@ scaled by a few per cent fails the measures that the noise leaves sharp
 Indirect light alone on the furnished L-shaped room (issue 16): the RMS of
 the per-vertex relative error with Cycles' noise taken out (exact for an RMS:
 the bakes' noise adds to its square). The documented run (compare_cycles.py
---indirect, 2048 samples) measured 3.9% at the defaults (512 gather samples)
-and 5.8% with the 128 of the defaults before; the test holds the defaults to
-INDIRECT_RMS and checks that 128 fail the same limit in the same run.
+--indirect, 4096 samples, docs/RESULTS.md) measured 2.8% at the defaults and
+6.1% with the library before issue 16; at this test's 512 samples the noise
+correction leaves more (4.2% at the defaults, 5.9% with the old defaults'
+settings, on this commit). The test holds the defaults to INDIRECT_RMS and
+checks that the old defaults' settings fail the same limit in the same run.
 """
 import math
 
@@ -127,9 +129,9 @@ def test_all_light_matches_cycles_at_default_settings():
 
 @pytest.mark.skipif(not cc.has_indirect_light(), reason="this liblightopt has no indirect light")
 def test_indirect_light_of_the_furnished_room_matches_cycles():
-    models = {label: cc.INDIRECT_MODELS[label] for label in (cc.DEFAULTS, cc.FEWER_SAMPLES)}
+    models = {label: cc.INDIRECT_MODELS[label] for label in (cc.DEFAULTS, cc.BEFORE)}
     comparison = cc.compare_indirect("furnished", INDIRECT_SAMPLES, ALL_LIGHT_BOUNCES, models)
     rms = {label: comparison.statistics(label)[2][1] for label in models}
     print(f"furnished: indirect light, RMS without noise {rms} (limit {INDIRECT_RMS})")
     assert rms[cc.DEFAULTS] <= INDIRECT_RMS, rms
-    assert rms[cc.FEWER_SAMPLES] > INDIRECT_RMS, rms  # the limit tells 128 samples' error apart
+    assert rms[cc.BEFORE] > INDIRECT_RMS, rms  # the limit tells the old defaults' error apart
