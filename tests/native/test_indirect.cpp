@@ -198,8 +198,7 @@ TEST(Indirect, ASourceAverageKeepsTheLightTheSurfaceReceives) {
     std::vector<glm::dvec3> e = randomField(points.corners.size(), 5);
     for (glm::dvec3 &x : e) x = glm::abs(x);
     const std::vector<glm::dvec3> vertex_direct(e.begin(), e.begin() + std::ptrdiff_t(n));
-    std::vector<glm::dvec3> s;
-    source.average(vertex_direct, e, s);
+    std::vector<glm::dvec3> s = source.average(vertex_direct, e);
     glm::dvec3 averaged(0.0), received(0.0);
     for (size_t v = 0; v < n; ++v) averaged += scene.geometry().area()[v] * s[v];
     for (size_t t = 0; t < scene.geometry().triangleCount(); ++t) {
@@ -210,8 +209,7 @@ TEST(Indirect, ASourceAverageKeepsTheLightTheSurfaceReceives) {
     }
     for (int k = 0; k < 3; ++k) EXPECT_NEAR(averaged[k], received[k], 1e-9 * received[k]);
     // A constant light averages to itself.
-    source.average(std::vector<glm::dvec3>(n, glm::dvec3(2.0)), std::vector<glm::dvec3>(e.size(), glm::dvec3(2.0)),
-                   s);
+    s = source.average(std::vector<glm::dvec3>(n, glm::dvec3(2.0)), std::vector<glm::dvec3>(e.size(), glm::dvec3(2.0)));
     for (const glm::dvec3 &x : s) ASSERT_NEAR(x.y, 2.0, 1e-12);
 }
 

@@ -90,8 +90,7 @@ void IndirectLighting::addBounces(std::vector<glm::dvec3> &radiance, const std::
                                   const std::vector<glm::dvec3> &source_direct) const {
     if (bounces_ == 0) return;
     const auto &rho = scene_.albedo();
-    std::vector<glm::dvec3> source = radiance;
-    if (source_) source_->average(radiance, source_direct, source);
+    const std::vector<glm::dvec3> source = source_ ? source_->average(radiance, source_direct) : radiance;
     std::vector<glm::dvec3> sum = source, bounce = source, next(radiance.size());
     for (int b = 1; b < bounces_; ++b) {
         transport_->bounce().applyEach(bounce, [&](size_t v, const glm::dvec3 &gathered) {

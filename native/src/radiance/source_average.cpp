@@ -95,14 +95,15 @@ SourceAverage::SourceAverage(const Geometry &geometry) : points_(withCentroids(g
     }
 }
 
-void SourceAverage::average(const std::vector<glm::dvec3> &vertex_direct, const std::vector<glm::dvec3> &point_direct,
-                            std::vector<glm::dvec3> &s) const {
-    s.resize(vertexCount());
+std::vector<glm::dvec3> SourceAverage::average(const std::vector<glm::dvec3> &vertex_direct,
+                                               const std::vector<glm::dvec3> &point_direct) const {
+    std::vector<glm::dvec3> s(vertexCount());
     forEach(0, vertexCount(), [&](size_t w) {
         glm::dvec3 sum = self_[w] * vertex_direct[w];
         for (size_t i = first_[w]; i < first_[w + 1]; ++i) sum += around_[i].weight * point_direct[around_[i].point];
         s[w] = sum;
     });
+    return s;
 }
 
 void SourceAverage::pullBack(const std::vector<glm::dvec3> &ds, std::vector<glm::dvec3> &vertex_dphi,

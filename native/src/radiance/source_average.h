@@ -55,8 +55,8 @@ public:
 
     // s from E: vertex_direct at the vertices, point_direct at the points
     // (entries of the vertices not read).
-    void average(const std::vector<glm::dvec3> &vertex_direct, const std::vector<glm::dvec3> &point_direct,
-                 std::vector<glm::dvec3> &s) const;
+    std::vector<glm::dvec3> average(const std::vector<glm::dvec3> &vertex_direct,
+                                    const std::vector<glm::dvec3> &point_direct) const;
     // The transpose: ds in; each vertex's share added to vertex_dphi, the
     // centroids' set in point_dphi (0 at the vertices).
     void pullBack(const std::vector<glm::dvec3> &ds, std::vector<glm::dvec3> &vertex_dphi,
